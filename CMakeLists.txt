@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(ncp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(NCP_WERROR "Treat compiler warnings as errors" OFF)
+option(NCP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(NCP_BUILD_TESTS "Build the tests" ON)
+option(NCP_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
+
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+
+add_library(ncp_warnings INTERFACE)
+target_compile_options(ncp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                              -Wno-sign-conversion $<$<BOOL:${NCP_WERROR}>:-Werror>)
+if(NCP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/EmbedFiles.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+if(NCP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NCP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,121 @@
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "commands.hpp"
+#include "csv.hpp"
+#include "ncp/rollout.hpp"
+
+namespace ncp::cli {
+namespace {
+
+std::vector<std::string> neuron_columns(const Circuit& circuit) {
+  std::vector<std::string> names;
+  for (const auto& n : circuit.neurons()) names.push_back(n.name);
+  return names;
+}
+
+std::vector<std::string> numbered(std::string_view prefix, int count) {
+  std::vector<std::string> names;
+  for (int i = 0; i < count; ++i) names.push_back(fmt::format("{}{}", prefix, i));
+  return names;
+}
+
+void append(std::vector<std::string>& to, const std::vector<std::string>& more) {
+  to.insert(to.end(), more.begin(), more.end());
+}
+
+struct SimulateOptions {
+  TaskOptions task;
+  std::string observations, out = "-";
+  bool no_warmup = false;
+};
+
+int simulate(const SimulateOptions& o) {
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  const auto env = make_environment(task.environment);
+  Policy policy(circuit, make_interface(task, circuit, *env), task.solver);
+  const auto rows = read_numeric_csv(o.observations, env->observation_size());
+  std::vector<double> action(env->action_size());
+  CsvWriter out(o.out);
+  std::vector<std::string> header{"step"};
+  append(header, numbered("action", env->action_size()));
+  append(header, neuron_columns(circuit));
+  out.header(header);
+  if (task.warmup_step && !o.no_warmup) policy.step(rows.front(), action);
+  std::vector<double> values;
+  for (std::size_t t = 0; t < rows.size(); ++t) {
+    policy.step(rows[t], action);
+    values.assign(1, static_cast<double>(t + 1));
+    values.insert(values.end(), action.begin(), action.end());
+    values.insert(values.end(), policy.potentials().begin(), policy.potentials().end());
+    out.row(values);
+  }
+  out.close();
+  return 0;
+}
+
+struct TraceOptions {
+  TaskOptions task;
+  std::uint64_t seed = 1;
+  std::string out = "-";
+};
+
+int trace(const TraceOptions& o) {
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  const Evaluator evaluator(task, circuit);
+  CsvWriter out(o.out);
+  std::vector<std::string> header{"step"};
+  append(header, numbered("obs", evaluator.interface().observation_size()));
+  append(header, numbered("action", evaluator.interface().action_size()));
+  append(header, {"reward", "training_reward"});
+  append(header, neuron_columns(circuit));
+  out.header(header);
+  std::vector<double> values;
+  const auto result = evaluator.episode(o.seed, [&](const StepRecord& r) {
+    values.assign(1, r.step);
+    values.insert(values.end(), r.observation.begin(), r.observation.end());
+    values.insert(values.end(), r.action.begin(), r.action.end());
+    values.push_back(r.reward);
+    values.push_back(r.training_reward);
+    values.insert(values.end(), r.potentials.begin(), r.potentials.end());
+    out.row(values);
+  });
+  out.close();
+  if (o.out != "-")
+    fmt::print("{}: {} steps, return {:.4f} (environment {:.4f}){}, written to {}\n", task.name,
+               result.steps, result.training_return, result.environment_return,
+               result.terminated ? ", terminated" : "", o.out);
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<SimulateOptions>();
+  auto* command = app.add_subcommand(
+      "simulate", "Run a circuit open loop on recorded observations (one CSV row per step)");
+  options->task.add_to(*command);
+  command->add_option("--observations", options->observations,
+                      "CSV of observation vectors, one row per environment step (header allowed)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--out", options->out, "Output CSV (default: stdout)");
+  command->add_flag("--no-warmup", options->no_warmup,
+                    "Skip the task's warm-up policy step on the first row");
+  command->callback([options, &action] { action = [options] { return simulate(*options); }; });
+}
+
+void add_trace_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<TraceOptions>();
+  auto* command = app.add_subcommand(
+      "trace", "Record one closed-loop episode: observations, actions, rewards, potentials");
+  options->task.add_to(*command);
+  command->add_option("--seed", options->seed, "Seed of the episode's environment");
+  command->add_option("--out", options->out, "Output CSV (default: stdout)");
+  command->callback([options, &action] { action = [options] { return trace(*options); }; });
+}
+
+}  // namespace ncp::cli

@@ -1,0 +1,32 @@
+#pragma once
+// The `ncp` subcommands. Each registers its options on the CLI11 app and runs when chosen.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp::cli {
+
+using Action = std::function<int()>;
+
+// Options every task-based command shares: TASK, --circuit, --set.
+struct TaskOptions {
+  std::string task;
+  std::string circuit;  // empty: the task's own
+  std::vector<std::string> overrides;
+  void add_to(CLI::App& command);
+  Task load_task() const;
+  Circuit load_circuit(const Task& task) const;
+};
+
+void add_run_command(CLI::App& app, Action& action);
+void add_simulate_command(CLI::App& app, Action& action);
+void add_trace_command(CLI::App& app, Action& action);
+void add_circuit_command(CLI::App& app, Action& action);
+void add_tasks_command(CLI::App& app, Action& action);
+
+}  // namespace ncp::cli

@@ -1,0 +1,29 @@
+#pragma once
+// CSV in and out for the CLI: numeric tables with a header.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace ncp::cli {
+
+// Rows of numbers; a first row that is not numeric is taken as a header and skipped.
+// Every row must have `columns` values; errors name FILE:LINE.
+std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& path, int columns);
+
+class CsvWriter {
+ public:
+  explicit CsvWriter(const std::filesystem::path& path);  // "-" writes to stdout
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  void header(const std::vector<std::string>& names);
+  void row(const std::vector<double>& values);
+  void close();  // flushes and reports a failed write
+
+ private:
+  std::filesystem::path path_;
+  std::FILE* file_ = nullptr;
+  std::string line_;
+};
+
+}  // namespace ncp::cli

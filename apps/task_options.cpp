@@ -1,0 +1,22 @@
+#include "commands.hpp"
+#include "ncp/circuit_io.hpp"
+
+namespace ncp::cli {
+
+void TaskOptions::add_to(CLI::App& command) {
+  command.add_option("task", task, "Built-in task name (see `ncp tasks`) or a task TOML file")
+      ->required();
+  command.add_option("--circuit", circuit,
+                     "Circuit file (.ncp or original .bnn) or built-in name; default: the task's");
+  command.add_option("--set", overrides,
+                     "Override a task key before loading, e.g. --set model.sensory_saturation=true")
+      ->type_name("KEY=VALUE");
+}
+
+Task TaskOptions::load_task() const { return ncp::load_task(task, overrides); }
+
+Circuit TaskOptions::load_circuit(const Task& t) const {
+  return circuit.empty() ? load_task_circuit(t) : ncp::load_circuit(circuit);
+}
+
+}  // namespace ncp::cli

@@ -1,0 +1,1 @@
+# Google Benchmark microbenchmarks (added with the fast engine).

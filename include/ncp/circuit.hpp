@@ -1,0 +1,109 @@
+#pragma once
+// The circuit model: named neurons with roles, chemical synapses and gap junctions
+// (model.md). Parameters are exposed as one flat vector for the trainer.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ncp {
+
+enum class Role { sensory, inter, command, motor };
+enum class SynapseKind { excitatory, inhibitory, gap_junction };
+enum class ParameterKind { weight, sigma, vleak, gleak, cm };
+inline constexpr int kParameterKinds = 5;
+
+struct Bounds {
+  double lower;
+  double upper;
+  bool contains(double v) const { return v >= lower && v <= upper; }
+};
+
+// Supplementary Tables S2/S4.
+struct ParameterBounds {
+  Bounds weight{0.0, 3.0};
+  Bounds sigma{0.05, 0.5};
+  Bounds vleak{-90.0, 0.0};
+  Bounds gleak{0.05, 5.0};
+  Bounds cm{0.001, 1.0};
+  Bounds of(ParameterKind kind) const;
+};
+
+inline constexpr double kRestPotential = -70.0;  // every neuron starts an episode here
+inline constexpr double kSynapseMu = -40.0;
+inline constexpr double kExcitatoryReversal = 0.0;
+inline constexpr double kInhibitoryReversal = -90.0;
+
+struct Neuron {
+  std::string name;
+  Role role = Role::inter;
+  double cm = 0.05;
+  double gleak = 1.0;
+  double vleak = -70.0;
+  std::optional<double> held_potential;  // `const` neurons of the original format
+};
+
+struct Synapse {
+  int source = 0;
+  int target = 0;
+  SynapseKind kind = SynapseKind::excitatory;
+  double weight = 0.0;
+  double sigma = 0.1;  // unused for gap junctions
+  bool is_chemical() const { return kind != SynapseKind::gap_junction; }
+  double reversal() const {
+    return kind == SynapseKind::excitatory ? kExcitatoryReversal : kInhibitoryReversal;
+  }
+};
+
+struct ParameterInfo {
+  ParameterKind kind;
+  Bounds bounds;
+  int neuron = -1;   // for vleak, gleak, cm
+  int synapse = -1;  // for weight, sigma
+};
+
+class Circuit {
+ public:
+  Circuit() = default;
+
+  // Both throw ncp::Error on a duplicate name, unknown index, duplicate or invalid synapse.
+  int add_neuron(Neuron neuron);
+  int add_synapse(Synapse synapse);
+
+  const std::vector<Neuron>& neurons() const { return neurons_; }
+  const std::vector<Synapse>& synapses() const { return synapses_; }
+  Neuron& neuron(int index) { return neurons_.at(index); }
+  Synapse& synapse(int index) { return synapses_.at(index); }
+  int size() const { return static_cast<int>(neurons_.size()); }
+  std::optional<int> find(std::string_view name) const;
+  int find_or_throw(std::string_view name) const;
+  std::vector<int> neurons_with_role(Role role) const;
+
+  const ParameterBounds& bounds() const { return bounds_; }
+
+  // The flat parameter vector: per synapse its weight (and sigma if chemical), then per
+  // neuron vleak, gleak, cm. The wiring and polarities are not parameters.
+  std::vector<ParameterInfo> parameter_layout() const;
+  std::vector<double> parameters() const;
+  void set_parameters(std::span<const double> values);
+  std::size_t parameter_count() const;
+
+  // First parameter out of its bounds, as "what: value" (empty when all are inside).
+  std::string first_out_of_bounds() const;
+
+  std::string name;  // free text, e.g. "tw"
+
+ private:
+  std::vector<Neuron> neurons_;
+  std::vector<Synapse> synapses_;
+  ParameterBounds bounds_;
+};
+
+std::string_view to_string(Role role);
+std::string_view to_string(SynapseKind kind);
+std::string_view to_string(ParameterKind kind);
+std::optional<Role> parse_role(std::string_view text);
+
+}  // namespace ncp

@@ -1,0 +1,28 @@
+#pragma once
+// Circuit files: ncp's own named format (docs/circuit-format.md) and the original `.bnn`.
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "ncp/circuit.hpp"
+
+namespace ncp {
+
+enum class CircuitFormat { ncp, bnn };
+
+// `source` names the input in error messages ("FILE:LINE: what is wrong").
+Circuit parse_ncp(std::string_view text, std::string_view source);
+Circuit parse_bnn(std::string_view text, std::string_view source);
+std::string format_ncp(const Circuit& circuit);
+std::string format_bnn(const Circuit& circuit);
+
+CircuitFormat format_from_path(const std::filesystem::path& path);
+// A path, or the name of a built-in circuit ("tw", "parking", "parking-4dof").
+Circuit load_circuit(std::string_view path_or_name);
+void save_circuit(const Circuit& circuit, const std::filesystem::path& path);
+
+std::string read_text_file(const std::filesystem::path& path);
+// Writes via a temporary file and rename, so readers never see a half-written file.
+void write_text_file_atomically(const std::filesystem::path& path, std::string_view text);
+
+}  // namespace ncp

@@ -1,0 +1,46 @@
+#pragma once
+// Control environments behind one interface. An environment knows nothing of circuits;
+// every instance is independent, so many can step side by side in threads.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+
+namespace ncp {
+
+struct StepResult {
+  double reward = 0;
+  bool terminated = false;  // the task ended (goal reached, pole fell, ...)
+  bool truncated = false;   // the environment's own time limit
+};
+
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  virtual std::string_view name() const = 0;
+  virtual int observation_size() const = 0;
+  virtual int action_size() const = 0;
+  virtual std::vector<Bounds> observation_bounds() const = 0;
+  virtual std::vector<Bounds> action_bounds() const = 0;
+  // Steps after which the environment truncates by itself (0: no limit of its own).
+  virtual int time_limit() const = 0;
+
+  // Starts an episode; the same seed gives the same initial state.
+  virtual void reset(std::uint64_t seed, std::span<double> observation) = 0;
+  virtual StepResult step(std::span<const double> action, std::span<double> observation) = 0;
+};
+
+struct EnvironmentInfo {
+  std::string_view name;
+  std::string_view description;
+};
+
+// The built-in environments; throws ncp::Error for an unknown name, listing the known ones.
+std::unique_ptr<Environment> make_environment(std::string_view name);
+std::vector<EnvironmentInfo> environment_list();
+
+}  // namespace ncp

@@ -1,0 +1,63 @@
+#pragma once
+// Episodes of a circuit policy on a task's environment, and the objective estimate.
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/policy.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp {
+
+struct EpisodeResult {
+  double training_return = 0;     // with the task's shaping
+  double environment_return = 0;  // the environment's own rewards
+  int steps = 0;
+  bool terminated = false;
+};
+
+// What one environment step of an episode saw; spans valid during the callback only.
+struct StepRecord {
+  int step;  // 1-based
+  std::span<const double> observation;  // that the action was computed from
+  std::span<const double> action;
+  double reward;  // environment reward of this step
+  double training_reward;
+  std::span<const double> potentials;  // after the policy step
+};
+using StepObserver = std::function<void(const StepRecord&)>;
+
+struct ReturnStats {
+  double mean = 0, std = 0, min = 0, max = 0;
+};
+ReturnStats summarize(std::span<const double> values);
+// The objective estimate: mean of the worst k of the values (k <= size).
+double mean_of_worst(std::span<const double> values, int k);
+
+// Runs episodes of one circuit on one task. Construction validates the mapping against the
+// circuit; episodes are independent and may run on any thread.
+class Evaluator {
+ public:
+  Evaluator(const Task& task, const Circuit& circuit);
+
+  EpisodeResult episode(std::uint64_t seed, const StepObserver& observer = {}) const;
+  // One episode per seed, spread over the available threads; results in seed order.
+  std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds) const;
+
+  const Task& task() const { return task_; }
+  const Interface& interface() const { return interface_; }
+  const Circuit& circuit() const { return circuit_; }
+
+ private:
+  const Task& task_;
+  Circuit circuit_;
+  Interface interface_;
+};
+
+std::vector<std::uint64_t> episode_seeds(std::uint64_t seed, int count);
+std::vector<double> training_returns(std::span<const EpisodeResult> results);
+std::vector<double> environment_returns(std::span<const EpisodeResult> results);
+
+}  // namespace ncp

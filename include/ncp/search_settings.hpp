@@ -1,0 +1,41 @@
+#pragma once
+// Settings of the search-based trainer (search.md): plain data, read from a task's [search].
+#include <array>
+#include <cstdint>
+
+#include "ncp/circuit.hpp"
+
+namespace ncp {
+
+// How the perturbation of one parameter kind evolves (search.md table).
+struct KindSchedule {
+  double std_low;   // per-iteration std ~ U(std_low, std_high)
+  double std_high;
+  int start;        // n_kind at the start
+  int floor;        // lower limit after accepted steps
+  int cap;          // upper limit after stalls
+};
+
+struct SymmetryBreaking {
+  int count;  // samples of this kind added once before the search
+  double std;
+};
+
+struct SearchSettings {
+  int iterations = 50000;
+  int agents = 12;
+  int stall_limit = 50;      // M: re-evaluate after this many iterations without improvement
+  int eval_interval = 250;   // log a fresh evaluation of the current theta this often
+  int eval_episodes = 50;
+  bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
+  // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
+  std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},
+                                                      {0.01, 0.05, 3, 3, 8},
+                                                      {0.1, 3.0, 2, 2, 6},
+                                                      {0.05, 0.5, 2, 2, 6},
+                                                      {0.01, 0.1, 2, 2, 4}}};
+  std::array<SymmetryBreaking, kParameterKinds> symmetry_breaking{
+      {{15, 0.5}, {10, 0.2}, {8, 8.0}, {8, 0.2}, {10, 0.1}}};
+};
+
+}  // namespace ncp

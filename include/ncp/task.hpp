@@ -1,0 +1,79 @@
+#pragma once
+// A task: an environment, the mapping of its vectors onto circuit neurons, the return to
+// maximise, and the trainer's settings. Loaded from TOML (docs/task-format.md).
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ncp/environment.hpp"
+#include "ncp/interface.hpp"
+#include "ncp/search_settings.hpp"
+#include "ncp/solver.hpp"
+
+namespace ncp {
+
+struct SensorySpec {
+  int observation = 0;
+  InputTransform transform = InputTransform::identity;
+  std::string positive, negative;  // neuron names; negative empty for one-sided
+  double lower = -1, upper = 1;
+};
+
+struct MotorSpec {
+  int action = 0;
+  std::string positive, negative;
+  double lower = -1, upper = 1;
+};
+
+struct ShapingSpec {
+  enum class Kind { none, centering_bonus };
+  Kind kind = Kind::none;
+  int observation = 0;  // centring bonus: scale * (1 - |obs[observation]|) on rewarded steps
+  double scale = 0.2;
+};
+
+struct ObjectiveSpec {
+  int rollouts = 20;  // N
+  int filter = 20;    // k: mean of the worst k of N returns
+};
+
+struct SuccessSpec {
+  bool on_environment_return = false;  // else on the training (shaped) return
+  double threshold = 0;                // mean return over `episodes` fresh episodes
+  int episodes = 100;
+};
+
+struct Task {
+  std::string name;
+  std::string description;
+  std::string environment;
+  std::string circuit = "tw";  // built-in name or a path (relative to the task file)
+  int horizon = 1000;
+  bool warmup_step = true;  // one discarded policy step on the first observation
+  SolverOptions solver;
+  MappingOptions mapping;
+  std::vector<SensorySpec> sensory;
+  std::vector<MotorSpec> motor;
+  ShapingSpec shaping;
+  ObjectiveSpec objective;
+  SearchSettings search;
+  SuccessSpec success;
+  std::string source;  // where it was read from, for messages
+};
+
+// A task file path or a built-in task name. `overrides` are "dotted.key=value" strings
+// applied to the TOML before it is read (for example "model.sensory_saturation=true").
+Task load_task(std::string_view path_or_name, std::span<const std::string> overrides = {});
+Task parse_task(std::string_view toml_text, std::string_view source,
+                std::span<const std::string> overrides = {});
+std::vector<std::string> builtin_task_names();
+std::string builtin_task_text(std::string_view name);  // empty if unknown
+
+// Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron.
+Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env);
+// The task's circuit (its `circuit` entry) when the user gives none.
+Circuit load_task_circuit(const Task& task);
+
+}  // namespace ncp

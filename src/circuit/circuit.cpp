@@ -1,0 +1,168 @@
+#include "ncp/circuit.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+
+#include "ncp/error.hpp"
+
+namespace ncp {
+
+Bounds ParameterBounds::of(ParameterKind kind) const {
+  switch (kind) {
+    case ParameterKind::weight: return weight;
+    case ParameterKind::sigma: return sigma;
+    case ParameterKind::vleak: return vleak;
+    case ParameterKind::gleak: return gleak;
+    case ParameterKind::cm: return cm;
+  }
+  return weight;
+}
+
+int Circuit::add_neuron(Neuron neuron) {
+  if (neuron.name.empty()) throw Error("a neuron needs a name");
+  if (find(neuron.name)) throw Error(fmt::format("duplicate neuron name '{}'", neuron.name));
+  neurons_.push_back(std::move(neuron));
+  return size() - 1;
+}
+
+int Circuit::add_synapse(Synapse synapse) {
+  const auto valid = [&](int i) { return i >= 0 && i < size(); };
+  if (!valid(synapse.source) || !valid(synapse.target))
+    throw Error(fmt::format("synapse {} -> {}: no such neuron (the circuit has {})",
+                            synapse.source, synapse.target, size()));
+  const auto& target = neurons_[synapse.target];
+  const auto& source = neurons_[synapse.source];
+  if (target.role == Role::sensory)
+    throw Error(fmt::format("synapse {} -> {}: {} is a sensory neuron and cannot receive synapses",
+                            source.name, target.name, target.name));
+  const bool gap = !synapse.is_chemical();
+  if (gap && synapse.source == synapse.target)
+    throw Error(fmt::format("gap junction from {} to itself", source.name));
+  for (const auto& s : synapses_) {
+    const bool same_pair = s.source == synapse.source && s.target == synapse.target;
+    const bool same_class = s.is_chemical() == synapse.is_chemical();
+    const bool mirrored_gap = gap && !s.is_chemical() && s.source == synapse.target &&
+                              s.target == synapse.source;
+    if ((same_pair && same_class) || mirrored_gap)
+      throw Error(fmt::format("duplicate {} between {} and {}", gap ? "gap junction" : "synapse",
+                              source.name, target.name));
+  }
+  synapses_.push_back(synapse);
+  return static_cast<int>(synapses_.size()) - 1;
+}
+
+std::optional<int> Circuit::find(std::string_view neuron_name) const {
+  for (int i = 0; i < size(); ++i)
+    if (neurons_[i].name == neuron_name) return i;
+  return std::nullopt;
+}
+
+int Circuit::find_or_throw(std::string_view neuron_name) const {
+  if (auto i = find(neuron_name)) return *i;
+  throw Error(fmt::format("unknown neuron '{}'", neuron_name));
+}
+
+std::vector<int> Circuit::neurons_with_role(Role role) const {
+  std::vector<int> out;
+  for (int i = 0; i < size(); ++i)
+    if (neurons_[i].role == role) out.push_back(i);
+  return out;
+}
+
+std::vector<ParameterInfo> Circuit::parameter_layout() const {
+  std::vector<ParameterInfo> layout;
+  for (int s = 0; s < static_cast<int>(synapses_.size()); ++s) {
+    layout.push_back({ParameterKind::weight, bounds_.weight, -1, s});
+    if (synapses_[s].is_chemical()) layout.push_back({ParameterKind::sigma, bounds_.sigma, -1, s});
+  }
+  for (int n = 0; n < size(); ++n) {
+    layout.push_back({ParameterKind::vleak, bounds_.vleak, n, -1});
+    layout.push_back({ParameterKind::gleak, bounds_.gleak, n, -1});
+    layout.push_back({ParameterKind::cm, bounds_.cm, n, -1});
+  }
+  return layout;
+}
+
+std::size_t Circuit::parameter_count() const {
+  std::size_t count = 3 * neurons_.size();
+  for (const auto& s : synapses_) count += s.is_chemical() ? 2 : 1;
+  return count;
+}
+
+std::vector<double> Circuit::parameters() const {
+  std::vector<double> values;
+  values.reserve(parameter_count());
+  for (const auto& s : synapses_) {
+    values.push_back(s.weight);
+    if (s.is_chemical()) values.push_back(s.sigma);
+  }
+  for (const auto& n : neurons_) {
+    values.push_back(n.vleak);
+    values.push_back(n.gleak);
+    values.push_back(n.cm);
+  }
+  return values;
+}
+
+void Circuit::set_parameters(std::span<const double> values) {
+  if (values.size() != parameter_count())
+    throw Error(fmt::format("parameter vector has {} entries, the circuit needs {}", values.size(),
+                            parameter_count()));
+  std::size_t i = 0;
+  for (auto& s : synapses_) {
+    s.weight = values[i++];
+    if (s.is_chemical()) s.sigma = values[i++];
+  }
+  for (auto& n : neurons_) {
+    n.vleak = values[i++];
+    n.gleak = values[i++];
+    n.cm = values[i++];
+  }
+}
+
+std::string Circuit::first_out_of_bounds() const {
+  const auto layout = parameter_layout();
+  const auto values = parameters();
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const auto& p = layout[i];
+    if (p.bounds.contains(values[i])) continue;
+    const std::string where =
+        p.synapse >= 0 ? fmt::format("synapse {} -> {}", neurons_[synapses_[p.synapse].source].name,
+                                     neurons_[synapses_[p.synapse].target].name)
+                       : fmt::format("neuron {}", neurons_[p.neuron].name);
+    return fmt::format("{} of {} is {}, outside [{}, {}]", to_string(p.kind), where, values[i],
+                       p.bounds.lower, p.bounds.upper);
+  }
+  return {};
+}
+
+namespace {
+constexpr std::array<std::string_view, 4> kRoleNames{"sensory", "inter", "command", "motor"};
+}
+
+std::string_view to_string(Role role) { return kRoleNames[static_cast<int>(role)]; }
+
+std::string_view to_string(SynapseKind kind) {
+  switch (kind) {
+    case SynapseKind::excitatory: return "excitatory";
+    case SynapseKind::inhibitory: return "inhibitory";
+    case SynapseKind::gap_junction: return "gap_junction";
+  }
+  return "";
+}
+
+std::string_view to_string(ParameterKind kind) {
+  constexpr std::array<std::string_view, kParameterKinds> names{"w", "sigma", "vleak", "gleak",
+                                                                "cm"};
+  return names[static_cast<int>(kind)];
+}
+
+std::optional<Role> parse_role(std::string_view text) {
+  for (std::size_t i = 0; i < kRoleNames.size(); ++i)
+    if (kRoleNames[i] == text) return static_cast<Role>(i);
+  return std::nullopt;
+}
+
+}  // namespace ncp

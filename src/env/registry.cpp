@@ -1,0 +1,48 @@
+#include <fmt/format.h>
+
+#include <array>
+#include <functional>
+
+#include "env/mountain_car.hpp"
+#include "ncp/environment.hpp"
+#include "ncp/error.hpp"
+
+namespace ncp {
+namespace {
+
+struct Entry {
+  EnvironmentInfo info;
+  std::unique_ptr<Environment> (*make)();
+};
+
+template <typename T>
+std::unique_ptr<Environment> make() {
+  return std::make_unique<T>();
+}
+
+const auto& registry() {
+  static const std::array entries{
+      Entry{{"MountainCarContinuous-v0", "Gym 0.10 continuous mountain car (closed form)"},
+            &make<env::MountainCarContinuous>},
+  };
+  return entries;
+}
+
+}  // namespace
+
+std::unique_ptr<Environment> make_environment(std::string_view name) {
+  std::string known;
+  for (const auto& e : registry()) {
+    if (e.info.name == name) return e.make();
+    known += fmt::format("{}{}", known.empty() ? "" : ", ", e.info.name);
+  }
+  throw Error(fmt::format("unknown environment '{}' (known: {})", name, known));
+}
+
+std::vector<EnvironmentInfo> environment_list() {
+  std::vector<EnvironmentInfo> out;
+  for (const auto& e : registry()) out.push_back(e.info);
+  return out;
+}
+
+}  // namespace ncp

@@ -1,0 +1,22 @@
+#include "ncp/policy.hpp"
+
+namespace ncp {
+
+Policy::Policy(const Circuit& circuit, Interface interface, SolverOptions options)
+    : interface_(std::move(interface)),
+      solver_(circuit, interface_.clamped_neurons(), options),
+      potentials_(circuit.size()),
+      scratch_(circuit.size()),
+      clamp_values_(interface_.clamped_neurons().size()) {
+  reset();
+}
+
+void Policy::reset() { solver_.reset(potentials_); }
+
+void Policy::step(std::span<const double> observation, std::span<double> action) {
+  interface_.encode(observation, clamp_values_);
+  solver_.advance(potentials_, clamp_values_, scratch_);
+  interface_.decode(potentials_, action);
+}
+
+}  // namespace ncp
