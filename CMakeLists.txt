@@ -19,6 +19,13 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(tomlplusplus CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
+find_package(mujoco CONFIG REQUIRED)
+find_package(box2d CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# The reference circuits of the original release live beside the checkout (never copied in).
+set(NCP_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/../shared/reference" CACHE PATH
+    "Directory of the original release's reference circuits (for tests)")
 
 add_library(ncp_warnings INTERFACE)
 target_compile_options(ncp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -8,5 +8,6 @@ add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
 target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ncp PUBLIC fmt::fmt TBB::tbb
-                          PRIVATE ncp_warnings nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+                          PRIVATE ncp_warnings nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+                          mujoco::mujoco box2d::box2d)
 set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)

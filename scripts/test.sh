@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The test command (README, .ci/run): installs what is missing, builds with warnings as
+# errors, runs every test, then again under AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+jobs=$(nproc)
+
+echo "== release build (warnings as errors) =="
+cmake -S . -B build -G Ninja -DNCP_WERROR=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$jobs"
+ctest --test-dir build -j "$jobs" --output-on-failure --timeout 900
+
+echo "== AddressSanitizer + UBSan build =="
+cmake -S . -B build-asan -G Ninja -DNCP_WERROR=ON -DNCP_SANITIZE=ON \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNCP_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 1800
