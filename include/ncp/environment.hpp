@@ -2,6 +2,7 @@
 // Control environments behind one interface. An environment knows nothing of circuits;
 // every instance is independent, so many can step side by side in threads.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -34,6 +35,9 @@ class Environment {
   virtual StepResult step(std::span<const double> action, std::span<double> observation) = 0;
 };
 
+// Makes fresh, independent instances of one environment (built-in or user-defined).
+using EnvironmentFactory = std::function<std::unique_ptr<Environment>()>;
+
 struct EnvironmentInfo {
   std::string_view name;
   std::string_view description;
@@ -42,5 +46,6 @@ struct EnvironmentInfo {
 // The built-in environments; throws ncp::Error for an unknown name, listing the known ones.
 std::unique_ptr<Environment> make_environment(std::string_view name);
 std::vector<EnvironmentInfo> environment_list();
+EnvironmentFactory environment_factory(std::string_view name);  // validates the name now
 
 }  // namespace ncp

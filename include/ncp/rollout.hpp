@@ -40,7 +40,8 @@ double mean_of_worst(std::span<const double> values, int k);
 // circuit; episodes are independent and may run on any thread.
 class Evaluator {
  public:
-  Evaluator(const Task& task, const Circuit& circuit);
+  // `factory` replaces the task's named environment (e.g. one written in Python).
+  Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory = {});
 
   EpisodeResult episode(std::uint64_t seed, const StepObserver& observer = {}) const;
   // One episode per seed, spread over the available threads; results in seed order.
@@ -52,6 +53,7 @@ class Evaluator {
 
  private:
   const Task& task_;
+  EnvironmentFactory factory_;
   Circuit circuit_;
   Interface interface_;
 };

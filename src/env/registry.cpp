@@ -39,6 +39,11 @@ std::unique_ptr<Environment> make_environment(std::string_view name) {
   throw Error(fmt::format("unknown environment '{}' (known: {})", name, known));
 }
 
+EnvironmentFactory environment_factory(std::string_view name) {
+  make_environment(name);  // throws for an unknown name
+  return [n = std::string(name)] { return make_environment(n); };
+}
+
 std::vector<EnvironmentInfo> environment_list() {
   std::vector<EnvironmentInfo> out;
   for (const auto& e : registry()) out.push_back(e.info);

@@ -11,9 +11,8 @@
 namespace ncp {
 namespace {
 
-Interface interface_for(const Task& task, const Circuit& circuit) {
-  const auto env = make_environment(task.environment);
-  return make_interface(task, circuit, *env);
+Interface interface_for(const Task& task, const Circuit& circuit, const EnvironmentFactory& make) {
+  return make_interface(task, circuit, *make());
 }
 
 double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> obs) {
@@ -44,11 +43,14 @@ double mean_of_worst(std::span<const double> values, int k) {
          static_cast<double>(n);
 }
 
-Evaluator::Evaluator(const Task& task, const Circuit& circuit)
-    : task_(task), circuit_(circuit), interface_(interface_for(task, circuit)) {}
+Evaluator::Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory)
+    : task_(task),
+      factory_(factory ? std::move(factory) : environment_factory(task.environment)),
+      circuit_(circuit),
+      interface_(interface_for(task, circuit, factory_)) {}
 
 EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
-  auto env = make_environment(task_.environment);
+  auto env = factory_();
   Policy policy(circuit_, interface_, task_.solver);
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
