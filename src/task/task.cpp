@@ -43,14 +43,19 @@ class TableReader {
   }
   double get_positive(std::string_view key, double fallback) {
     const double v = get_or(key, fallback);
-    if (!(v > 0)) fail(*table_.get(key), fmt::format("'{}' must be positive", path(key)));
+    if (!(v > 0)) fail(node_or_table(key), fmt::format("'{}' must be positive", path(key)));
     return v;
   }
-  int get_at_least(std::string_view key, int fallback, int minimum) {
-    const int v = get_or(key, fallback);
+  // A required integer when `fallback` is empty.
+  int get_at_least(std::string_view key, std::optional<int> fallback, int minimum) {
+    const int v = fallback ? get_or(key, *fallback) : get<int>(key);
     if (v < minimum)
-      fail(*table_.get(key), fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
+      fail(node_or_table(key), fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
     return v;
+  }
+  const toml::node& node_or_table(std::string_view key) const {
+    const auto* node = table_.get(key);
+    return node ? *node : static_cast<const toml::node&>(table_);
   }
   const toml::table& table(std::string_view key) {
     const auto* node = table_.get(key);
@@ -171,7 +176,7 @@ void read_sensory(const toml::array& entries, const std::string& source, Task& t
   for (std::size_t i = 0; i < entries.size(); ++i) {
     TableReader r(*entries[i].as_table(), source, fmt::format("sensory[{}]", i));
     SensorySpec spec;
-    spec.observation = r.get_at_least("observation", 0, 0);
+    spec.observation = r.get_at_least("observation", std::nullopt, 0);
     spec.positive = r.get<std::string>("positive");
     spec.negative = r.get_or<std::string>("negative", "");
     std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
@@ -188,7 +193,7 @@ void read_motor(const toml::array& entries, const std::string& source, Task& tas
   for (std::size_t i = 0; i < entries.size(); ++i) {
     TableReader r(*entries[i].as_table(), source, fmt::format("motor[{}]", i));
     MotorSpec spec;
-    spec.action = r.get_at_least("action", 0, 0);
+    spec.action = r.get_at_least("action", std::nullopt, 0);
     spec.positive = r.get<std::string>("positive");
     spec.negative = r.get_or<std::string>("negative", "");
     std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
@@ -202,7 +207,7 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
   task.description = r.get_or<std::string>("description", "");
   task.environment = r.get<std::string>("environment");
   task.circuit = r.get_or<std::string>("circuit", task.circuit);
-  task.horizon = r.get_at_least("horizon", 0, 1);
+  task.horizon = r.get_at_least("horizon", std::nullopt, 1);
   {
     TableReader m(r.table("model"), source, "model");
     read_model(m, task);
@@ -220,8 +225,8 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
   }
   {
     TableReader o(r.table("objective"), source, "objective");
-    task.objective.rollouts = o.get_at_least("rollouts", 0, 1);
-    task.objective.filter = o.get_at_least("filter", 0, 1);
+    task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1);
+    task.objective.filter = o.get_at_least("filter", std::nullopt, 1);
     if (task.objective.filter > task.objective.rollouts)
       throw Error(fmt::format("{}: objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
                               source, task.objective.filter, task.objective.rollouts));
