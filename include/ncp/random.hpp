@@ -21,9 +21,22 @@ inline constexpr std::uint64_t derive_seed(std::uint64_t seed, std::initializer_
   return s;
 }
 
+// The complete state of a Random, for checkpoints.
+struct RandomState {
+  std::uint64_t words[4];
+  double spare;
+  bool has_spare;
+};
+
 // xoshiro256** with uniform and normal helpers.
 class Random {
  public:
+  RandomState state() const { return {{state_[0], state_[1], state_[2], state_[3]}, spare_, has_spare_}; }
+  void restore(const RandomState& s) {
+    for (int i = 0; i < 4; ++i) state_[i] = s.words[i];
+    spare_ = s.spare;
+    has_spare_ = s.has_spare;
+  }
   explicit Random(std::uint64_t seed = 0) { reseed(seed); }
   void reseed(std::uint64_t seed) {
     for (auto& word : state_) word = seed = splitmix64(seed);

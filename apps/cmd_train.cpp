@@ -1,0 +1,187 @@
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "commands.hpp"
+#include "ncp/error.hpp"
+#include "ncp/search.hpp"
+
+namespace ncp::cli {
+namespace {
+
+// The one piece of process-wide state: a signal handler can reach nothing else.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) { g_stop_requested = true; }
+
+struct TrainCliOptions {
+  TaskOptions task;
+  int agents = 0;
+  int iterations = -1;
+  int threads = 0;
+  std::uint64_t seed = 1;
+  std::string out;
+  bool resume = false;
+};
+
+// Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
+class ProgressDisplay {
+ public:
+  ProgressDisplay(int agents, bool terminal)
+      : rows_(agents), terminal_(terminal), start_(std::chrono::steady_clock::now()) {
+    worker_ = std::thread([this] { loop(); });
+  }
+  ~ProgressDisplay() { finish(); }
+
+  void update(const Progress& p) {
+    auto& row = rows_[p.agent];
+    row.iteration = p.iteration;
+    row.iterations = p.iterations;
+    row.objective = p.objective;
+    row.evaluation = p.last_evaluation;
+  }
+
+  void finish() {
+    {
+      std::lock_guard lock(mutex_);
+      if (done_) return;
+      done_ = true;
+    }
+    wake_.notify_all();
+    worker_.join();
+    draw();
+  }
+
+ private:
+  struct Row {
+    std::atomic<int> iteration{0}, iterations{0};
+    std::atomic<double> objective{std::nan("")}, evaluation{std::nan("")};
+  };
+
+  void loop() {
+    const auto period = terminal_ ? std::chrono::milliseconds(500) : std::chrono::seconds(15);
+    std::unique_lock lock(mutex_);
+    while (!wake_.wait_for(lock, period, [this] { return done_; })) draw();
+  }
+
+  void draw() {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    long done = 0, total = 0;
+    for (const auto& r : rows_) {
+      done += r.iteration;
+      total += r.iterations;
+    }
+    const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0;
+    const std::string eta =
+        fraction > 0 && fraction < 1 ? format_seconds(elapsed / fraction - elapsed) : "-";
+    std::string text;
+    if (terminal_ && drawn_lines_ > 0) text += fmt::format("\x1b[{}F", drawn_lines_);
+    text += fmt::format("{}elapsed {}  ETA {}  ({:.1f}%)\n", terminal_ ? "\x1b[2K" : "",
+                        format_seconds(elapsed), eta, 100 * fraction);
+    if (terminal_ || rows_.size() <= 16) {
+      for (std::size_t a = 0; a < rows_.size(); ++a) {
+        const auto& r = rows_[a];
+        text += fmt::format("{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}\n",
+                            terminal_ ? "\x1b[2K" : "", a, r.iteration.load(), r.iterations.load(),
+                            r.objective.load(), r.evaluation.load());
+      }
+    }
+    drawn_lines_ = 1 + static_cast<int>(rows_.size());
+    std::fputs(text.c_str(), stdout);
+    std::fflush(stdout);
+  }
+
+  static std::string format_seconds(double s) {
+    const long t = std::lround(s);
+    return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+  }
+
+  std::vector<Row> rows_;
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_;
+  int drawn_lines_ = 0;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  std::thread worker_;
+};
+
+void print_summary(const Task& task, const TrainResult& r, const std::string& out) {
+  fmt::print("\n{}: {} agents\n", task.name, r.agents.size());
+  for (const auto& a : r.agents)
+    fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}\n",
+               a.agent, a.final_mean, a.final_std, a.average_over_training,
+               a.success ? "solved" : "not solved");
+  fmt::print("success rate {:.0f}% (threshold {})\n", 100 * r.success_rate, task.success.threshold);
+  if (r.success_rate > 0)
+    fmt::print("successful agents: final return {:.2f} +- {:.2f}, average return over training "
+               "{:.2f} +- {:.2f}\n",
+               r.final_return.mean, r.final_return.std, r.average_over_training.mean,
+               r.average_over_training.std);
+  if (!out.empty())
+    fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
+}
+
+int train_command(const TrainCliOptions& o) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (o.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  o.threads);
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  TrainOptions options;
+  options.agents = o.agents;
+  options.iterations = o.iterations;
+  options.seed = o.seed;
+  options.out_dir = o.out;
+  options.resume = o.resume;
+  options.stop = &g_stop_requested;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  const int agents = o.agents > 0 ? o.agents : task.search.agents;
+  ProgressDisplay display(agents, ::isatty(STDOUT_FILENO) != 0);
+  const auto result =
+      train(task, circuit, options, [&display](const Progress& p) { display.update(p); });
+  display.finish();
+  if (result.interrupted) {
+    fmt::print(stderr, "ncp: interrupted; the checkpoint in {} is consistent: continue with "
+                       "the same command and --resume\n",
+               o.out.empty() ? std::string("(no --out given, nothing kept)") : o.out);
+    return 130;
+  }
+  print_summary(task, result, o.out);
+  return 0;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<TrainCliOptions>();
+  auto* command = app.add_subcommand("train", "Train an ensemble of circuits by random search");
+  options->task.add_to(*command);
+  command->add_option("--agents", options->agents, "Independently seeded agents (default: the task's, 12)")
+      ->check(CLI::Range(1, 100000));
+  command->add_option("--iterations", options->iterations, "Iterations per agent (default: the task's)")
+      ->check(CLI::Range(0, 100000000));
+  command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096));
+  command->add_option("--seed", options->seed, "Seed of the run");
+  command->add_option("--out", options->out, "Directory for circuits, curves, checkpoints, summary");
+  command->add_flag("--resume", options->resume, "Continue the run in --out");
+  command->callback([options, &action] {
+    if (options->resume && options->out.empty())
+      throw CLI::ValidationError("--resume", "needs --out DIR");
+    action = [options] { return train_command(*options); };
+  });
+}
+
+}  // namespace ncp::cli

@@ -1,0 +1,124 @@
+#pragma once
+// Search-based training (search.md, paper Algorithm 1): random search with the original
+// perturbation scheme and the objective indicator, for an ensemble of independent agents.
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/environment.hpp"
+#include "ncp/random.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp {
+
+struct TrainOptions {
+  int agents = 0;           // 0: the task's
+  int iterations = -1;      // -1: the task's
+  std::uint64_t seed = 1;
+  std::filesystem::path out_dir;  // empty: keep nothing on disk
+  bool resume = false;      // continue the run in out_dir
+  EnvironmentFactory environment;  // empty: the task's named environment
+  const std::atomic<bool>* stop = nullptr;  // set to stop soon with a checkpoint
+};
+
+// One row of an agent's learning curve.
+struct CurvePoint {
+  int iteration = 0;
+  double objective = 0;  // f(theta) of the current parameters
+  double evaluation = std::numeric_limits<double>::quiet_NaN();  // mean over eval_episodes
+  double running_mean = 0;  // mean of every objective estimate so far
+  double elapsed_seconds = 0;
+  std::int64_t environment_steps = 0;
+};
+
+// Everything an agent needs to continue exactly where it stopped.
+struct AgentState {
+  int agent = 0;
+  int iteration = 0;  // iterations completed
+  std::vector<double> theta;
+  double objective = 0;
+  std::array<int, kParameterKinds> counts{};  // n_kind
+  int stall = 0;
+  std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
+  double estimate_sum = 0;
+  RandomState random{};
+  std::int64_t environment_steps = 0;
+  double elapsed_seconds = 0;
+  std::vector<CurvePoint> curve;
+  bool finished = false;
+};
+
+struct AgentResult {
+  int agent = 0;
+  Circuit circuit;
+  double final_mean = 0, final_std = 0;  // over the task's success.episodes fresh episodes
+  double average_over_training = 0;      // running mean of all objective estimates
+  bool success = false;
+  int iterations = 0;
+  std::int64_t environment_steps = 0;
+};
+
+struct MeanStd {
+  double mean = 0, std = 0;
+};
+
+struct TrainResult {
+  std::vector<AgentResult> agents;
+  double success_rate = 0;
+  MeanStd final_return;          // over the successful agents (paper Table 2)
+  MeanStd average_over_training;
+  int best_agent = 0;
+  bool interrupted = false;      // stopped by TrainOptions::stop before the end
+};
+
+struct Progress {
+  int agent;
+  int iteration;
+  int iterations;
+  double objective;
+  double last_evaluation;  // NaN before the first
+};
+using ProgressCallback = std::function<void(const Progress&)>;
+
+// Runs (or resumes) the ensemble. Bit-identical results for the same seed and settings,
+// whatever the number of threads and however often the run was interrupted and resumed.
+// Throws ncp::Error for bad settings before any work starts.
+TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& options,
+                  const ProgressCallback& progress = {});
+
+// One agent's search, step by step (the building block of train()).
+class RandomSearchAgent {
+ public:
+  RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
+                    std::uint64_t seed, int agent);
+  RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
+                    std::uint64_t seed, AgentState state);
+
+  void iterate();  // one iteration of Algorithm 1
+  const AgentState& state() const { return state_; }
+  Circuit circuit() const;  // with the current theta
+  double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
+
+ private:
+  double estimate(std::span<const double> theta);
+  void perturb(std::vector<double>& theta, int kind, int count, double std);
+  void clip(std::vector<double>& theta) const;
+  void record_curve_point(double evaluation);
+
+  const Task& task_;
+  Circuit base_;
+  EnvironmentFactory environment_;
+  std::uint64_t seed_;
+  std::vector<ParameterInfo> layout_;
+  std::array<std::vector<int>, kParameterKinds> indices_;  // parameter indices by kind
+  Random random_;
+  AgentState state_;
+};
+
+}  // namespace ncp

@@ -1,0 +1,158 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "ncp/error.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/search.hpp"
+
+namespace ncp {
+namespace {
+
+constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;  // "obje"
+constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
+
+std::uint64_t agent_seed(std::uint64_t seed, int agent) {
+  return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
+}
+
+}  // namespace
+
+RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
+                                     EnvironmentFactory environment, std::uint64_t seed,
+                                     AgentState state)
+    : task_(task),
+      base_(initial),
+      environment_(environment ? std::move(environment) : environment_factory(task.environment)),
+      seed_(agent_seed(seed, state.agent)),
+      layout_(initial.parameter_layout()),
+      state_(std::move(state)) {
+  // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
+  // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
+  const auto io = make_interface(task_, base_, *environment_());
+  const auto& clamped = io.clamped_neurons();
+  for (std::size_t i = 0; i < layout_.size(); ++i) {
+    const auto& p = layout_[i];
+    const bool inert = p.neuron >= 0 &&
+                       std::find(clamped.begin(), clamped.end(), p.neuron) != clamped.end();
+    if (inert && !task_.search.perturb_clamped_neurons) continue;
+    indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
+  }
+  if (state_.theta.size() != layout_.size())
+    throw Error(fmt::format("agent {}: checkpoint has {} parameters, the circuit has {}",
+                            state_.agent, state_.theta.size(), layout_.size()));
+}
+
+RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
+                                     EnvironmentFactory environment, std::uint64_t seed, int agent)
+    : RandomSearchAgent(task, initial, std::move(environment), seed, [&] {
+        AgentState s;
+        s.agent = agent;
+        s.theta = initial.parameters();
+        return s;
+      }()) {
+  random_.reseed(seed_);
+  // Break the symmetry of the untrained circuit once (search.md).
+  for (int k = 0; k < kParameterKinds; ++k) {
+    const auto& b = task_.search.symmetry_breaking[k];
+    perturb(state_.theta, k, b.count, b.std);
+    state_.counts[k] = task_.search.schedule[k].start;
+  }
+  state_.objective = estimate(state_.theta);
+  state_.random = random_.state();
+  record_curve_point(evaluate(task_.search.eval_episodes, 0));
+}
+
+void RandomSearchAgent::perturb(std::vector<double>& theta, int kind, int count, double std) {
+  const auto& candidates = indices_[kind];
+  if (candidates.empty()) return;
+  for (int c = 0; c < count; ++c) {
+    const int index = candidates[random_.below(candidates.size())];
+    theta[index] += std * random_.normal();
+  }
+  clip(theta);
+}
+
+void RandomSearchAgent::clip(std::vector<double>& theta) const {
+  for (std::size_t i = 0; i < theta.size(); ++i)
+    theta[i] = std::clamp(theta[i], layout_[i].bounds.lower, layout_[i].bounds.upper);
+}
+
+Circuit RandomSearchAgent::circuit() const {
+  Circuit c = base_;
+  c.set_parameters(state_.theta);
+  return c;
+}
+
+double RandomSearchAgent::estimate(std::span<const double> theta) {
+  Circuit candidate = base_;
+  candidate.set_parameters(theta);
+  const Evaluator evaluator(task_, candidate, environment_);
+  const auto seeds = episode_seeds(derive_seed(seed_, {kEstimateStream, state_.estimates++}),
+                                   task_.objective.rollouts);
+  const auto results = evaluator.episodes(seeds);
+  for (const auto& r : results) state_.environment_steps += r.steps;
+  const double f = mean_of_worst(training_returns(results), task_.objective.filter);
+  state_.estimate_sum += f;
+  return f;
+}
+
+double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std_out) const {
+  const Circuit c = circuit();
+  const Evaluator evaluator(task_, c, environment_);
+  const auto seeds = episode_seeds(
+      derive_seed(seed_, {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)}),
+      episodes);
+  const auto results = evaluator.episodes(seeds);
+  const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
+                                                                   : training_returns(results));
+  if (std_out) *std_out = stats.std;
+  return stats.mean;
+}
+
+void RandomSearchAgent::record_curve_point(double evaluation) {
+  CurvePoint p;
+  p.iteration = state_.iteration;
+  p.objective = state_.objective;
+  p.evaluation = evaluation;
+  p.running_mean = state_.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
+  p.elapsed_seconds = state_.elapsed_seconds;
+  p.environment_steps = state_.environment_steps;
+  state_.curve.push_back(p);
+}
+
+void RandomSearchAgent::iterate() {
+  const auto start = std::chrono::steady_clock::now();
+  random_.restore(state_.random);
+  const auto& search = task_.search;
+  std::vector<double> candidate = state_.theta;
+  for (int k = 0; k < kParameterKinds; ++k) {
+    const auto& schedule = search.schedule[k];
+    const int count = static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
+    const double std = random_.uniform(schedule.std_low, schedule.std_high);
+    perturb(candidate, k, count, std);
+  }
+  const double f = estimate(candidate);
+  if (f > state_.objective) {
+    state_.theta = std::move(candidate);
+    state_.objective = f;
+    state_.stall = 0;
+    for (int k = 0; k < kParameterKinds; ++k)
+      state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
+  } else if (++state_.stall > search.stall_limit) {
+    // A lucky estimate must not block progress forever: measure theta again.
+    state_.stall = 0;
+    state_.objective = estimate(state_.theta);
+    for (int k = 0; k < kParameterKinds; ++k)
+      state_.counts[k] = std::min(state_.counts[k] + 1, search.schedule[k].cap);
+  }
+  ++state_.iteration;
+  state_.random = random_.state();
+  state_.elapsed_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (state_.iteration % search.eval_interval == 0) record_curve_point(evaluate(search.eval_episodes, 0));
+}
+
+}  // namespace ncp

@@ -1,0 +1,262 @@
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/search.hpp"
+
+namespace ncp {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kCheckpointVersion = 1;
+
+json to_json(const AgentState& s) {
+  json curve = json::array();
+  for (const auto& p : s.curve)
+    curve.push_back({p.iteration, p.objective, std::isnan(p.evaluation) ? json() : json(p.evaluation),
+                     p.running_mean, p.elapsed_seconds, p.environment_steps});
+  return {{"version", kCheckpointVersion},
+          {"agent", s.agent},
+          {"iteration", s.iteration},
+          {"theta", s.theta},
+          {"objective", s.objective},
+          {"counts", s.counts},
+          {"stall", s.stall},
+          {"estimates", s.estimates},
+          {"estimate_sum", s.estimate_sum},
+          {"random", {{"words", s.random.words}, {"spare", s.random.spare},
+                      {"has_spare", s.random.has_spare}}},
+          {"environment_steps", s.environment_steps},
+          {"elapsed_seconds", s.elapsed_seconds},
+          {"finished", s.finished},
+          {"curve", curve}};
+}
+
+AgentState agent_from_json(const json& j) {
+  AgentState s;
+  s.agent = j.at("agent");
+  s.iteration = j.at("iteration");
+  s.theta = j.at("theta").get<std::vector<double>>();
+  s.objective = j.at("objective");
+  s.counts = j.at("counts");
+  s.stall = j.at("stall");
+  s.estimates = j.at("estimates");
+  s.estimate_sum = j.at("estimate_sum");
+  const auto& r = j.at("random");
+  const auto words = r.at("words").get<std::array<std::uint64_t, 4>>();
+  for (int i = 0; i < 4; ++i) s.random.words[i] = words[i];
+  s.random.spare = r.at("spare");
+  s.random.has_spare = r.at("has_spare");
+  s.environment_steps = j.at("environment_steps");
+  s.elapsed_seconds = j.at("elapsed_seconds");
+  s.finished = j.at("finished");
+  for (const auto& p : j.at("curve")) {
+    CurvePoint c;
+    c.iteration = p[0];
+    c.objective = p[1];
+    c.evaluation = p[2].is_null() ? std::nan("") : p[2].get<double>();
+    c.running_mean = p[3];
+    c.elapsed_seconds = p[4];
+    c.environment_steps = p[5];
+    s.curve.push_back(c);
+  }
+  return s;
+}
+
+std::string curve_csv(const AgentState& s) {
+  std::string out = "iteration,objective,evaluation,running_mean,elapsed_seconds,environment_steps\n";
+  for (const auto& p : s.curve)
+    out += fmt::format("{},{},{},{},{:.3f},{}\n", p.iteration, p.objective,
+                       std::isnan(p.evaluation) ? std::string() : fmt::format("{}", p.evaluation),
+                       p.running_mean, p.elapsed_seconds, p.environment_steps);
+  return out;
+}
+
+fs::path agent_dir(const fs::path& out, int agent) { return out / fmt::format("agent-{:02}", agent); }
+
+// What identifies a run: resuming with anything else would not give the same result.
+json run_identity(const Task& task, const Circuit& initial, const TrainOptions& o, int agents,
+                  int iterations) {
+  return {{"task", task.name},
+          {"task_source", task.source},
+          {"seed", o.seed},
+          {"agents", agents},
+          {"iterations", iterations},
+          {"rollouts", task.objective.rollouts},
+          {"filter", task.objective.filter},
+          {"initial_circuit", format_ncp(initial)}};
+}
+
+void prepare_directory(const fs::path& out, const json& identity, bool resume) {
+  std::error_code ec;
+  const auto run_file = out / "run.json";
+  if (fs::exists(run_file, ec)) {
+    if (!resume)
+      throw Error(fmt::format("{} holds another run; pass --resume to continue it or choose a new "
+                              "--out directory",
+                              out.string()));
+    json previous;
+    try {
+      previous = json::parse(read_text_file(run_file));
+    } catch (const json::exception& e) {
+      throw Error(fmt::format("{}: not a valid run file: {}", run_file.string(), e.what()));
+    }
+    for (const auto& [key, value] : identity.items())
+      if (previous.value(key, json()) != value)
+        throw Error(fmt::format("--resume: {} was started with a different {} ({} vs {} now)",
+                                out.string(), key, key == "initial_circuit" ? "..." : previous.value(key, json()).dump(),
+                                key == "initial_circuit" ? "..." : value.dump()));
+    return;
+  }
+  if (resume) throw Error(fmt::format("--resume: {} holds no run to resume", out.string()));
+  fs::create_directories(out, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create directory: {}", out.string(), ec.message()));
+  write_text_file_atomically(run_file, identity.dump(2) + "\n");
+}
+
+void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit) {
+  const auto dir = agent_dir(out, s.agent);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  write_text_file_atomically(dir / "checkpoint.json", to_json(s).dump() + "\n");
+  write_text_file_atomically(dir / "curve.csv", curve_csv(s));
+  save_circuit(circuit, dir / "circuit.ncp");
+}
+
+MeanStd mean_std(const std::vector<double>& v) {
+  const auto s = summarize(v);
+  return {s.mean, s.std};
+}
+
+void validate(const Task& task, int agents, int iterations) {
+  if (agents < 1) throw Error(fmt::format("--agents must be at least 1, got {}", agents));
+  if (iterations < 0) throw Error(fmt::format("--iterations must be at least 0, got {}", iterations));
+  if (task.objective.filter > task.objective.rollouts || task.objective.filter < 1)
+    throw Error(fmt::format("objective filter k = {} must be between 1 and N = {}",
+                            task.objective.filter, task.objective.rollouts));
+}
+
+AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
+                         const EnvironmentFactory& env, int agent,
+                         std::unique_ptr<RandomSearchAgent>& out) {
+  const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
+  std::error_code ec;
+  if (o.resume && fs::exists(file, ec)) {
+    try {
+      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed,
+                                                agent_from_json(json::parse(read_text_file(file))));
+    } catch (const json::exception& e) {
+      throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
+    }
+  } else {
+    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent);
+  }
+  return out->state();
+}
+
+}  // namespace
+
+TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& o,
+                  const ProgressCallback& progress) {
+  const int agents = o.agents > 0 ? o.agents : task.search.agents;
+  const int iterations = o.iterations >= 0 ? o.iterations : task.search.iterations;
+  validate(task, agents, iterations);
+  const EnvironmentFactory env = o.environment ? o.environment : environment_factory(task.environment);
+  make_interface(task, initial, *env());  // mapping errors before any work
+  const bool keep = !o.out_dir.empty();
+  if (keep) prepare_directory(o.out_dir, run_identity(task, initial, o, agents, iterations), o.resume);
+
+  TrainResult result;
+  result.agents.resize(agents);
+  std::atomic<bool> interrupted{false};
+  const int checkpoint_every = std::max(1, task.search.eval_interval);
+  tbb::parallel_for(0, agents, [&](int a) {
+    std::unique_ptr<RandomSearchAgent> agent;
+    load_or_start(task, initial, o, env, a, agent);
+    const auto report = [&] {
+      if (!progress) return;
+      const auto& s = agent->state();
+      double last = std::nan("");
+      for (auto it = s.curve.rbegin(); it != s.curve.rend(); ++it)
+        if (!std::isnan(it->evaluation)) {
+          last = it->evaluation;
+          break;
+        }
+      progress({a, s.iteration, iterations, s.objective, last});
+    };
+    report();
+    while (agent->state().iteration < iterations) {
+      if (o.stop && o.stop->load()) {
+        interrupted = true;
+        break;
+      }
+      agent->iterate();
+      if (agent->state().iteration % checkpoint_every == 0 && keep)
+        save_agent(o.out_dir, agent->state(), agent->circuit());
+      report();
+    }
+    auto& r = result.agents[a];
+    r.agent = a;
+    r.circuit = agent->circuit();
+    r.iterations = agent->state().iteration;
+    r.environment_steps = agent->state().environment_steps;
+    const auto& s = agent->state();
+    r.average_over_training = s.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
+    if (keep) save_agent(o.out_dir, s, r.circuit);
+    if (s.iteration < iterations) return;
+    r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
+    r.success = r.final_mean >= task.success.threshold;
+  });
+  result.interrupted = interrupted;
+  if (result.interrupted) return result;
+
+  std::vector<double> finals, averages;
+  for (const auto& r : result.agents) {
+    if (r.success) {
+      finals.push_back(r.final_mean);
+      averages.push_back(r.average_over_training);
+    }
+    if (r.final_mean > result.agents[result.best_agent].final_mean) result.best_agent = r.agent;
+  }
+  result.success_rate = static_cast<double>(finals.size()) / agents;
+  result.final_return = mean_std(finals);
+  result.average_over_training = mean_std(averages);
+  if (keep) {
+    json per_agent = json::array();
+    for (const auto& r : result.agents)
+      per_agent.push_back({{"agent", r.agent},
+                           {"final_mean", r.final_mean},
+                           {"final_std", r.final_std},
+                           {"final_episodes", task.success.episodes},
+                           {"average_over_training", r.average_over_training},
+                           {"success", r.success},
+                           {"iterations", r.iterations},
+                           {"environment_steps", r.environment_steps},
+                           {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
+    const json summary{
+        {"task", task.name},
+        {"seed", o.seed},
+        {"agents", agents},
+        {"iterations", iterations},
+        {"success_threshold", task.success.threshold},
+        {"success_rate", result.success_rate},
+        {"successful_agents", finals.size()},
+        {"final_return", {{"mean", result.final_return.mean}, {"std", result.final_return.std}}},
+        {"average_return_over_training",
+         {{"mean", result.average_over_training.mean}, {"std", result.average_over_training.std}}},
+        {"best_agent", result.best_agent},
+        {"per_agent", per_agent}};
+    write_text_file_atomically(o.out_dir / "summary.json", summary.dump(2) + "\n");
+    save_circuit(result.agents[result.best_agent].circuit, o.out_dir / "best.ncp");
+  }
+  return result;
+}
+
+}  // namespace ncp
