@@ -71,8 +71,10 @@ TEST(Task, ErrorsNameTheFileAndKey) {
     const auto message = error_of([&] { parse_task(c.text, "t.toml"); });
     EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
   }
-  EXPECT_NE(error_of([] { load_task("no-such-task"); }).find("built-ins: mountaincar-gym"),
-            std::string::npos);
+  const auto unknown = error_of([] { load_task("no-such-task"); });
+  EXPECT_NE(unknown.find("no-such-task: no such task file or built-in task (built-ins: "),
+            std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("mountaincar-gym"), std::string::npos) << unknown;
 }
 
 TEST(Task, InterfaceResolvesNeuronNames) {
