@@ -13,9 +13,16 @@
 #include "ncp/circuit.hpp"
 #include "ncp/environment.hpp"
 #include "ncp/random.hpp"
+#include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 
 namespace ncp {
+
+// Runs the episodes of one objective estimate or evaluation of agent `agent`, results in
+// seed order. The default runs them here (spread over this process's threads); a distributed
+// runner runs its share and exchanges the results.
+using RolloutRunner = std::function<std::vector<EpisodeResult>(
+    const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent)>;
 
 struct TrainOptions {
   int agents = 0;           // 0: the task's
@@ -25,6 +32,8 @@ struct TrainOptions {
   bool resume = false;      // continue the run in out_dir
   EnvironmentFactory environment;  // empty: the task's named environment
   const std::atomic<bool>* stop = nullptr;  // set to stop soon with a checkpoint
+  RolloutRunner runner;      // empty: run every rollout in this process
+  bool write_outputs = true;  // false on all but one process of a distributed run
 };
 
 // One row of an agent's learning curve.
@@ -96,9 +105,9 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
 class RandomSearchAgent {
  public:
   RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
-                    std::uint64_t seed, int agent);
+                    std::uint64_t seed, int agent, RolloutRunner runner = {});
   RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
-                    std::uint64_t seed, AgentState state);
+                    std::uint64_t seed, AgentState state, RolloutRunner runner = {});
 
   void iterate();  // one iteration of Algorithm 1
   const AgentState& state() const { return state_; }
@@ -107,6 +116,7 @@ class RandomSearchAgent {
 
  private:
   double estimate(std::span<const double> theta);
+  std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);
@@ -114,6 +124,7 @@ class RandomSearchAgent {
   const Task& task_;
   Circuit base_;
   EnvironmentFactory environment_;
+  RolloutRunner runner_;
   std::uint64_t seed_;
   std::vector<ParameterInfo> layout_;
   std::array<std::vector<int>, kParameterKinds> indices_;  // parameter indices by kind

@@ -22,10 +22,11 @@ std::uint64_t agent_seed(std::uint64_t seed, int agent) {
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
                                      EnvironmentFactory environment, std::uint64_t seed,
-                                     AgentState state)
+                                     AgentState state, RolloutRunner runner)
     : task_(task),
       base_(initial),
       environment_(environment ? std::move(environment) : environment_factory(task.environment)),
+      runner_(std::move(runner)),
       seed_(agent_seed(seed, state.agent)),
       layout_(initial.parameter_layout()),
       state_(std::move(state)) {
@@ -46,13 +47,17 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
 }
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
-                                     EnvironmentFactory environment, std::uint64_t seed, int agent)
-    : RandomSearchAgent(task, initial, std::move(environment), seed, [&] {
-        AgentState s;
-        s.agent = agent;
-        s.theta = initial.parameters();
-        return s;
-      }()) {
+                                     EnvironmentFactory environment, std::uint64_t seed, int agent,
+                                     RolloutRunner runner)
+    : RandomSearchAgent(
+          task, initial, std::move(environment), seed,
+          [&] {
+            AgentState s;
+            s.agent = agent;
+            s.theta = initial.parameters();
+            return s;
+          }(),
+          std::move(runner)) {
   random_.reseed(seed_);
   // Break the symmetry of the untrained circuit once (search.md).
   for (int k = 0; k < kParameterKinds; ++k) {
@@ -92,7 +97,7 @@ double RandomSearchAgent::estimate(std::span<const double> theta) {
   const Evaluator evaluator(task_, candidate, environment_);
   const auto seeds = episode_seeds(derive_seed(seed_, {kEstimateStream, state_.estimates++}),
                                    task_.objective.rollouts);
-  const auto results = evaluator.episodes(seeds);
+  const auto results = run(evaluator, seeds);
   for (const auto& r : results) state_.environment_steps += r.steps;
   const double f = mean_of_worst(training_returns(results), task_.objective.filter);
   state_.estimate_sum += f;
@@ -105,11 +110,16 @@ double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std
   const auto seeds = episode_seeds(
       derive_seed(seed_, {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)}),
       episodes);
-  const auto results = evaluator.episodes(seeds);
+  const auto results = run(evaluator, seeds);
   const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
                                                                    : training_returns(results));
   if (std_out) *std_out = stats.std;
   return stats.mean;
+}
+
+std::vector<EpisodeResult> RandomSearchAgent::run(const Evaluator& evaluator,
+                                                  std::span<const std::uint64_t> seeds) const {
+  return runner_ ? runner_(evaluator, seeds, state_.agent) : evaluator.episodes(seeds);
 }
 
 void RandomSearchAgent::record_curve_point(double evaluation) {

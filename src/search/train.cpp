@@ -150,13 +150,13 @@ AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOp
   std::error_code ec;
   if (o.resume && fs::exists(file, ec)) {
     try {
-      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed,
-                                                agent_from_json(json::parse(read_text_file(file))));
+      out = std::make_unique<RandomSearchAgent>(
+          task, initial, env, o.seed, agent_from_json(json::parse(read_text_file(file))), o.runner);
     } catch (const json::exception& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }
   } else {
-    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent);
+    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, o.runner);
   }
   return out->state();
 }
@@ -170,7 +170,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   validate(task, agents, iterations);
   const EnvironmentFactory env = o.environment ? o.environment : environment_factory(task.environment);
   make_interface(task, initial, *env());  // mapping errors before any work
-  const bool keep = !o.out_dir.empty();
+  const bool keep = !o.out_dir.empty() && o.write_outputs;
   if (keep) prepare_directory(o.out_dir, run_identity(task, initial, o, agents, iterations), o.resume);
 
   TrainResult result;
