@@ -2,7 +2,7 @@
 # report, util). New sources in these folders are picked up automatically.
 # Compiled-in copies of circuits/ and tasks/, so build/ncp works from any directory.
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
-  ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks)
+  ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models)
 file(GLOB_RECURSE ncp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
 target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include

@@ -3,7 +3,10 @@
 #include <array>
 #include <functional>
 
+#include "env/inverted_pendulum.hpp"
 #include "env/mountain_car.hpp"
+#include "env/parking.hpp"
+#include "env/rllab_box2d.hpp"
 #include "ncp/environment.hpp"
 #include "ncp/error.hpp"
 
@@ -24,6 +27,15 @@ const auto& registry() {
   static const std::array entries{
       Entry{{"MountainCarContinuous-v0", "Gym 0.10 continuous mountain car (closed form)"},
             &make<env::MountainCarContinuous>},
+      Entry{{"RoboschoolInvertedPendulum-v1", "Roboschool inverted pendulum rebuilt on MuJoCo"},
+            &make<env::RoboschoolInvertedPendulum>},
+      Entry{{"InvertedPendulum-v5", "Gymnasium InvertedPendulum-v5 on MuJoCo"},
+            &make<env::InvertedPendulumV5>},
+      Entry{{"MountainCar-rllab", "rllab mountain car on a Box2D track"},
+            &make<env::MountainCarRllab>},
+      Entry{{"CartPole-rllab", "rllab cart-pole balancing on Box2D"}, &make<env::CartPoleRllab>},
+      Entry{{"Parking", "the paper's rover parking simulator (float32, deterministic)"},
+            &make<env::Parking>},
   };
   return entries;
 }

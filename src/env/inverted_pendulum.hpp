@@ -1,0 +1,79 @@
+#pragma once
+// Cart-pole "inverted pendulum" environments on MuJoCo: Roboschool's (tasks.md section 1)
+// and Gymnasium's InvertedPendulum-v5. Each instance owns its mjData; the mjModel is shared.
+#include "env/mujoco_model.hpp"
+#include "ncp/environment.hpp"
+
+namespace ncp::env {
+
+// The state both variants simulate: a cart on a slider and a pole on a hinge.
+class MujocoCartPole {
+ public:
+  explicit MujocoCartPole(MjModelPtr model);
+
+  double x() const { return data_->qpos[0]; }
+  double theta() const { return data_->qpos[1]; }
+  double x_dot() const { return data_->qvel[0]; }
+  double theta_dot() const { return data_->qvel[1]; }
+  double time() const { return data_->time; }
+  const mjModel& model() const { return *model_; }
+
+  void set_state(double x, double theta, double x_dot, double theta_dot);
+  // Sets the control and runs `substeps` physics steps; false if MuJoCo found the state
+  // unstable (it then resets mjData, so the caller must end the episode).
+  bool advance(double control, int substeps);
+
+ private:
+  // MuJoCo counts bad positions, velocities and accelerations (and then resets mjData).
+  int instability_warnings() const;
+  MjModelPtr model_;
+  MjDataPtr data_;
+};
+
+// RoboschoolInvertedPendulum-v1: observation [x, x_dot, cos theta, sin theta, theta_dot],
+// reward 1 on every step, done when |theta| > 0.2, limit 1000 steps.
+class RoboschoolInvertedPendulum final : public Environment {
+ public:
+  static constexpr const char* kModelPath = "models/invpend-roboschool.xml";
+  RoboschoolInvertedPendulum();
+  std::string_view name() const override { return "RoboschoolInvertedPendulum-v1"; }
+  int observation_size() const override { return 5; }
+  int action_size() const override { return 1; }
+  std::vector<Bounds> observation_bounds() const override;
+  std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }
+  int time_limit() const override { return 1000; }
+  void reset(std::uint64_t seed, std::span<double> observation) override;
+  StepResult step(std::span<const double> action, std::span<double> observation) override;
+  const MujocoCartPole& physics() const { return physics_; }
+  MujocoCartPole& physics() { return physics_; }
+  void observe(std::span<double> observation) const;
+
+ private:
+  MujocoCartPole physics_;
+  int steps_ = 0;
+};
+
+// Gymnasium InvertedPendulum-v5: observation [x, theta, x_dot, theta_dot], 2 RK4 steps of
+// 0.02 s per step, reward 1 while alive and 0 on the terminating step, limit 1000 steps.
+class InvertedPendulumV5 final : public Environment {
+ public:
+  static constexpr const char* kModelPath = "models/invpend-v5.xml";
+  InvertedPendulumV5();
+  std::string_view name() const override { return "InvertedPendulum-v5"; }
+  int observation_size() const override { return 4; }
+  int action_size() const override { return 1; }
+  std::vector<Bounds> observation_bounds() const override;
+  std::vector<Bounds> action_bounds() const override { return {{-3.0, 3.0}}; }
+  int time_limit() const override { return 1000; }
+  void reset(std::uint64_t seed, std::span<double> observation) override;
+  StepResult step(std::span<const double> action, std::span<double> observation) override;
+  const MujocoCartPole& physics() const { return physics_; }
+  MujocoCartPole& physics() { return physics_; }
+  void observe(std::span<double> observation) const;
+
+ private:
+  MujocoCartPole physics_;
+  int steps_ = 0;
+};
+
+}  // namespace ncp::env

@@ -1,0 +1,142 @@
+// rllab's mountain car on Box2D 2.4 (spec/tasks.md section 3).
+#include <box2d/box2d.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "env/rllab_box2d.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/task.hpp"
+
+namespace {
+
+using ncp::env::MountainCarRllab;
+
+TEST(EnvMountainCarRllab, CartMassAndStart) {
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  env.reset_with_velocity(0.0, o);
+  EXPECT_NEAR(env.cart().GetMass(), 0.4, 1e-6);
+  EXPECT_FLOAT_EQ(env.cart().GetPosition().y, 0.05f);
+  EXPECT_EQ(o[0], 0.0);
+  EXPECT_EQ(o[1], 0.0);
+}
+
+TEST(EnvMountainCarRllab, CartAtRestIsPushedOutOfTheTrackAndStaysOnIt) {
+  // The one-sided-chain pitfall: a chain built left to right lets the cart fall through.
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  env.reset_with_velocity(0.0, o);
+  const double zero[1] = {0};
+  for (int i = 0; i < 100; ++i) {
+    const auto r = env.step(zero, o);
+    EXPECT_FALSE(r.terminated);
+    EXPECT_NEAR(r.reward, -1.0 + env.cart().GetPosition().y, 1e-12);
+  }
+  // Resting at the bottom on its two lower corners (x = +-0.2): the centre half a cart
+  // height above the track there, plus Box2D's contact skin.
+  EXPECT_NEAR(env.cart().GetPosition().y, MountainCarRllab::track_height(0.2) + 0.1, 0.02);
+  EXPECT_NEAR(o[0], 0.0, 0.01);
+  EXPECT_NEAR(o[1], 0.0, 0.01);
+}
+
+TEST(EnvMountainCarRllab, FreeMotionOscillatesOnTheTrack) {
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  env.reset_with_velocity(1.0, o);
+  const double zero[1] = {0};
+  double max_x = 0, min_x = 0;
+  for (int i = 0; i < 400; ++i) {
+    const auto r = env.step(zero, o);
+    ASSERT_FALSE(r.terminated) << "step " << i;
+    max_x = std::max(max_x, o[0]);
+    min_x = std::min(min_x, o[0]);
+    // Never below the track (the box's corners may dip by less than its half-height).
+    EXPECT_GT(env.cart().GetPosition().y, MountainCarRllab::track_height(o[0]) - 0.01);
+  }
+  EXPECT_GT(max_x, 0.1);   // rolls up the right slope
+  EXPECT_LT(min_x, -0.1);  // and back down and up the left one
+  EXPECT_LT(max_x, 0.6);   // without the energy to reach the goal
+}
+
+TEST(EnvMountainCarRllab, EnergyPumpingReachesTheGoal) {
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    env.reset(seed, o);
+    int steps = 0;
+    double total = 0;
+    bool done = false;
+    while (!done && steps < 500) {
+      const double a[1] = {o[1] >= 0 ? 1.0 : -1.0};
+      const auto r = env.step(a, o);
+      total += r.reward;
+      ++steps;
+      done = r.terminated;
+    }
+    ASSERT_TRUE(done) << "seed " << seed;
+    EXPECT_GE(o[0], 0.6);
+    EXPECT_GT(total, -200.0);
+    EXPECT_LT(total, 0.0);
+  }
+}
+
+TEST(EnvMountainCarRllab, LeavingOnTheLeftEnds) {
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  // Far more kinetic energy than the climb to height 2 at x = -2 needs (collisions with the
+  // coarse 0.05 s steps lose much of it).
+  env.reset_with_velocity(-8.0, o);
+  bool done = false;
+  for (int i = 0; i < 500 && !done; ++i) {
+    const double a[1] = {-1.0};
+    done = env.step(a, o).terminated;
+    if (!done) {
+      EXPECT_GT(o[0], -2.0);
+    }
+  }
+  EXPECT_TRUE(done);
+  EXPECT_LE(o[0], -2.0);
+}
+
+TEST(EnvMountainCarRllab, ResetDistribution) {
+  MountainCarRllab env;
+  std::vector<double> o(2);
+  double lo = 2, hi = -2;
+  for (std::uint64_t seed = 0; seed < 300; ++seed) {
+    env.reset(seed, o);
+    EXPECT_EQ(o[0], 0.0);
+    EXPECT_LE(std::abs(o[1]), 1.0);
+    lo = std::min(lo, o[1]);
+    hi = std::max(hi, o[1]);
+  }
+  EXPECT_LT(lo, -0.95);
+  EXPECT_GT(hi, 0.95);
+}
+
+TEST(EnvMountainCarRllab, Deterministic) {
+  MountainCarRllab a, b;
+  std::vector<double> oa(2), ob(2);
+  a.reset(5, oa);
+  b.reset(5, ob);
+  for (int i = 0; i < 300; ++i) {
+    const double act[1] = {std::sin(0.05 * i)};
+    const auto ra = a.step(act, oa);
+    b.step(act, ob);
+    ASSERT_EQ(oa, ob);
+    if (ra.terminated) break;
+  }
+}
+
+TEST(EnvMountainCarRllab, TaskRunsTheHorizon) {
+  const auto task = ncp::load_task("mountaincar-rllab");
+  EXPECT_EQ(task.horizon, 500);
+  const ncp::Evaluator evaluator(task, ncp::load_task_circuit(task));
+  const auto r = evaluator.episode(1);
+  EXPECT_LE(r.steps, 500);
+  EXPECT_LT(r.environment_return, 0.0);
+}
+
+}  // namespace
