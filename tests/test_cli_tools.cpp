@@ -1,0 +1,104 @@
+// ncp simulate, trace and circuit: outputs checked against the library.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/rollout.hpp"
+#include "test_support.hpp"
+#include "util/text.hpp"
+
+namespace ncp {
+namespace {
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<double> numbers(const std::string& line) {
+  std::vector<double> out;
+  for (auto field : detail::split(line, ',')) out.push_back(*detail::parse_double(field));
+  return out;
+}
+
+const std::string kCircuit = test::reference("mountaincar_gym_tw_optimized.bnn").string();
+
+TEST(CliSimulate, OpenLoopMatchesThePolicy) {
+  test::TempDir dir;
+  std::string obs = "position,velocity\n";
+  std::vector<std::vector<double>> rows;
+  for (int t = 0; t < 30; ++t) {
+    rows.push_back({-0.5 + 0.01 * t, 0.002 * (t % 7) - 0.006});
+    obs += std::to_string(rows.back()[0]) + "," + std::to_string(rows.back()[1]) + "\n";
+  }
+  test::write_file(dir / "obs.csv", obs);
+  const auto r = test::run_cli("simulate mountaincar-gym --circuit " + kCircuit + " --observations " +
+                               (dir / "obs.csv").string() + " --out " + (dir / "out.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto out = lines_of(read_text_file(dir / "out.csv"));
+  ASSERT_EQ(out.size(), 31u);
+  EXPECT_EQ(out[0], "step,action0,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,DVA,FWD,REV");
+  const Task task = load_task("mountaincar-gym");
+  const Circuit c = load_circuit(kCircuit);
+  Policy policy(c, make_interface(task, c, *make_environment(task.environment)), task.solver);
+  std::vector<double> action(1);
+  std::vector<std::vector<double>> parsed;
+  for (const auto& line : lines_of(obs)) if (line[0] != 'p') parsed.push_back(numbers(line));
+  policy.step(parsed[0], action);  // the task's warm-up step
+  for (int t = 0; t < 30; ++t) {
+    policy.step(parsed[t], action);
+    const auto row = numbers(out[t + 1]);
+    EXPECT_EQ(row[0], t + 1);
+    EXPECT_DOUBLE_EQ(row[1], action[0]);
+    for (int n = 0; n < 11; ++n) EXPECT_DOUBLE_EQ(row[2 + n], policy.potentials()[n]);
+  }
+}
+
+TEST(CliSimulate, RejectsMalformedObservations) {
+  test::TempDir dir;
+  test::write_file(dir / "bad.csv", "x,v\n0.1,0.2\n0.3\n");
+  const auto r = test::run_cli("simulate mountaincar-gym --observations " + (dir / "bad.csv").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("bad.csv:3: expected 2 values"), std::string::npos) << r.err;
+  test::write_file(dir / "text.csv", "x,v\n0.1,abc\n");
+  const auto t = test::run_cli("simulate mountaincar-gym --observations " + (dir / "text.csv").string());
+  EXPECT_NE(t.err.find("text.csv:2: not a row of numbers"), std::string::npos) << t.err;
+}
+
+TEST(CliTrace, OneEpisodeWithPotentialsByName) {
+  test::TempDir dir;
+  const auto r = test::run_cli("trace mountaincar-gym --circuit " + kCircuit + " --seed 4 --out " +
+                               (dir / "trace.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto out = lines_of(read_text_file(dir / "trace.csv"));
+  EXPECT_EQ(out[0],
+            "step,obs0,obs1,action0,reward,training_reward,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,DVA,FWD,REV");
+  const Task task = load_task("mountaincar-gym");
+  const auto episode = Evaluator(task, load_circuit(kCircuit)).episode(4);
+  ASSERT_EQ(out.size(), static_cast<std::size_t>(episode.steps) + 1);
+  double total = 0;
+  for (std::size_t i = 1; i < out.size(); ++i) total += numbers(out[i])[4];
+  EXPECT_NEAR(total, episode.environment_return, 1e-9);
+  EXPECT_NE(r.out.find("terminated"), std::string::npos);
+}
+
+TEST(CliCircuit, ShowAndConvert) {
+  test::TempDir dir;
+  const auto show = test::run_cli("circuit show tw");
+  ASSERT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("11 neurons, 28 synapses"), std::string::npos) << show.out;
+  const auto convert = test::run_cli("circuit convert " + kCircuit + " " + (dir / "mc.ncp").string());
+  ASSERT_EQ(convert.exit_code, 0) << convert.err;
+  EXPECT_EQ(load_circuit((dir / "mc.ncp").string()).parameters(), load_circuit(kCircuit).parameters());
+  const auto tasks = test::run_cli("tasks");
+  EXPECT_NE(tasks.out.find("mountaincar-gym"), std::string::npos);
+  const auto template_text = test::run_cli("tasks --show mountaincar-gym");
+  EXPECT_NE(template_text.out.find("[objective]"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ncp
