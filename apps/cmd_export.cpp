@@ -1,0 +1,75 @@
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "commands.hpp"
+#include "ncp/environment.hpp"
+#include "ncp/export.hpp"
+
+namespace ncp::cli {
+namespace {
+
+struct ExportCommandOptions {
+  TaskOptions task;
+  std::string out;
+  std::string name;  // empty: from the task name
+  std::string compiler = "cc -std=c99 -O2";
+};
+
+std::string counts_text(const OperationCounts& c) {
+  return fmt::format("{} exp, {} asin, {} multiplies, {} adds, {} divides, {} comparisons", c.exp,
+                     c.asin, c.multiply, c.add, c.divide, c.compare);
+}
+
+int export_controller(const ExportCommandOptions& o) {
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  const Interface interface = make_interface(task, circuit, *make_environment(task.environment));
+  ExportOptions options;
+  options.name = o.name.empty() ? default_export_name(task.name) : o.name;
+  options.circuit_source = o.task.circuit.empty() ? task.circuit : o.task.circuit;
+  auto code = export_c(task, circuit, interface, options);
+  // Measure the stack on the generated code, then write the figure into the header.
+  if (o.compiler != "none") {
+    std::string diagnostics;
+    options.stack = measure_step_stack(code, o.compiler, diagnostics);
+    if (options.stack)
+      code = export_c(task, circuit, interface, options);
+    else
+      fmt::print(stderr, "ncp: warning: stack use not measured: {}\n", diagnostics);
+  }
+  const auto [header, source] = write_exported(code, o.out);
+  fmt::print("wrote {} and {}\n", header.string(), source.string());
+  fmt::print("per step: {}\n", counts_text(code.per_step));
+  if (task.warmup_step)
+    fmt::print("warm-up (first step after reset) adds: {}\n", counts_text(code.warmup));
+  fmt::print("state: {} bytes (sizeof({}_state) with 32-bit float and int), no heap\n",
+             code.state_bytes, code.name);
+  if (options.stack)
+    fmt::print("stack of {}_step: {} bytes{} (measured with `{} -fstack-usage`)\n", code.name,
+               options.stack->bytes, options.stack->bounded ? "" : ", dynamic frame",
+               options.stack->compiler);
+  return 0;
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<ExportCommandOptions>();
+  auto* command = app.add_subcommand(
+      "export", "Write a circuit policy as dependency-free C99 for real-time controllers");
+  options->task.add_to(*command);
+  command->add_option("--out", options->out, "Directory for NAME.h and NAME.c")->required();
+  command->add_option("--name", options->name,
+                      "C identifier prefixing the API (default: the task name, e.g. "
+                      "mountaincar_gym)");
+  command
+      ->add_option("--cc", options->compiler,
+                   "Compiler command to measure the step's stack use with -fstack-usage "
+                   "(your target's cross compiler and flags; 'none' to skip)")
+      ->capture_default_str();
+  command->callback(
+      [options, &action] { action = [options] { return export_controller(*options); }; });
+}
+
+}  // namespace ncp::cli

@@ -1,0 +1,68 @@
+#pragma once
+// Export of a circuit policy as dependency-free C99 (float32, no heap, no global mutable
+// state) for real-time controllers: docs/deploy.md.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "ncp/circuit.hpp"
+#include "ncp/interface.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp {
+
+// Floating-point operations of one controller step, counted while the code is generated.
+struct OperationCounts {
+  long exp = 0;   // expf calls (one per chemical synapse per solver step)
+  long asin = 0;  // asinf calls (arcsin sensory transforms)
+  long multiply = 0;
+  long add = 0;  // additions and subtractions
+  long divide = 0;
+  long compare = 0;  // comparisons (sign of an input, clamps)
+};
+
+// What -fstack-usage reported for NAME_step and what it calls (excluding the C library).
+struct StackUsage {
+  long bytes = 0;
+  bool bounded = true;   // false if the compiler reported a dynamic, unbounded frame
+  std::string compiler;  // the command it was measured with
+};
+
+struct ExportOptions {
+  std::string name;                 // C identifier prefixing every exported symbol
+  std::string circuit_source;       // where the circuit came from, for the provenance comment
+  std::optional<StackUsage> stack;  // written into the header when known
+};
+
+struct ExportedController {
+  std::string name;
+  std::string header;        // NAME.h
+  std::string source;        // NAME.c
+  OperationCounts per_step;  // one ordinary step
+  OperationCounts warmup;    // the extra work of the warm-up on the first step after reset
+  long state_bytes = 0;      // sizeof(NAME_state) on targets with 32-bit float and int
+};
+
+// Generates the C code of a policy: the circuit, the task's solver options and mapping
+// (`interface` as built by make_interface). Throws ncp::Error for a bad name or a
+// non-finite parameter.
+ExportedController export_c(const Task& task, const Circuit& circuit, const Interface& interface,
+                            const ExportOptions& options);
+
+// A valid export name from a task name: "mountaincar-gym" -> "mountaincar_gym".
+std::string default_export_name(std::string_view task_name);
+// Throws ncp::Error unless `name` is a C identifier that is neither reserved nor a keyword.
+void check_export_name(std::string_view name);
+
+// Compiles the generated source with `compiler` (a shell command prefix such as "cc -O2" or
+// "arm-none-eabi-gcc -mcpu=cortex-m4 -O2") and -fstack-usage in a temporary directory.
+// Returns nothing and fills `diagnostics` when the compiler fails or reports nothing.
+std::optional<StackUsage> measure_step_stack(const ExportedController& code,
+                                             const std::string& compiler, std::string& diagnostics);
+
+// Writes DIR/NAME.h and DIR/NAME.c (creating DIR); returns the two paths.
+std::pair<std::filesystem::path, std::filesystem::path> write_exported(
+    const ExportedController& code, const std::filesystem::path& dir);
+
+}  // namespace ncp
