@@ -28,6 +28,7 @@ void add_simulate_command(CLI::App& app, Action& action);
 void add_trace_command(CLI::App& app, Action& action);
 void add_circuit_command(CLI::App& app, Action& action);
 void add_tasks_command(CLI::App& app, Action& action);
+void add_bench_command(CLI::App& app, Action& action);
 void add_export_command(CLI::App& app, Action& action);
 void add_train_command(CLI::App& app, Action& action);
 

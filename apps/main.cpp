@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   ncp::cli::add_trace_command(app, action);
   ncp::cli::add_circuit_command(app, action);
   ncp::cli::add_tasks_command(app, action);
+  ncp::cli::add_bench_command(app, action);
   ncp::cli::add_export_command(app, action);
   ncp::cli::add_train_command(app, action);
   try {

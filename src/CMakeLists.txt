@@ -11,3 +11,13 @@ target_link_libraries(ncp PUBLIC fmt::fmt TBB::tbb
                           PRIVATE ncp_warnings nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                           mujoco::mujoco box2d::box2d)
 set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The engine's SIMD kernels (src/engine/kernels_*.cpp) are built for their instruction set;
+# engine.cpp calls one only after checking that the CPU has it (docs/performance.md).
+# No contraction into FMAs behind our back: every kernel must round identically.
+set_source_files_properties(engine/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+set_source_files_properties(engine/kernels_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+# (-Wno-maybe-uninitialized: GCC 12 false positive inside avx512fintrin.h's set1/undefined.)
+set_source_files_properties(engine/kernels_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized")

@@ -2,6 +2,7 @@
 // Episodes of a circuit policy on a task's environment, and the objective estimate.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -10,6 +11,9 @@
 #include "ncp/task.hpp"
 
 namespace ncp {
+
+class CompiledCircuit;  // ncp/engine.hpp
+enum class Isa;         // ncp/engine.hpp
 
 struct EpisodeResult {
   double training_return = 0;     // with the task's shaping
@@ -44,8 +48,14 @@ class Evaluator {
   Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory = {});
 
   EpisodeResult episode(std::uint64_t seed, const StepObserver& observer = {}) const;
-  // One episode per seed, spread over the available threads; results in seed order.
+  // One episode per seed, spread over the available threads; results in seed order. Runs
+  // the batched SIMD engine; every result equals episode(seed) exactly, whatever the number
+  // of threads.
   std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds) const;
+  // The same with a chosen kernel set (tests, benchmarks); results do not depend on it.
+  std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa) const;
+  // The episode on the scalar reference solver (ncp::Solver with std::exp), for validation.
+  EpisodeResult reference_episode(std::uint64_t seed, const StepObserver& observer = {}) const;
 
   const Task& task() const { return task_; }
   const Interface& interface() const { return interface_; }
@@ -56,6 +66,7 @@ class Evaluator {
   EnvironmentFactory factory_;
   Circuit circuit_;
   Interface interface_;
+  std::shared_ptr<const CompiledCircuit> compiled_;  // the circuit for the fast engine
 };
 
 std::vector<std::uint64_t> episode_seeds(std::uint64_t seed, int count);

@@ -1,11 +1,18 @@
 #include "ncp/rollout.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
+#include "ncp/engine.hpp"
 #include "ncp/random.hpp"
 
 namespace ncp {
@@ -47,22 +54,29 @@ Evaluator::Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactor
     : task_(task),
       factory_(factory ? std::move(factory) : environment_factory(task.environment)),
       circuit_(circuit),
-      interface_(interface_for(task, circuit, factory_)) {}
+      interface_(interface_for(task, circuit, factory_)),
+      compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
+                                                        task.solver)) {}
 
-EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
-  auto env = factory_();
-  Policy policy(circuit_, interface_, task_.solver);
+namespace {
+
+// The episode loop shared by the reference and the single-rollout fast path. `Stepper` is
+// ncp::Policy or ncp::RealtimePolicy.
+template <class Stepper>
+EpisodeResult run_episode(const Task& task, const EnvironmentFactory& factory, Stepper& policy,
+                          std::uint64_t seed, const StepObserver& observer) {
+  auto env = factory();
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
   env->reset(seed, observation);
-  if (task_.warmup_step) policy.step(observation, action);
+  if (task.warmup_step) policy.step(observation, action);
   EpisodeResult result;
-  const int limit = task_.horizon;
+  const int limit = task.horizon;
   while (result.steps < limit) {
     policy.step(observation, action);
     if (observer) previous = observation;
     const auto outcome = env->step(action, observation);
-    const double bonus = shaping_bonus(task_.shaping, outcome.reward, observation);
+    const double bonus = shaping_bonus(task.shaping, outcome.reward, observation);
     ++result.steps;
     result.environment_return += outcome.reward;
     result.training_return += outcome.reward + bonus;
@@ -77,10 +91,162 @@ EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observe
   return result;
 }
 
+// One worker of episodes(): a batch of SIMD lanes, each running one episode. Episodes are
+// taken from a queue shared with the other workers; a lane whose episode ends takes the next
+// one, or, when the queue is empty, the last running lane moves into it so that the running
+// lanes stay packed and finished ones cost nothing. Every episode's result depends only on
+// its seed, so the split between workers does not matter.
+class BatchWorker {
+ public:
+  BatchWorker(const Task& task, const EnvironmentFactory& factory, const Interface& interface,
+              const CompiledCircuit& compiled, Isa isa, int lanes)
+      : task_(task),
+        factory_(factory),
+        interface_(interface),
+        batch_(compiled, lanes, isa),
+        lanes_(static_cast<std::size_t>(lanes)),
+        clamp_(interface.clamped_neurons().size()),
+        potentials_(static_cast<std::size_t>(compiled.size())) {}
+
+  void run(std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
+           std::span<EpisodeResult> results, int quota) {
+    while (active_ < quota && start(active_, seeds, next, results)) ++active_;
+    while (active_ > 0) {
+      for (int lane = 0; lane < active_; ++lane) {
+        interface_.encode(lanes_[lane].observation, clamp_);
+        batch_.set_inputs(lane, clamp_);
+      }
+      batch_.advance(active_);
+      for (int lane = 0; lane < active_;) {
+        if (!finish_step(lane)) {
+          ++lane;
+          continue;
+        }
+        results[lanes_[lane].index] = lanes_[lane].result;
+        if (start(lane, seeds, next, results)) {
+          ++lane;
+          continue;
+        }
+        // Close the gap with the last running lane (already advanced, not yet stepped).
+        --active_;
+        if (lane != active_) {
+          batch_.move_lane(active_, lane);
+          std::swap(lanes_[lane], lanes_[active_]);
+        }
+      }
+    }
+  }
+
+ private:
+  struct Lane {
+    std::unique_ptr<Environment> env;
+    std::size_t index = 0;  // into seeds and results
+    bool warming_up = false;
+    EpisodeResult result;
+    std::vector<double> observation, action;
+  };
+
+  // Starts the next queued episode in `lane`; false when the queue is empty.
+  bool start(int lane, std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
+             std::span<EpisodeResult> results) {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= seeds.size()) return false;
+      if (task_.horizon <= 0) {  // nothing to run, as in the single-episode loop
+        results[i] = EpisodeResult{};
+        continue;
+      }
+      Lane& l = lanes_[lane];
+      l.env = factory_();
+      l.index = i;
+      l.warming_up = task_.warmup_step;
+      l.result = EpisodeResult{};
+      l.observation.assign(static_cast<std::size_t>(l.env->observation_size()), 0.0);
+      l.action.assign(static_cast<std::size_t>(l.env->action_size()), 0.0);
+      l.env->reset(seeds[i], l.observation);
+      batch_.reset(lane);
+      return true;
+    }
+  }
+
+  // Reads the lane's action and steps its environment; true when its episode has ended.
+  bool finish_step(int lane) {
+    Lane& l = lanes_[lane];
+    batch_.potentials(lane, potentials_);
+    interface_.decode(potentials_, l.action);
+    if (l.warming_up) {  // the discarded policy step on the first observation
+      l.warming_up = false;
+      return false;
+    }
+    const auto outcome = l.env->step(l.action, l.observation);
+    const double bonus = shaping_bonus(task_.shaping, outcome.reward, l.observation);
+    ++l.result.steps;
+    l.result.environment_return += outcome.reward;
+    l.result.training_return += outcome.reward + bonus;
+    if (outcome.terminated || outcome.truncated) {
+      l.result.terminated = outcome.terminated;
+      return true;
+    }
+    return l.result.steps >= task_.horizon;
+  }
+
+  const Task& task_;
+  const EnvironmentFactory& factory_;
+  const Interface& interface_;
+  BatchSimulator batch_;
+  std::vector<Lane> lanes_;
+  std::vector<double> clamp_, potentials_;
+  int active_ = 0;
+};
+
+int available_threads() {
+  return std::max(1, std::min<int>(tbb::this_task_arena::max_concurrency(),
+                                   static_cast<int>(tbb::global_control::active_value(
+                                       tbb::global_control::max_allowed_parallelism))));
+}
+
+}  // namespace
+
+EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
+  RealtimePolicy policy(*compiled_, interface_);
+  return run_episode(task_, factory_, policy, seed, observer);
+}
+
+EpisodeResult Evaluator::reference_episode(std::uint64_t seed, const StepObserver& observer) const {
+  Policy policy(circuit_, interface_, task_.solver);
+  return run_episode(task_, factory_, policy, seed, observer);
+}
+
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds) const {
+  return episodes(seeds, best_isa());
+}
+
+std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds,
+                                               Isa isa) const {
   std::vector<EpisodeResult> results(seeds.size());
-  tbb::parallel_for(std::size_t{0}, seeds.size(),
-                    [&](std::size_t i) { results[i] = episode(seeds[i]); });
+  if (seeds.empty()) return results;
+  // Enough workers for the threads, each with about an equal share of the episodes; a
+  // worker's share is its number of lanes (rounded up to whole SIMD blocks).
+  const std::size_t width = static_cast<std::size_t>(block_lanes(isa));
+  const std::size_t blocks = (seeds.size() + width - 1) / width;
+  const std::size_t workers = std::min(blocks, static_cast<std::size_t>(available_threads()));
+  const std::size_t quota = (seeds.size() + workers - 1) / workers;
+  const int lanes = static_cast<int>((quota + width - 1) / width * width);
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    BatchWorker worker(task_, factory_, interface_, *compiled_, isa, lanes);
+    worker.run(seeds, next, results, static_cast<int>(quota));
+  };
+  if (workers == 1) {
+    work();
+  } else {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, workers, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t w = range.begin(); w != range.end(); ++w) work();
+        },
+        tbb::simple_partitioner());
+  }
   return results;
 }
 

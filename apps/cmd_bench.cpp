@@ -1,0 +1,329 @@
+// `ncp bench`: the fast engine against the scalar reference, measured in the same process.
+//
+// The reference is ncp::Solver: the original release's per-neuron loop (for each neuron, its
+// incoming synapses, sigmoid with std::exp, numerator and denominator, then a second phase
+// writing every potential). Every figure is a median over repeats; ratios are taken between
+// measurements of this run, so a busy machine shifts both sides alike.
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "commands.hpp"
+#include "ncp/engine.hpp"
+#include "ncp/error.hpp"
+#include "ncp/random.hpp"
+#include "ncp/rollout.hpp"
+
+namespace ncp::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BenchOptions {
+  TaskOptions task;
+  std::string isa;  // empty: the widest this CPU has
+  int lanes = 0;    // 0: the task's rollouts N
+  int steps = 20'000;
+  int estimates = 20;
+  int repeats = 7;
+  bool quick = false;
+  bool json = false;
+};
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+template <class F>
+double median_seconds(int repeats, F&& run) {
+  std::vector<double> times;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = Clock::now();
+    run();
+    times.push_back(seconds_since(start));
+  }
+  return median(times);
+}
+
+// Sensory potentials of a slow random walk in [-70, 0] mV, per step and lane (precomputed so
+// that generating them is not timed).
+class InputTable {
+ public:
+  InputTable(std::size_t clamped, int lanes, int steps = 512)
+      : clamped_(clamped), lanes_(lanes), steps_(steps) {
+    Random random(42);
+    values_.resize(clamped * static_cast<std::size_t>(lanes) * static_cast<std::size_t>(steps));
+    std::vector<double> v(clamped * static_cast<std::size_t>(lanes), -50.0);
+    for (std::size_t t = 0, at = 0; t < static_cast<std::size_t>(steps); ++t)
+      for (double& x : v) values_[at++] = x = std::clamp(x + 3.0 * random.normal(), -70.0, 0.0);
+  }
+  std::span<const double> at(int step, int lane) const {
+    const auto row = static_cast<std::size_t>(step % steps_) * static_cast<std::size_t>(lanes_);
+    return {values_.data() + (row + static_cast<std::size_t>(lane)) * clamped_, clamped_};
+  }
+
+ private:
+  std::size_t clamped_;
+  int lanes_, steps_;
+  std::vector<double> values_;
+};
+
+// ns per environment step of one rollout on the reference solver.
+double reference_ns(const Circuit& circuit, const std::vector<int>& clamped,
+                    const SolverOptions& options, const BenchOptions& o) {
+  const Solver solver(circuit, clamped, options);
+  const InputTable table(clamped.size(), 1);
+  std::vector<double> v(static_cast<std::size_t>(circuit.size())), scratch(v.size());
+  const double s = median_seconds(o.repeats, [&] {
+    solver.reset(v);
+    for (int t = 0; t < o.steps; ++t) solver.advance(v, table.at(t, 0), scratch);
+  });
+  return s * 1e9 / o.steps;
+}
+
+// ns per environment step and lane of a batch of `lanes` rollouts.
+double batched_ns(const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
+  BatchSimulator batch(compiled, lanes, isa);
+  const InputTable table(compiled.clamped().size(), lanes);
+  const int steps = std::max(1, o.steps / std::max(1, lanes / 4));
+  const double s = median_seconds(o.repeats, [&] {
+    for (int lane = 0; lane < lanes; ++lane) batch.reset(lane);
+    for (int t = 0; t < steps; ++t) {
+      for (int lane = 0; lane < lanes; ++lane) batch.set_inputs(lane, table.at(t, lane));
+      batch.advance(lanes);
+    }
+  });
+  return s * 1e9 / (static_cast<double>(steps) * lanes);
+}
+
+struct SingleStats {
+  double mean_ns = 0, p50_ns = 0, p99_ns = 0, max_ns = 0, clock_ns = 0;
+  bool register_kernel = false;
+};
+
+// The single-rollout solver: the mean from an untimed loop, the distribution from timing
+// every step by itself (which adds one clock reading, reported as clock_ns).
+SingleStats single_stats(const CompiledCircuit& compiled, Isa isa, const BenchOptions& o) {
+  RealtimeSolver solver(compiled, isa);
+  const InputTable table(compiled.clamped().size(), 1);
+  SingleStats st;
+  st.register_kernel = solver.uses_register_kernel();
+  st.mean_ns = median_seconds(o.repeats, [&] {
+                 solver.reset();
+                 for (int t = 0; t < o.steps; ++t) solver.advance(table.at(t, 0));
+               }) *
+               1e9 / o.steps;
+  std::vector<double> each(static_cast<std::size_t>(o.steps)), clock(each.size());
+  solver.reset();
+  for (std::size_t t = 0; t < each.size(); ++t) {
+    const auto start = Clock::now();
+    solver.advance(table.at(static_cast<int>(t), 0));
+    each[t] = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+  }
+  for (double& c : clock) {
+    const auto start = Clock::now();
+    c = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+  }
+  st.clock_ns = median(clock);
+  std::sort(each.begin(), each.end());
+  st.p50_ns = each[each.size() / 2];
+  st.p99_ns = each[each.size() * 99 / 100];
+  st.max_ns = each.back();
+  return st;
+}
+
+struct EstimateStats {
+  double steps_per_second = 0;  // environment steps, all rollouts
+  double mean_return = 0;
+};
+
+// Full objective estimates (circuit + environment), one after another, on `threads` threads.
+EstimateStats estimate_stats(const Task& task, const Circuit& circuit, Isa isa, int threads,
+                             const BenchOptions& o) {
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  const Evaluator evaluator(task, circuit);
+  long steps = 0;
+  double total = 0;
+  const double s = median_seconds(o.repeats, [&] {
+    steps = 0;
+    total = 0;
+    for (int e = 0; e < o.estimates; ++e) {
+      const auto seeds = episode_seeds(static_cast<std::uint64_t>(e), task.objective.rollouts);
+      for (const auto& r : evaluator.episodes(seeds, isa)) {
+        steps += r.steps;
+        total += r.training_return;
+      }
+    }
+  });
+  return {static_cast<double>(steps) / s,
+          total / (static_cast<double>(o.estimates) * task.objective.rollouts)};
+}
+
+// The trainer's load: `agents` independent streams of estimates in parallel on `threads`.
+double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa, int threads,
+                               const BenchOptions& o) {
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  constexpr int agents = 4;
+  std::vector<long> steps(agents);
+  const double s = median_seconds(o.repeats, [&] {
+    tbb::parallel_for(0, agents, [&](int a) {
+      const Evaluator evaluator(task, circuit);
+      steps[a] = 0;
+      for (int e = 0; e < std::max(1, o.estimates / 2); ++e)
+        for (const auto& r : evaluator.episodes(
+                 episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
+                               task.objective.rollouts),
+                 isa))
+          steps[a] += r.steps;
+    });
+  });
+  long total = 0;
+  for (long n : steps) total += n;
+  return static_cast<double>(total) / s;
+}
+
+// Reference estimates: the same episodes on ncp::Solver, one thread.
+double reference_steps_per_second(const Task& task, const Circuit& circuit,
+                                  const BenchOptions& o) {
+  const Evaluator evaluator(task, circuit);
+  long steps = 0;
+  const int estimates = std::max(1, o.estimates / 10);
+  const double s = median_seconds(std::max(1, o.repeats / 2), [&] {
+    steps = 0;
+    for (int e = 0; e < estimates; ++e)
+      for (auto seed : episode_seeds(static_cast<std::uint64_t>(e), task.objective.rollouts))
+        steps += evaluator.reference_episode(seed).steps;
+  });
+  return static_cast<double>(steps) / s;
+}
+
+int bench(BenchOptions o) {
+  if (o.quick) {
+    o.steps = 500;
+    o.estimates = 2;
+    o.repeats = 1;
+  }
+  const Isa isa = o.isa.empty() ? best_isa() : parse_isa(o.isa);
+  const auto isas = supported_isas();
+  if (std::find(isas.begin(), isas.end(), isa) == isas.end())
+    throw Error(fmt::format("--isa {}: this CPU cannot run it", o.isa));
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  const auto env = make_environment(task.environment);
+  const auto clamped = make_interface(task, circuit, *env).clamped_neurons();
+  const CompiledCircuit compiled(circuit, clamped, task.solver);
+  const int lanes = o.lanes > 0 ? o.lanes : task.objective.rollouts;
+  const int threads = std::max(2, static_cast<int>(tbb::global_control::active_value(
+                                      tbb::global_control::max_allowed_parallelism)));
+
+  nlohmann::json j;
+  j["task"] = task.name;
+  j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
+  j["isa"] = to_string(isa);
+  j["unfolds"] = task.solver.unfolds;
+  const double ref = reference_ns(circuit, clamped, task.solver, o);
+  j["reference"] = {{"ns_per_step", ref}};
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    const double batched = batched_ns(compiled, isa, lanes, o);
+    j["batched"] = {{"lanes", lanes}, {"ns_per_step", batched}, {"speedup", ref / batched}};
+    for (Isa each : isas) j["batched_by_isa"][std::string(to_string(each))] =
+        batched_ns(compiled, each, lanes, o);
+    const auto single = single_stats(compiled, isa, o);
+    j["single"] = {{"ns_per_step", single.mean_ns}, {"p50_ns", single.p50_ns},
+                   {"p99_ns", single.p99_ns},       {"max_ns", single.max_ns},
+                   {"clock_ns", single.clock_ns},   {"speedup", ref / single.mean_ns},
+                   {"register_kernel", single.register_kernel}};
+  }
+  const auto one = estimate_stats(task, circuit, isa, 1, o);
+  const auto two = estimate_stats(task, circuit, isa, threads, o);
+  const double ref_sps = reference_steps_per_second(task, circuit, o);
+  const double agents1 = agents_steps_per_second(task, circuit, isa, 1, o);
+  const double agents2 = agents_steps_per_second(task, circuit, isa, threads, o);
+  j["estimates"] = {{"rollouts", task.objective.rollouts},
+                    {"mean_return", one.mean_return},
+                    {"steps_per_second", one.steps_per_second},
+                    {"reference_steps_per_second", ref_sps},
+                    {"speedup", one.steps_per_second / ref_sps},
+                    {"threads", threads},
+                    {"threads_steps_per_second", two.steps_per_second},
+                    {"thread_scaling", two.steps_per_second / one.steps_per_second},
+                    {"agents_steps_per_second_1", agents1},
+                    {"agents_steps_per_second_n", agents2},
+                    {"agents_thread_scaling", agents2 / agents1}};
+  j["repeats"] = o.repeats;
+  if (o.json) {
+    fmt::print("{}\n", j.dump());
+    return 0;
+  }
+  const auto& b = j["batched"];
+  const auto& s = j["single"];
+  const auto& e = j["estimates"];
+  fmt::print("ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats\n",
+             task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds,
+             o.repeats);
+  fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n", ref);
+  fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x\n", lanes,
+             b["ns_per_step"].get<double>(), b["speedup"].get<double>());
+  for (Isa each : isas)
+    fmt::print("    {:<8}                      {:9.1f} ns per step   {:6.1f}x\n", to_string(each),
+               j["batched_by_isa"][std::string(to_string(each))].get<double>(),
+               ref / j["batched_by_isa"][std::string(to_string(each))].get<double>());
+  fmt::print(
+      "  single rollout{}      {:9.1f} ns per step   {:6.1f}x  (timed one by one: p50 {:.0f}, "
+      "p99 {:.0f}, max {:.0f} ns, incl. ~{:.0f} ns clock)\n",
+      s["register_kernel"].get<bool>() ? " (registers)" : " (one lane) ",
+      s["ns_per_step"].get<double>(), s["speedup"].get<double>(), s["p50_ns"].get<double>(),
+      s["p99_ns"].get<double>(), s["max_ns"].get<double>(), s["clock_ns"].get<double>());
+  fmt::print("  objective estimates (N = {}), environment steps per second:\n",
+             e["rollouts"].get<int>());
+  fmt::print("    reference, 1 thread           {:9.3g}\n",
+             e["reference_steps_per_second"].get<double>());
+  fmt::print("    engine, 1 thread              {:9.3g}   {:6.1f}x\n",
+             e["steps_per_second"].get<double>(), e["speedup"].get<double>());
+  fmt::print("    engine, {} threads             {:9.3g}   {:6.2f}x the 1-thread rate\n", threads,
+             e["threads_steps_per_second"].get<double>(), e["thread_scaling"].get<double>());
+  fmt::print("    4 agents in parallel, {} thr.  {:9.3g}   {:6.2f}x the 1-thread rate\n", threads,
+             e["agents_steps_per_second_n"].get<double>(),
+             e["agents_thread_scaling"].get<double>());
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, Action& action) {
+  auto options = std::make_shared<BenchOptions>();
+  auto* command = app.add_subcommand(
+      "bench", "Time the fast engine against the scalar reference solver (same run)");
+  options->task.task = "mountaincar-gym";
+  command->add_option("task", options->task.task, "Task to time (default mountaincar-gym)");
+  command->add_option("--circuit", options->task.circuit, "Circuit file or built-in name");
+  command->add_option("--set", options->task.overrides, "Override a task key")
+      ->type_name("KEY=VALUE");
+  command->add_option("--isa", options->isa, "Kernels: scalar, avx2, avx512 (default: widest)");
+  command->add_option("--lanes", options->lanes, "Batched rollouts (default: the task's N)")
+      ->check(CLI::Range(1, 4096));
+  command->add_option("--steps", options->steps, "Environment steps per timing")
+      ->check(CLI::Range(10, 100000000));
+  command->add_option("--estimates", options->estimates, "Objective estimates per timing")
+      ->check(CLI::Range(1, 1000000));
+  command->add_option("--repeats", options->repeats, "Repeats (the median is reported)")
+      ->check(CLI::Range(1, 1000));
+  command->add_flag("--quick", options->quick, "A few milliseconds of each (smoke test)");
+  command->add_flag("--json", options->json, "Print one JSON object");
+  command->callback([options, &action] { action = [options] { return bench(*options); }; });
+}
+
+}  // namespace ncp::cli

@@ -1,0 +1,135 @@
+// Microbenchmarks of the engine (Google Benchmark). `ncp bench` gives the summary figures;
+// these break them down: per kernel set, per batch width, and the exp alone.
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "engine/program.hpp"
+#include "ncp/circuit_io.hpp"
+#include "ncp/engine.hpp"
+#include "ncp/random.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/solver.hpp"
+#include "ncp/task.hpp"
+
+namespace {
+
+const std::vector<int> kTwSensory{0, 1, 6, 7};  // PVD, PLM, AVM, ALM
+
+const ncp::Circuit& tw() {
+  static const ncp::Circuit circuit = ncp::load_circuit("tw");
+  return circuit;
+}
+
+// Input potentials that change every step, as an environment's would.
+std::vector<double> input_walk(std::size_t count) {
+  ncp::Random random(1);
+  std::vector<double> v(count);
+  for (double& x : v) x = -70.0 + 60.0 * random.uniform();
+  return v;
+}
+
+constexpr std::size_t kInputSteps = 256;
+
+void reference_solver(benchmark::State& state) {
+  const ncp::Solver solver(tw(), kTwSensory);
+  std::vector<double> v(11), scratch(11);
+  const auto in = input_walk(4 * kInputSteps);
+  solver.reset(v);
+  std::size_t t = 0;
+  for (auto _ : state) {
+    solver.advance(v, std::span(in).subspan(4 * (t++ % kInputSteps), 4), scratch);
+    benchmark::DoNotOptimize(v.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(reference_solver);
+
+// Items = environment steps of one rollout (lanes x batch steps).
+void batched(benchmark::State& state) {
+  const auto isa = static_cast<ncp::Isa>(state.range(0));
+  const int lanes = static_cast<int>(state.range(1));
+  const auto isas = ncp::supported_isas();
+  if (std::find(isas.begin(), isas.end(), isa) == isas.end()) {
+    state.SkipWithError("the CPU lacks this instruction set");
+    return;
+  }
+  const ncp::CompiledCircuit compiled(tw(), kTwSensory);
+  ncp::BatchSimulator batch(compiled, lanes, isa);
+  const auto in = input_walk(4 * kInputSteps);
+  std::size_t t = 0;
+  for (auto _ : state) {
+    const auto values = std::span(in).subspan(4 * (t++ % kInputSteps), 4);
+    for (int lane = 0; lane < lanes; ++lane) batch.set_inputs(lane, values);
+    batch.advance(lanes);
+    benchmark::DoNotOptimize(batch.potential(0, 9));
+  }
+  state.SetItemsProcessed(state.iterations() * lanes);
+  state.SetLabel(std::string(ncp::to_string(isa)));
+}
+BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}});
+
+void single(benchmark::State& state) {
+  const auto isa = static_cast<ncp::Isa>(state.range(0));
+  const auto isas = ncp::supported_isas();
+  if (std::find(isas.begin(), isas.end(), isa) == isas.end()) {
+    state.SkipWithError("the CPU lacks this instruction set");
+    return;
+  }
+  ncp::RealtimeSolver solver(ncp::CompiledCircuit(tw(), kTwSensory), isa);
+  const auto in = input_walk(4 * kInputSteps);
+  std::size_t t = 0;
+  for (auto _ : state) {
+    solver.advance(std::span(in).subspan(4 * (t++ % kInputSteps), 4));
+    benchmark::DoNotOptimize(solver.potentials().data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::string(ncp::to_string(isa)) +
+                 (solver.uses_register_kernel() ? " registers" : " one lane"));
+}
+BENCHMARK(single)->DenseRange(0, 2);
+
+void exp_engine(benchmark::State& state) {
+  double t = -3.0, sum = 0;
+  for (auto _ : state) {
+    sum += ncp::engine::engine_exp2(t);
+    t = t > 3.0 ? -3.0 : t + 1e-3;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(exp_engine);
+
+void exp_std(benchmark::State& state) {
+  double t = -3.0, sum = 0;
+  for (auto _ : state) {
+    sum += std::exp(t);
+    t = t > 3.0 ? -3.0 : t + 1e-3;
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(exp_std);
+
+// One objective estimate (N = 20 rollouts of mountaincar-gym, environment included) on one
+// thread. Items = environment steps.
+void estimate(benchmark::State& state) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const auto task = ncp::load_task("mountaincar-gym");
+  const ncp::Evaluator evaluator(task, tw());
+  const auto isa = ncp::best_isa();
+  std::uint64_t seed = 0;
+  long steps = 0;
+  for (auto _ : state)
+    for (const auto& r : evaluator.episodes(ncp::episode_seeds(seed++, 20), isa)) steps += r.steps;
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(estimate)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

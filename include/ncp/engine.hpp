@@ -1,0 +1,150 @@
+#pragma once
+// The fast simulation engine: the solver of model.md compiled into flat arrays and run by
+// SIMD kernels chosen at run time (AVX-512, AVX2 or portable scalar code).
+//
+// Every lane of every kernel performs the same IEEE operations in the same order (same exp
+// polynomial, same FMAs, same summation order), so results are bit-identical whichever kernel
+// ran them, whichever lane a rollout sat in and whether it ran batched or alone. They agree with
+// the reference ncp::Solver to rounding (docs/performance.md gives the measured differences).
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/interface.hpp"
+#include "ncp/solver.hpp"
+
+namespace ncp {
+
+enum class Isa { scalar, avx2, avx512 };
+std::string_view to_string(Isa isa);
+Isa parse_isa(std::string_view text);  // "scalar", "avx2", "avx512"; throws ncp::Error
+// Every kernel set this CPU can run, narrowest first (scalar is always there).
+std::vector<Isa> supported_isas();
+// The widest kernel set this CPU can run.
+Isa best_isa();
+// Lanes of one SIMD block of that kernel set (8 doubles for AVX-512, 4 for AVX2, 1 scalar).
+int block_lanes(Isa isa);
+
+// Largest |relative error| of the engine's exp against std::exp over the arguments a synapse
+// can see, measured on a dense grid (for docs and tests).
+double measure_exp_error(int samples = 1'000'000);
+
+namespace engine {
+struct CompiledData;
+}
+
+// A circuit compiled for the engine. Immutable and cheap to copy (shared internals), so one
+// instance serves any number of simulators on any number of threads.
+class CompiledCircuit {
+ public:
+  // Same arguments and the same validation as ncp::Solver.
+  CompiledCircuit(const Circuit& circuit, std::vector<int> clamped, SolverOptions options = {});
+
+  int size() const;
+  const std::vector<int>& clamped() const;
+  const SolverOptions& options() const;
+  const engine::CompiledData& data() const { return *data_; }
+
+ private:
+  std::shared_ptr<const engine::CompiledData> data_;
+};
+
+// 64-byte aligned doubles (one AVX-512 vector per cache line).
+class AlignedDoubles {
+ public:
+  AlignedDoubles() = default;
+  explicit AlignedDoubles(std::size_t count);
+  double* data() { return values_.get(); }
+  const double* data() const { return values_.get(); }
+  std::size_t size() const { return size_; }
+
+ private:
+  struct Free {
+    void operator()(double* p) const;
+  };
+  std::unique_ptr<double[], Free> values_;
+  std::size_t size_ = 0;
+};
+
+// Many rollouts of one circuit stepped together, one rollout per SIMD lane. The lanes share
+// the parameters; each has its own potentials and inputs. Lanes [0, active) are advanced;
+// callers keep the running lanes packed at the front (move_lane) so finished ones cost nothing.
+class BatchSimulator {
+ public:
+  BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa = best_isa());
+
+  int lanes() const { return lanes_; }
+  Isa isa() const { return isa_; }
+  const CompiledCircuit& circuit() const { return circuit_; }
+
+  // Every neuron to -70 mV (held neurons to their value), as ncp::Solver::reset.
+  void reset(int lane);
+  // The potentials of the clamped neurons, in the order of CompiledCircuit::clamped().
+  void set_inputs(int lane, std::span<const double> clamp_values);
+  // One environment step (all unfolds) of lanes [0, active).
+  void advance(int active);
+  // Copies lane `from`'s state into lane `to`.
+  void move_lane(int from, int to);
+
+  double potential(int lane, int neuron) const { return state_.data()[index(lane, neuron)]; }
+  void potentials(int lane, std::span<double> out) const;
+
+ private:
+  std::size_t index(int lane, int neuron) const {
+    return (static_cast<std::size_t>(lane >> shift_) * static_cast<std::size_t>(neurons_) +
+            static_cast<std::size_t>(neuron)) *
+               static_cast<std::size_t>(1 << shift_) +
+           static_cast<std::size_t>(lane & ((1 << shift_) - 1));
+  }
+
+  CompiledCircuit circuit_;
+  Isa isa_;
+  int lanes_, neurons_, shift_;  // block width = 1 << shift_
+  AlignedDoubles state_, scratch_;
+};
+
+// One rollout, for a real-time controller: nothing is allocated after construction and every
+// step does the same fixed work (no data-dependent branches, no iteration to convergence).
+class RealtimeSolver {
+ public:
+  explicit RealtimeSolver(CompiledCircuit circuit, Isa isa = best_isa());
+
+  void reset();
+  // One environment step: clamp the inputs, run the unfolds. Allocation-free.
+  void advance(std::span<const double> clamp_values);
+  std::span<const double> potentials() const { return {potentials_.data(), size_}; }
+  Isa isa() const { return isa_; }
+  const CompiledCircuit& circuit() const { return circuit_; }
+  // Whether the AVX-512 register-resident kernel runs (circuits of <= 16 neurons with <= 8
+  // integrated ones); otherwise a one-lane kernel of the same arithmetic.
+  bool uses_register_kernel() const { return register_kernel_; }
+
+ private:
+  CompiledCircuit circuit_;
+  Isa isa_;
+  bool register_kernel_;
+  std::size_t size_;
+  AlignedDoubles potentials_, scratch_;
+};
+
+// Sensory mapping -> RealtimeSolver -> motor mapping: the fast twin of ncp::Policy.
+class RealtimePolicy {
+ public:
+  RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa = best_isa());
+
+  void reset() { solver_.reset(); }
+  // One environment step (model.md): encode, run the unfolds, decode. Allocation-free.
+  void step(std::span<const double> observation, std::span<double> action);
+  std::span<const double> potentials() const { return solver_.potentials(); }
+  const Interface& interface() const { return interface_; }
+
+ private:
+  Interface interface_;
+  RealtimeSolver solver_;
+  std::vector<double> clamp_values_;
+};
+
+}  // namespace ncp

@@ -1,0 +1,395 @@
+#include "ncp/engine.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <numbers>
+
+#include "engine/program.hpp"
+#include "ncp/error.hpp"
+
+namespace ncp {
+namespace {
+
+bool cpu_supports(Isa isa) {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();  // may run before main (static initialisers)
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  switch (isa) {
+    case Isa::scalar:
+      return true;
+    case Isa::avx2:
+      return avx2;
+    case Isa::avx512:
+      return avx2 && __builtin_cpu_supports("avx512f");
+  }
+  return false;
+#else
+  return isa == Isa::scalar;
+#endif
+}
+
+void require_supported(Isa isa) {
+  if (!cpu_supports(isa))
+    throw Error(fmt::format("this CPU cannot run the {} kernels", to_string(isa)));
+}
+
+int lane_shift(Isa isa) {
+  switch (isa) {
+    case Isa::avx512:
+      return 3;
+    case Isa::avx2:
+      return 2;
+    case Isa::scalar:
+      break;
+  }
+  return 0;
+}
+
+}  // namespace
+
+std::string_view to_string(Isa isa) {
+  switch (isa) {
+    case Isa::scalar:
+      return "scalar";
+    case Isa::avx2:
+      return "avx2";
+    case Isa::avx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+Isa parse_isa(std::string_view text) {
+  for (Isa isa : {Isa::scalar, Isa::avx2, Isa::avx512})
+    if (text == to_string(isa)) return isa;
+  throw Error(fmt::format("unknown instruction set '{}' (known: scalar, avx2, avx512)", text));
+}
+
+std::vector<Isa> supported_isas() {
+  std::vector<Isa> isas;
+  for (Isa isa : {Isa::scalar, Isa::avx2, Isa::avx512})
+    if (cpu_supports(isa)) isas.push_back(isa);
+  return isas;
+}
+
+Isa best_isa() { return supported_isas().back(); }
+
+int block_lanes(Isa isa) { return 1 << lane_shift(isa); }
+
+double measure_exp_error(int samples) {
+  // 2^t over the arguments of synapses with sigma <= 0.5 and potentials in [-200, 200] mV.
+  const double lo = -250.0, hi = 250.0;
+  double worst = 0;
+  for (int i = 0; i <= samples; ++i) {
+    const double t = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(samples);
+    const long double exact = std::exp2(static_cast<long double>(t));
+    const long double got = engine::engine_exp2(t);
+    worst = std::max(worst, static_cast<double>(std::fabs(got / exact - 1.0L)));
+  }
+  return worst;
+}
+
+// ---------------------------------------------------------------------------------------
+// Compilation
+
+namespace engine {
+namespace {
+
+struct Incoming {
+  std::vector<std::vector<const Synapse*>> chemical;
+  std::vector<std::vector<std::pair<int, double>>> gap;  // (other neuron, weight)
+};
+
+Incoming bucket_synapses(const Circuit& circuit, GapJunctionMode mode) {
+  Incoming in;
+  in.chemical.resize(static_cast<std::size_t>(circuit.size()));
+  in.gap.resize(static_cast<std::size_t>(circuit.size()));
+  for (const auto& s : circuit.synapses()) {
+    if (s.is_chemical()) {
+      in.chemical[s.target].push_back(&s);
+    } else {
+      in.gap[s.target].emplace_back(s.source, s.weight);
+      if (mode == GapJunctionMode::bidirectional) in.gap[s.source].emplace_back(s.target, s.weight);
+    }
+  }
+  return in;
+}
+
+void validate(const Circuit& circuit, const std::vector<int>& clamped, const SolverOptions& o) {
+  if (!(o.dt > 0) || !std::isfinite(o.dt))
+    throw Error(fmt::format("solver time step must be positive, got {}", o.dt));
+  if (o.unfolds < 1)
+    throw Error(fmt::format("solver unfolds must be at least 1, got {}", o.unfolds));
+  for (int i : clamped)
+    if (i < 0 || i >= circuit.size())
+      throw Error(fmt::format("clamped neuron {} is not in the circuit", i));
+}
+
+void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in,
+                     const std::vector<char>& integrated) {
+  constexpr double log2e = std::numbers::log2e;
+  d.chem_begin.push_back(0);
+  d.gap_begin.push_back(0);
+  for (int i = 0; i < circuit.size(); ++i) {
+    if (!integrated[i]) continue;
+    const auto& neuron = circuit.neurons()[i];
+    d.integrated.push_back(i);
+    d.cm_dt.push_back(neuron.cm / d.options.dt);
+    d.leak.push_back(neuron.gleak * neuron.vleak);
+    double den0 = neuron.cm / d.options.dt + neuron.gleak;
+    for (const auto& [other, weight] : in.gap[i]) {
+      d.gap_other.push_back(other);
+      d.gap_w.push_back(weight);
+      den0 += weight;
+    }
+    d.den0.push_back(den0);
+    for (const Synapse* s : in.chemical[i]) {
+      d.chem_src.push_back(s->source);
+      d.chem_a.push_back(-s->sigma * log2e);
+      d.chem_b.push_back(s->sigma * kSynapseMu * log2e);
+      d.chem_w.push_back(s->weight);
+      d.chem_e.push_back(s->reversal());
+    }
+    d.chem_begin.push_back(static_cast<int>(d.chem_src.size()));
+    d.gap_begin.push_back(static_cast<int>(d.gap_other.size()));
+  }
+  d.program = {d.neurons,          static_cast<int>(d.integrated.size()),
+               d.options.unfolds,  d.integrated.data(),
+               d.cm_dt.data(),     d.leak.data(),
+               d.den0.data(),      d.chem_begin.data(),
+               d.chem_src.data(),  d.chem_a.data(),
+               d.chem_b.data(),    d.chem_w.data(),
+               d.chem_e.data(),    d.gap_begin.data(),
+               d.gap_other.data(), d.gap_w.data()};
+}
+
+// The neuron-per-lane tables of the AVX-512 single-rollout kernel, from the batched ones.
+void compile_registers(CompiledData& d) {
+  const int m = static_cast<int>(d.integrated.size());
+  d.fits_registers = d.neurons <= kRegisterNeurons && m <= kRegisterLanes;
+  if (!d.fits_registers) return;
+  int chem_slots = 0, gap_slots = 0;
+  for (int j = 0; j < m; ++j) {
+    chem_slots = std::max(chem_slots, d.chem_begin[j + 1] - d.chem_begin[j]);
+    gap_slots = std::max(gap_slots, d.gap_begin[j + 1] - d.gap_begin[j]);
+  }
+  constexpr auto lanes = static_cast<std::size_t>(kRegisterLanes);
+  const auto chem_size = static_cast<std::size_t>(chem_slots) * lanes;
+  const auto gap_size = static_cast<std::size_t>(gap_slots) * lanes;
+  d.reg_self.assign(lanes, 0);
+  d.reg_cm_dt.assign(lanes, 0.0);
+  d.reg_leak.assign(lanes, 0.0);
+  d.reg_den0.assign(lanes, 1.0);  // unused lanes compute 0 / 1 and are never written back
+  d.reg_chem_index.assign(chem_size, 0);
+  d.reg_a.assign(chem_size, 0.0);
+  d.reg_b.assign(chem_size, 0.0);
+  d.reg_w.assign(chem_size, 0.0);  // padding: g = 0 exactly, so den and num stay unchanged
+  d.reg_e.assign(chem_size, 0.0);
+  d.reg_gap_index.assign(gap_size, 0);
+  d.reg_gap_w.assign(gap_size, 0.0);
+  d.reg_back.assign(static_cast<std::size_t>(kRegisterNeurons), 0);
+  d.registers.back_mask = 0;
+  for (int j = 0; j < m; ++j) {
+    const auto lane = static_cast<std::size_t>(j);
+    d.reg_self[lane] = d.integrated[lane];
+    d.reg_cm_dt[lane] = d.cm_dt[lane];
+    d.reg_leak[lane] = d.leak[lane];
+    d.reg_den0[lane] = d.den0[lane];
+    for (int k = d.chem_begin[j]; k < d.chem_begin[j + 1]; ++k) {
+      const auto at = static_cast<std::size_t>(k - d.chem_begin[j]) * lanes + lane;
+      d.reg_chem_index[at] = d.chem_src[k];
+      d.reg_a[at] = d.chem_a[k];
+      d.reg_b[at] = d.chem_b[k];
+      d.reg_w[at] = d.chem_w[k];
+      d.reg_e[at] = d.chem_e[k];
+    }
+    for (int k = d.gap_begin[j]; k < d.gap_begin[j + 1]; ++k) {
+      const auto at = static_cast<std::size_t>(k - d.gap_begin[j]) * lanes + lane;
+      d.reg_gap_index[at] = d.gap_other[k];
+      d.reg_gap_w[at] = d.gap_w[k];
+    }
+    d.reg_back[static_cast<std::size_t>(d.integrated[lane])] = j;
+    d.registers.back_mask |= 1u << d.integrated[lane];
+  }
+  auto& r = d.registers;
+  r.unfolds = d.options.unfolds;
+  r.chem_slots = chem_slots;
+  r.gap_slots = gap_slots;
+  r.self_index = d.reg_self.data();
+  r.cm_dt = d.reg_cm_dt.data();
+  r.leak = d.reg_leak.data();
+  r.den0 = d.reg_den0.data();
+  r.chem_index = d.reg_chem_index.data();
+  r.chem_a = d.reg_a.data();
+  r.chem_b = d.reg_b.data();
+  r.chem_w = d.reg_w.data();
+  r.chem_e = d.reg_e.data();
+  r.gap_index = d.reg_gap_index.data();
+  r.gap_w = d.reg_gap_w.data();
+  r.back_index = d.reg_back.data();
+}
+
+}  // namespace
+}  // namespace engine
+
+CompiledCircuit::CompiledCircuit(const Circuit& circuit, std::vector<int> clamped,
+                                 SolverOptions options) {
+  engine::validate(circuit, clamped, options);
+  auto d = std::make_shared<engine::CompiledData>();
+  d->options = options;
+  d->clamped = std::move(clamped);
+  d->neurons = circuit.size();
+  std::vector<char> integrated(static_cast<std::size_t>(circuit.size()), 1);
+  for (int i : d->clamped) integrated[i] = 0;
+  for (int i = 0; i < circuit.size(); ++i) {
+    const auto& held = circuit.neurons()[i].held_potential;
+    if (held && integrated[i]) {
+      d->held.push_back(i);
+      d->held_value.push_back(*held);
+      integrated[i] = 0;
+    }
+  }
+  const auto in = engine::bucket_synapses(circuit, options.gap_junctions);
+  engine::compile_batched(*d, circuit, in, integrated);
+  engine::compile_registers(*d);
+  data_ = std::move(d);
+}
+
+int CompiledCircuit::size() const { return data_->neurons; }
+const std::vector<int>& CompiledCircuit::clamped() const { return data_->clamped; }
+const SolverOptions& CompiledCircuit::options() const { return data_->options; }
+
+// ---------------------------------------------------------------------------------------
+// Storage
+
+AlignedDoubles::AlignedDoubles(std::size_t count)
+    : values_(static_cast<double*>(::operator new[](std::max<std::size_t>(count, 1) *
+                                                        sizeof(double),
+                                                    std::align_val_t{64}))),
+      size_(count) {
+  std::fill(values_.get(), values_.get() + count, 0.0);
+}
+
+void AlignedDoubles::Free::operator()(double* p) const {
+  ::operator delete[](p, std::align_val_t{64});
+}
+
+namespace {
+
+void reset_potentials(const engine::CompiledData& d, double* potentials, std::size_t stride) {
+  for (int i = 0; i < d.neurons; ++i) potentials[static_cast<std::size_t>(i) * stride] = kRestPotential;
+  for (std::size_t h = 0; h < d.held.size(); ++h)
+    potentials[static_cast<std::size_t>(d.held[h]) * stride] = d.held_value[h];
+}
+
+void check_inputs(const engine::CompiledData& d, std::span<const double> values) {
+  if (values.size() != d.clamped.size())
+    throw Error(fmt::format("the circuit has {} clamped neurons, got {} input values",
+                            d.clamped.size(), values.size()));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Batched rollouts
+
+BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
+    : circuit_(std::move(circuit)),
+      isa_(isa),
+      lanes_(lanes),
+      neurons_(circuit_.size()),
+      shift_(lane_shift(isa)) {
+  require_supported(isa);
+  if (lanes < 1) throw Error(fmt::format("a batch needs at least one lane, got {}", lanes));
+  const auto width = static_cast<std::size_t>(block_lanes(isa));
+  const auto blocks = (static_cast<std::size_t>(lanes) + width - 1) / width;
+  state_ = AlignedDoubles(blocks * width * static_cast<std::size_t>(neurons_));
+  scratch_ = AlignedDoubles(blocks * width * circuit_.data().integrated.size());
+  for (std::size_t lane = 0; lane < blocks * width; ++lane) reset(static_cast<int>(lane));
+}
+
+void BatchSimulator::reset(int lane) {
+  reset_potentials(circuit_.data(), state_.data() + index(lane, 0),
+                   static_cast<std::size_t>(1) << shift_);
+}
+
+void BatchSimulator::set_inputs(int lane, std::span<const double> clamp_values) {
+  const auto& d = circuit_.data();
+  check_inputs(d, clamp_values);
+  for (std::size_t c = 0; c < clamp_values.size(); ++c)
+    state_.data()[index(lane, d.clamped[c])] = clamp_values[c];
+}
+
+void BatchSimulator::advance(int active) {
+  if (active <= 0) return;
+  const int blocks = (std::min(active, lanes_) + (1 << shift_) - 1) >> shift_;
+  const auto& program = circuit_.data().program;
+  switch (isa_) {
+    case Isa::avx512:
+      engine::advance_avx512(program, state_.data(), scratch_.data(), blocks);
+      break;
+    case Isa::avx2:
+      engine::advance_avx2(program, state_.data(), scratch_.data(), blocks);
+      break;
+    case Isa::scalar:
+      engine::advance_scalar(program, state_.data(), scratch_.data(), blocks);
+      break;
+  }
+}
+
+void BatchSimulator::move_lane(int from, int to) {
+  for (int i = 0; i < neurons_; ++i) state_.data()[index(to, i)] = state_.data()[index(from, i)];
+}
+
+void BatchSimulator::potentials(int lane, std::span<double> out) const {
+  for (int i = 0; i < neurons_; ++i) out[static_cast<std::size_t>(i)] = potential(lane, i);
+}
+
+// ---------------------------------------------------------------------------------------
+// Single rollout
+
+RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
+    : circuit_(std::move(circuit)),
+      isa_(isa),
+      register_kernel_(isa == Isa::avx512 && circuit_.data().fits_registers),
+      size_(static_cast<std::size_t>(circuit_.size())) {
+  require_supported(isa);
+  potentials_ = AlignedDoubles(
+      register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
+  scratch_ = AlignedDoubles(circuit_.data().integrated.size());
+  reset();
+}
+
+void RealtimeSolver::reset() { reset_potentials(circuit_.data(), potentials_.data(), 1); }
+
+void RealtimeSolver::advance(std::span<const double> clamp_values) {
+  const auto& d = circuit_.data();
+  check_inputs(d, clamp_values);
+  for (std::size_t c = 0; c < clamp_values.size(); ++c)
+    potentials_.data()[d.clamped[c]] = clamp_values[c];
+  if (register_kernel_)
+    engine::advance_registers_avx512(d.registers, potentials_.data());
+  else if (isa_ == Isa::scalar)
+    engine::advance_scalar(d.program, potentials_.data(), scratch_.data(), 1);
+  else
+    engine::advance_lane_fma(d.program, potentials_.data(), scratch_.data(), 1);
+}
+
+RealtimePolicy::RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa)
+    : interface_(std::move(interface)),
+      solver_(std::move(circuit), isa),
+      clamp_values_(interface_.clamped_neurons().size()) {
+  if (interface_.clamped_neurons() != solver_.circuit().clamped())
+    throw Error("the mapping's sensory neurons differ from the compiled circuit's clamped ones");
+}
+
+void RealtimePolicy::step(std::span<const double> observation, std::span<double> action) {
+  interface_.encode(observation, clamp_values_);
+  solver_.advance(clamp_values_);
+  interface_.decode(solver_.potentials(), action);
+}
+
+}  // namespace ncp

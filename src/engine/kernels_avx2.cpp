@@ -1,0 +1,37 @@
+// AVX2 + FMA kernels (compiled with -mavx2 -mfma; called only after the CPU check).
+#include <immintrin.h>
+
+#include "engine/kernel_impl.hpp"
+
+namespace ncp::engine {
+namespace {
+
+struct V256 {
+  static constexpr int lanes = 4;
+  __m256d x;
+  static V256 set(double a) { return {_mm256_set1_pd(a)}; }
+  static V256 load(const double* p) { return {_mm256_loadu_pd(p)}; }
+  static void store(double* p, V256 a) { _mm256_storeu_pd(p, a.x); }
+  friend V256 operator+(V256 a, V256 b) { return {_mm256_add_pd(a.x, b.x)}; }
+  friend V256 operator-(V256 a, V256 b) { return {_mm256_sub_pd(a.x, b.x)}; }
+  friend V256 operator/(V256 a, V256 b) { return {_mm256_div_pd(a.x, b.x)}; }
+  static V256 fma(V256 a, V256 b, V256 c) { return {_mm256_fmadd_pd(a.x, b.x, c.x)}; }
+  static V256 min(V256 a, V256 b) { return {_mm256_min_pd(a.x, b.x)}; }
+  static V256 max(V256 a, V256 b) { return {_mm256_max_pd(a.x, b.x)}; }
+  static V256 add_exponent(V256 p, V256 kd) {
+    const __m256i shifted = _mm256_slli_epi64(_mm256_castpd_si256(kd.x), 52);
+    return {_mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(p.x), shifted))};
+  }
+};
+
+}  // namespace
+
+void advance_avx2(const Program& program, double* state, double* scratch, int blocks) {
+  advance<V256>(program, state, scratch, blocks);
+}
+
+void advance_lane_fma(const Program& program, double* state, double* scratch, int blocks) {
+  advance<Scalar>(program, state, scratch, blocks);
+}
+
+}  // namespace ncp::engine

@@ -1,0 +1,70 @@
+// AVX-512 kernels (compiled with -mavx512f; called only after the CPU check).
+#include <immintrin.h>
+
+#include "engine/kernel_impl.hpp"
+
+namespace ncp::engine {
+namespace {
+
+struct V512 {
+  static constexpr int lanes = 8;
+  __m512d x;
+  static V512 set(double a) { return {_mm512_set1_pd(a)}; }
+  static V512 load(const double* p) { return {_mm512_loadu_pd(p)}; }
+  static void store(double* p, V512 a) { _mm512_storeu_pd(p, a.x); }
+  friend V512 operator+(V512 a, V512 b) { return {_mm512_add_pd(a.x, b.x)}; }
+  friend V512 operator-(V512 a, V512 b) { return {_mm512_sub_pd(a.x, b.x)}; }
+  friend V512 operator/(V512 a, V512 b) { return {_mm512_div_pd(a.x, b.x)}; }
+  static V512 fma(V512 a, V512 b, V512 c) { return {_mm512_fmadd_pd(a.x, b.x, c.x)}; }
+  static V512 min(V512 a, V512 b) { return {_mm512_min_pd(a.x, b.x)}; }
+  static V512 max(V512 a, V512 b) { return {_mm512_max_pd(a.x, b.x)}; }
+  static V512 add_exponent(V512 p, V512 kd) {
+    const __m512i shifted = _mm512_slli_epi64(_mm512_castpd_si512(kd.x), 52);
+    return {_mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(p.x), shifted))};
+  }
+};
+
+__m512i load_index(const std::int64_t* p) { return _mm512_loadu_si512(p); }
+
+// Potentials of neurons 0-7 in `low`, 8-15 in `high`; picks one per lane by index.
+V512 pick(__m512d low, const std::int64_t* index, __m512d high) {
+  return {_mm512_permutex2var_pd(low, load_index(index), high)};
+}
+
+}  // namespace
+
+void advance_avx512(const Program& program, double* state, double* scratch, int blocks) {
+  advance<V512>(program, state, scratch, blocks);
+}
+
+// Lane j is integrated neuron j; its operations are those of step_blocks() for that neuron,
+// in the same order, so the result is bit-identical to the batched kernels.
+void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
+  __m512d low = _mm512_load_pd(potentials), high = _mm512_load_pd(potentials + 8);
+  const V512 cm_dt = V512::load(r.cm_dt), leak = V512::load(r.leak), den0 = V512::load(r.den0);
+  const __m512i back_low = load_index(r.back_index), back_high = load_index(r.back_index + 8);
+  const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
+  const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
+  for (int u = 0; u < r.unfolds; ++u) {
+    V512 num = V512::fma(cm_dt, pick(low, r.self_index, high), leak);
+    V512 den = den0;
+    for (int s = 0; s < r.chem_slots; ++s) {
+      const long at = static_cast<long>(s) * kRegisterLanes;
+      const V512 g = conductance(V512::load(r.chem_a + at), pick(low, r.chem_index + at, high),
+                                 V512::load(r.chem_b + at), V512::load(r.chem_w + at));
+      den = den + g;
+      num = V512::fma(g, V512::load(r.chem_e + at), num);
+    }
+    for (int s = 0; s < r.gap_slots; ++s) {
+      const long at = static_cast<long>(s) * kRegisterLanes;
+      num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), num);
+    }
+    const V512 next = num / den;
+    low = _mm512_mask_permutexvar_pd(low, mask_low, back_low, next.x);
+    high = _mm512_mask_permutexvar_pd(high, mask_high, back_high, next.x);
+  }
+  _mm512_store_pd(potentials, low);
+  _mm512_store_pd(potentials + 8, high);
+}
+
+}  // namespace ncp::engine

@@ -1,0 +1,97 @@
+#pragma once
+// Internal: a circuit compiled into flat arrays, and the per-ISA kernels that run it.
+//
+// The kernel translation units are compiled with ISA flags (-mavx2, -mavx512f, ...). To keep
+// such instructions out of code that runs before the CPU check, they see only the plain
+// pointer views below (no std:: templates are instantiated there).
+#include <cstdint>
+#include <vector>
+
+#include "ncp/solver.hpp"
+
+namespace ncp::engine {
+
+// The batched kernels' view: integrated neurons in order, each with its incoming chemical
+// synapses and gap junctions (CSR). Synapse k into neuron j contributes
+//   g = w[k] / (1 + 2^(a[k] v_src + b[k])),  den += g,  num = fma(g, e[k], num)
+// with a = -sigma log2(e), b = sigma mu log2(e), e = reversal potential.
+struct Program {
+  int neurons = 0;
+  int integrated_count = 0;
+  int unfolds = 0;
+  const int* integrated = nullptr;  // neuron index of each integrated slot
+  const double* cm_dt = nullptr;    // C_m / dt
+  const double* leak = nullptr;     // G_leak V_leak
+  const double* den0 = nullptr;     // C_m / dt + G_leak + sum of gap-junction weights
+  const int* chem_begin = nullptr;  // integrated_count + 1 offsets
+  const int* chem_src = nullptr;
+  const double* chem_a = nullptr;
+  const double* chem_b = nullptr;
+  const double* chem_w = nullptr;
+  const double* chem_e = nullptr;
+  const int* gap_begin = nullptr;  // integrated_count + 1 offsets
+  const int* gap_other = nullptr;
+  const double* gap_w = nullptr;
+};
+
+// The AVX-512 single-rollout kernel's view: one vector lane per integrated neuron (at most
+// 8), the potentials of at most 16 neurons held in two registers. Slot s of lane j is the
+// s-th incoming synapse of integrated neuron j (padding: weight 0, which adds exact zeros),
+// so each lane performs exactly the operations of the batched kernel for that neuron.
+inline constexpr int kRegisterLanes = 8;
+inline constexpr int kRegisterNeurons = 16;
+struct RegisterProgram {
+  int unfolds = 0;
+  int chem_slots = 0;
+  int gap_slots = 0;
+  const std::int64_t* self_index = nullptr;  // [8]: potential index of each lane's neuron
+  const double* cm_dt = nullptr;             // [8]
+  const double* leak = nullptr;              // [8]
+  const double* den0 = nullptr;              // [8]
+  const std::int64_t* chem_index = nullptr;  // [chem_slots][8]: source potential index
+  const double* chem_a = nullptr;            // [chem_slots][8]
+  const double* chem_b = nullptr;
+  const double* chem_w = nullptr;
+  const double* chem_e = nullptr;
+  const std::int64_t* gap_index = nullptr;  // [gap_slots][8]
+  const double* gap_w = nullptr;            // [gap_slots][8]
+  const std::int64_t* back_index = nullptr;  // [16]: lane whose result neuron p takes
+  std::uint32_t back_mask = 0;               // bit p: neuron p is integrated
+};
+
+// Everything compiled from a circuit. Built once, never moved (the views point into it).
+struct CompiledData {
+  SolverOptions options;
+  std::vector<int> clamped;
+  int neurons = 0;
+  std::vector<int> held;
+  std::vector<double> held_value;
+
+  std::vector<int> integrated;
+  std::vector<double> cm_dt, leak, den0;
+  std::vector<int> chem_begin, chem_src;
+  std::vector<double> chem_a, chem_b, chem_w, chem_e;
+  std::vector<int> gap_begin, gap_other;
+  std::vector<double> gap_w;
+  Program program;
+
+  bool fits_registers = false;
+  std::vector<std::int64_t> reg_self, reg_chem_index, reg_gap_index, reg_back;
+  std::vector<double> reg_cm_dt, reg_leak, reg_den0, reg_a, reg_b, reg_w, reg_e, reg_gap_w;
+  RegisterProgram registers;
+};
+
+// Batched kernels. `state` holds `blocks` blocks of neurons x L doubles (lane fastest);
+// `scratch` holds blocks x integrated_count x L doubles. L = 1 (scalar), 4 (avx2), 8 (avx512).
+void advance_scalar(const Program& program, double* state, double* scratch, int blocks);
+void advance_avx2(const Program& program, double* state, double* scratch, int blocks);
+void advance_avx512(const Program& program, double* state, double* scratch, int blocks);
+// One lane (L = 1) with hardware FMA; needs AVX2 + FMA.
+void advance_lane_fma(const Program& program, double* state, double* scratch, int blocks);
+// The single-rollout register kernel; `potentials` holds 16 doubles, 64-byte aligned.
+void advance_registers_avx512(const RegisterProgram& program, double* potentials);
+
+// The engine's 2^t in scalar form: the same operations every kernel lane performs.
+double engine_exp2(double t);
+
+}  // namespace ncp::engine

@@ -1,0 +1,329 @@
+// The fast engine against the reference solver (ncp::Solver): potentials, returns, and the
+// bit-identity of its kernels across instruction sets, lanes, threads and batch/single runs.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/engine.hpp"
+#include "ncp/error.hpp"
+#include "ncp/random.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/solver.hpp"
+#include "ncp/task.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using ncp::Circuit;
+
+// The sensory neurons of the TW circuit (PVD, PLM, AVM, ALM).
+const std::vector<int> kTwSensory{0, 1, 6, 7};
+
+Circuit reference_circuit(const std::string& file) {
+  return ncp::load_circuit(ncp::test::reference(file).string());
+}
+
+// A random circuit like the original release's control: `neurons` neurons of which the
+// first `sensory` are inputs, `synapses` random synapses of random kind and weight U(0, 2)
+// into non-sensory neurons, and random neuron parameters within the bounds.
+Circuit random_circuit(std::uint64_t seed, int neurons, int sensory, int synapses) {
+  ncp::Random random(seed);
+  Circuit c;
+  for (int i = 0; i < neurons; ++i) {
+    ncp::Neuron n;
+    n.name = fmt::format("n{}", i);
+    n.role = i < sensory ? ncp::Role::sensory : ncp::Role::inter;
+    n.cm = random.uniform(0.001, 1.0);
+    n.gleak = random.uniform(0.05, 5.0);
+    n.vleak = random.uniform(-90.0, 0.0);
+    c.add_neuron(n);
+  }
+  std::vector<std::pair<int, int>> used;
+  while (static_cast<int>(c.synapses().size()) < synapses) {
+    ncp::Synapse s;
+    s.source = static_cast<int>(random.below(static_cast<std::uint64_t>(neurons)));
+    s.target = sensory + static_cast<int>(random.below(static_cast<std::uint64_t>(neurons - sensory)));
+    if (s.source == s.target) continue;
+    if (std::find(used.begin(), used.end(), std::pair{s.source, s.target}) != used.end()) continue;
+    used.emplace_back(s.source, s.target);
+    const auto kind = random.below(3);
+    s.kind = kind == 0   ? ncp::SynapseKind::excitatory
+             : kind == 1 ? ncp::SynapseKind::inhibitory
+                         : ncp::SynapseKind::gap_junction;
+    s.weight = random.uniform(0.0, 2.0);
+    s.sigma = random.uniform(0.05, 0.5);
+    c.add_synapse(s);
+  }
+  return c;
+}
+
+// Deterministic input potentials for step t of lane `lane`: slow waves plus noise, within
+// [-70, 0] mV (beyond -20: the non-saturating mapping extrapolates).
+std::vector<double> inputs(std::size_t count, int lane, int t) {
+  ncp::Random random(ncp::derive_seed(7, {std::uint64_t(lane), std::uint64_t(t)}));
+  std::vector<double> v(count);
+  for (std::size_t c = 0; c < count; ++c) {
+    const double wave = std::sin(0.01 * t * (1.0 + static_cast<double>(c)) + lane);
+    v[c] = std::clamp(-45.0 + 25.0 * wave + 5.0 * random.normal(), -70.0, 0.0);
+  }
+  return v;
+}
+
+struct Agreement {
+  double max_difference = 0;          // fast lane vs reference, over every step and neuron
+  bool batched_equals_single = true;  // bit for bit
+};
+
+// Runs `lanes` rollouts of `steps` environment steps on the reference solver, one batch and
+// one single-rollout solver per lane (the kernels of `isa`).
+Agreement compare(const Circuit& circuit, const std::vector<int>& clamped,
+                  ncp::SolverOptions options, ncp::Isa isa, int lanes, int steps,
+                  std::vector<std::vector<double>>* final_potentials = nullptr) {
+  const ncp::Solver reference(circuit, clamped, options);
+  const ncp::CompiledCircuit compiled(circuit, clamped, options);
+  ncp::BatchSimulator batch(compiled, lanes, isa);
+  std::vector<ncp::RealtimeSolver> singles;
+  const auto n = static_cast<std::size_t>(circuit.size());
+  std::vector<std::vector<double>> ref(lanes, std::vector<double>(n));
+  for (int lane = 0; lane < lanes; ++lane) {
+    singles.emplace_back(compiled, isa);
+    reference.reset(ref[lane]);
+    batch.reset(lane);
+  }
+  std::vector<double> scratch(n), got(n);
+  Agreement a;
+  for (int t = 0; t < steps; ++t) {
+    for (int lane = 0; lane < lanes; ++lane) {
+      const auto in = inputs(clamped.size(), lane, t);
+      reference.advance(ref[lane], in, scratch);
+      batch.set_inputs(lane, in);
+      singles[lane].advance(in);
+    }
+    batch.advance(lanes);
+    for (int lane = 0; lane < lanes; ++lane) {
+      batch.potentials(lane, got);
+      const auto single = singles[lane].potentials();
+      for (std::size_t i = 0; i < n; ++i) {
+        a.max_difference = std::max(a.max_difference, std::abs(got[i] - ref[lane][i]));
+        a.batched_equals_single = a.batched_equals_single && got[i] == single[i];
+      }
+    }
+  }
+  if (final_potentials) {
+    final_potentials->clear();
+    for (int lane = 0; lane < lanes; ++lane) {
+      batch.potentials(lane, got);
+      final_potentials->push_back(got);
+    }
+  }
+  return a;
+}
+
+TEST(Engine, ExpIsAccurate) {
+  const double error = ncp::measure_exp_error(200'000);
+  RecordProperty("max_relative_error", std::to_string(error));
+  EXPECT_LT(error, 1e-15);
+  EXPECT_GT(error, 0.0);  // measured, not assumed
+}
+
+TEST(Engine, TwCircuitsAgreeWithReferenceSolver) {
+  for (const char* file : {"tw_pure.bnn", "mountaincar_gym_tw_optimized.bnn",
+                           "invpend_roboschool_tw_optimized.bnn"}) {
+    const Circuit circuit = reference_circuit(file);
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      SCOPED_TRACE(fmt::format("{} {}", file, ncp::to_string(isa)));
+      const auto a = compare(circuit, kTwSensory, {}, isa, 5, 10'000);
+      EXPECT_LE(a.max_difference, 1e-3);
+      EXPECT_TRUE(a.batched_equals_single);
+    }
+  }
+}
+
+TEST(Engine, RandomCircuitsAgreeWithReferenceSolver) {
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const Circuit circuit = random_circuit(seed, 11, 4, 28);
+    ncp::SolverOptions options;
+    if (seed % 2 == 0) options.gap_junctions = ncp::GapJunctionMode::one_sided;
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      SCOPED_TRACE(fmt::format("seed {} {}", seed, ncp::to_string(isa)));
+      const auto a = compare(circuit, {0, 1, 2, 3}, options, isa, 3, 10'000);
+      EXPECT_LE(a.max_difference, 1e-3);
+      EXPECT_TRUE(a.batched_equals_single);
+    }
+  }
+}
+
+TEST(Engine, LargeCircuitsUseTheOneLaneKernelAndAgree) {
+  // 40 neurons: too many for the register kernel.
+  const Circuit circuit = random_circuit(99, 40, 6, 160);
+  ncp::SolverOptions options;
+  options.unfolds = 6;
+  options.dt = 0.02;
+  EXPECT_FALSE(ncp::RealtimeSolver(ncp::CompiledCircuit(circuit, {0, 1, 2, 3, 4, 5}, options))
+                   .uses_register_kernel());
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    SCOPED_TRACE(std::string(ncp::to_string(isa)));
+    const auto a = compare(circuit, {0, 1, 2, 3, 4, 5}, options, isa, 9, 2'000);
+    EXPECT_LE(a.max_difference, 1e-3);
+    EXPECT_TRUE(a.batched_equals_single);
+  }
+}
+
+TEST(Engine, HeldNeuronsStayHeld) {
+  Circuit circuit = reference_circuit("tw_pure.bnn");
+  circuit.neuron(8).held_potential = -33.0;  // DVA
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    std::vector<std::vector<double>> final;
+    const auto a = compare(circuit, kTwSensory, {}, isa, 2, 500, &final);
+    EXPECT_LE(a.max_difference, 1e-3);
+    EXPECT_EQ(final[0][8], -33.0);
+  }
+}
+
+TEST(Engine, ResultsAreBitIdenticalAcrossInstructionSets) {
+  const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
+  std::vector<std::vector<double>> first;
+  compare(circuit, kTwSensory, {}, ncp::Isa::scalar, 11, 1'000, &first);
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    std::vector<std::vector<double>> got;
+    compare(circuit, kTwSensory, {}, isa, 11, 1'000, &got);
+    EXPECT_EQ(got, first) << ncp::to_string(isa);  // exact equality, every lane and neuron
+  }
+}
+
+TEST(Engine, PartialBatchesAndMovedLanes) {
+  const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
+  const ncp::CompiledCircuit compiled(circuit, kTwSensory);
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    ncp::BatchSimulator batch(compiled, 13, isa);
+    ncp::RealtimeSolver single(compiled, isa);
+    for (int lane = 0; lane < 13; ++lane) batch.reset(lane);
+    // Lane 12 runs 50 steps, then moves to lane 0 and continues as the only active lane.
+    for (int t = 0; t < 50; ++t) {
+      const auto in = inputs(4, 0, t);
+      batch.set_inputs(12, in);
+      single.advance(in);
+      batch.advance(13);
+    }
+    batch.move_lane(12, 0);
+    for (int t = 50; t < 100; ++t) {
+      const auto in = inputs(4, 0, t);
+      batch.set_inputs(0, in);
+      single.advance(in);
+      batch.advance(1);
+    }
+    for (int i = 0; i < circuit.size(); ++i)
+      EXPECT_EQ(batch.potential(0, i), single.potentials()[i]) << ncp::to_string(isa);
+  }
+}
+
+TEST(Engine, RejectsBadInput) {
+  const Circuit circuit = reference_circuit("tw_pure.bnn");
+  EXPECT_THROW(ncp::CompiledCircuit(circuit, {0, 11}), ncp::Error);
+  ncp::SolverOptions bad;
+  bad.unfolds = 0;
+  EXPECT_THROW(ncp::CompiledCircuit(circuit, kTwSensory, bad), ncp::Error);
+  const ncp::CompiledCircuit compiled(circuit, kTwSensory);
+  EXPECT_THROW(ncp::BatchSimulator(compiled, 0), ncp::Error);
+  ncp::BatchSimulator batch(compiled, 4);
+  EXPECT_THROW(batch.set_inputs(0, std::vector<double>(3)), ncp::Error);
+  ncp::RealtimeSolver single(compiled);
+  EXPECT_THROW(single.advance(std::vector<double>(5)), ncp::Error);
+  EXPECT_THROW(ncp::parse_isa("sse9"), ncp::Error);
+  EXPECT_EQ(ncp::parse_isa("avx2"), ncp::Isa::avx2);
+}
+
+// ---------------------------------------------------------------------------------------
+// Episodes
+
+class MountainCarEpisodes : public ::testing::Test {
+ protected:
+  ncp::Task task = ncp::load_task("mountaincar-gym");
+  Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
+  std::vector<std::uint64_t> seeds = ncp::episode_seeds(3, 40);
+};
+
+TEST_F(MountainCarEpisodes, ReturnsAgreeWithReferenceSolver) {
+  const ncp::Evaluator evaluator(task, circuit);
+  const auto fast = evaluator.episodes(seeds);
+  double worst = 0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const auto ref = evaluator.reference_episode(seeds[i]);
+    EXPECT_NEAR(fast[i].training_return, ref.training_return, 1e-3) << i;
+    EXPECT_EQ(fast[i].steps, ref.steps) << i;
+    EXPECT_EQ(fast[i].terminated, ref.terminated) << i;
+    worst = std::max(worst, std::abs(fast[i].training_return - ref.training_return));
+  }
+  RecordProperty("max_return_difference", std::to_string(worst));
+}
+
+TEST_F(MountainCarEpisodes, SingleEpisodesEqualBatchedOnesExactly) {
+  const ncp::Evaluator evaluator(task, circuit);
+  const auto batched = evaluator.episodes(seeds);
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const auto single = evaluator.episode(seeds[i]);
+    EXPECT_EQ(single.training_return, batched[i].training_return) << i;
+    EXPECT_EQ(single.steps, batched[i].steps) << i;
+  }
+}
+
+TEST_F(MountainCarEpisodes, SameResultsWhateverTheThreadsAndInstructionSet) {
+  const ncp::Evaluator evaluator(task, circuit);
+  std::vector<ncp::EpisodeResult> first;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    first = evaluator.episodes(seeds, ncp::Isa::scalar);
+  }
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    for (int threads : {1, 2, 3}) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      const auto got = evaluator.episodes(seeds, isa);
+      ASSERT_EQ(got.size(), first.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].training_return, first[i].training_return)
+            << ncp::to_string(isa) << " threads " << threads << " episode " << i;
+        EXPECT_EQ(got[i].steps, first[i].steps);
+      }
+    }
+  }
+}
+
+TEST_F(MountainCarEpisodes, OddCountsAndTheUntrainedCircuit) {
+  // An untrained circuit rarely reaches the goal: long episodes, lanes finish together.
+  const ncp::Evaluator evaluator(task, reference_circuit("tw_pure.bnn"));
+  for (int count : {1, 3, 9, 21}) {
+    const auto some = ncp::episode_seeds(11, count);
+    const auto batched = evaluator.episodes(some);
+    ASSERT_EQ(static_cast<int>(batched.size()), count);
+    for (int i = 0; i < count; ++i) {
+      const auto ref = evaluator.reference_episode(some[i]);
+      EXPECT_NEAR(batched[i].training_return, ref.training_return, 1e-3);
+      EXPECT_EQ(batched[i].steps, ref.steps);
+    }
+  }
+}
+
+TEST(EngineCli, BenchRunsAndReportsJson) {
+  const auto r = ncp::test::run_cli("bench --quick --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j.at("reference").at("ns_per_step").get<double>(), 0.0);
+  EXPECT_GT(j.at("batched").at("ns_per_step").get<double>(), 0.0);
+  EXPECT_GT(j.at("single").at("p99_ns").get<double>(), 0.0);
+  EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
+}
+
+TEST(EngineCli, BenchRejectsUnknownIsa) {
+  const auto r = ncp::test::run_cli("bench --quick --isa sse9");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("sse9"), std::string::npos) << r.err;
+}
+
+}  // namespace
