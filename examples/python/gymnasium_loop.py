@@ -1,0 +1,38 @@
+"""A built-in environment with the Gymnasium conventions, driven by a circuit policy.
+
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/gymnasium_loop.py CIRCUIT.bnn
+
+CIRCUIT defaults to the reference mountain-car circuit beside the checkout.
+"""
+
+import pathlib
+import sys
+
+import ncp
+
+default = pathlib.Path(__file__).resolve().parents[3] / "shared/reference/mountaincar_gym_tw_optimized.bnn"
+circuit = ncp.load_circuit(sys.argv[1] if len(sys.argv) > 1 else str(default))
+
+task = ncp.load_task("mountaincar-gym")
+env = ncp.make(task.environment)
+policy = ncp.Policy(task, circuit)
+print(env, "observations", env.observation_space, "actions", env.action_space)
+
+for seed in ncp.episode_seeds(1, 3):  # the seeds `ncp run --seed 1` uses
+    obs, info = env.reset(seed=seed)
+    policy.reset()
+    if policy.warmup_step:  # the task discards one policy step on the first observation
+        policy.step(obs)
+    total, steps = 0.0, 0
+    while True:
+        obs, reward, terminated, truncated, info = env.step(policy.step(obs))
+        total += reward
+        steps += 1
+        if terminated or truncated or steps == task.horizon:
+            break
+    print(f"seed {seed}: return {total:.3f} in {steps} steps; "
+          f"motor neurons at {policy.potentials[9]:.1f} / {policy.potentials[10]:.1f} mV")
+
+# The same on the C++ engine, in parallel, as `ncp run --json`:
+result = ncp.evaluate(task, circuit, episodes=100, seed=1)
+print(f"100 episodes: mean {result.mean:.3f} +- {result.std:.3f}, success {result.success}")

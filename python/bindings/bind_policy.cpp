@@ -1,0 +1,75 @@
+// ncp.Policy: a circuit driven through a task's mapping, one environment step at a time.
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "ncp/policy.hpp"
+#include "ncp/task.hpp"
+#include "python_environment.hpp"
+
+namespace ncp::python {
+namespace {
+
+Policy make_policy(const Task& task, const Circuit& circuit, const py::object& env) {
+  auto factory = factory_or_default(env);
+  if (!factory) factory = environment_factory(task.environment);
+  return Policy(circuit, make_interface(task, circuit, *factory()), task.solver);
+}
+
+// The policy with the task's warm-up choice and a buffer for the action.
+class PolicyHandle {
+ public:
+  PolicyHandle(const Task& task, const std::optional<Circuit>& circuit, const py::object& env)
+      : circuit_(circuit ? *circuit : load_task_circuit(task)),
+        policy_(make_policy(task, circuit_, env)),
+        warmup_step_(task.warmup_step),
+        action_(static_cast<std::size_t>(policy_.interface().action_size())) {}
+
+  py::array_t<double> step(const py::object& observation) {
+    const auto values =
+        to_vector(observation, policy_.interface().observation_size(), "Policy.step: observation");
+    policy_.step(values, action_);
+    return to_numpy(action_);
+  }
+
+  Policy& policy() { return policy_; }
+  const Circuit& circuit() const { return circuit_; }
+  bool warmup_step() const { return warmup_step_; }
+
+ private:
+  Circuit circuit_;
+  Policy policy_;
+  bool warmup_step_;
+  std::vector<double> action_;
+};
+
+}  // namespace
+
+void bind_policy(py::module_& m) {
+  py::class_<PolicyHandle>(m, "Policy",
+                           "A circuit policy: observation -> sensory neurons -> ODE -> action")
+      .def(py::init<const Task&, const std::optional<Circuit>&, const py::object&>(),
+           py::arg("task"), py::arg("circuit") = py::none(), py::arg("env") = py::none())
+      .def("step", &PolicyHandle::step, py::arg("observation"),
+           "One environment step (the task's unfolds of the solver); returns the action")
+      .def(
+          "reset", [](PolicyHandle& p) { p.policy().reset(); }, "Every neuron back to rest")
+      .def_property_readonly(
+          "potentials", [](PolicyHandle& p) { return to_numpy(p.policy().potentials()); },
+          "Membrane potentials (mV), in the circuit's neuron order")
+      .def_property_readonly("circuit", &PolicyHandle::circuit)
+      .def_property_readonly("neuron_names",
+                             [](const PolicyHandle& p) {
+                               std::vector<std::string> names;
+                               for (const auto& n : p.circuit().neurons()) names.push_back(n.name);
+                               return names;
+                             })
+      .def_property_readonly("warmup_step", &PolicyHandle::warmup_step,
+                             "Whether the task discards one policy step on the first observation")
+      .def_property_readonly(
+          "observation_size",
+          [](PolicyHandle& p) { return p.policy().interface().observation_size(); })
+      .def_property_readonly("action_size",
+                             [](PolicyHandle& p) { return p.policy().interface().action_size(); });
+}
+
+}  // namespace ncp::python

@@ -1,0 +1,29 @@
+#pragma once
+// The pieces of the `ncp._ncp` extension, one per area of the library (docs/python.md).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace ncp::python {
+
+namespace py = pybind11;
+
+void bind_circuit(py::module_& m);
+void bind_environment(py::module_& m);
+void bind_task(py::module_& m);
+void bind_policy(py::module_& m);
+void bind_evaluate(py::module_& m);
+void bind_train(py::module_& m);
+
+// A new float64 numpy array holding a copy of `values`.
+py::array_t<double> to_numpy(std::span<const double> values);
+// `object` (a number, sequence or array) as doubles; throws ncp::Error naming `what` unless
+// it has exactly `expected` entries (any count when expected < 0) and none is NaN or, unless
+// `allow_infinite`, infinite.
+std::vector<double> to_vector(const py::handle& object, long expected, const std::string& what,
+                              bool allow_infinite = false);
+
+}  // namespace ncp::python

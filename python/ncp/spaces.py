@@ -1,0 +1,48 @@
+"""A tiny stand-in for ``gymnasium.spaces.Box`` (gymnasium is not a dependency)."""
+
+import numpy as np
+
+
+class Box:
+    """A box of float64 vectors: ``low <= x <= high`` element by element.
+
+    ``low``/``high`` may hold ``-inf``/``inf`` for unbounded entries. Environments written in
+    Python may use this class or gymnasium's Box: ncp reads only ``low`` and ``high``.
+    """
+
+    def __init__(self, low, high, shape=None, dtype=np.float64):
+        if shape is not None:
+            low = np.broadcast_to(np.asarray(low, dtype=dtype), shape)
+            high = np.broadcast_to(np.asarray(high, dtype=dtype), shape)
+        self.low = np.array(low, dtype=dtype).reshape(-1)
+        self.high = np.array(high, dtype=dtype).reshape(-1)
+        if self.low.shape != self.high.shape:
+            raise ValueError(f"Box: low has shape {self.low.shape}, high {self.high.shape}")
+        if np.any(self.low > self.high):
+            raise ValueError("Box: low must not exceed high")
+        self.dtype = np.dtype(dtype)
+
+    @property
+    def shape(self):
+        return self.low.shape
+
+    def contains(self, x):
+        x = np.asarray(x, dtype=self.dtype).reshape(-1)
+        return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
+
+    __contains__ = contains
+
+    def sample(self, rng=None):
+        """Uniform inside finite bounds, standard normal along unbounded ones."""
+        rng = np.random.default_rng() if rng is None else rng
+        finite = np.isfinite(self.low) & np.isfinite(self.high)
+        x = rng.standard_normal(self.shape)
+        x[finite] = rng.uniform(self.low[finite], self.high[finite])
+        return np.clip(x, self.low, self.high)
+
+    def __eq__(self, other):
+        return (isinstance(other, Box) and np.array_equal(self.low, other.low)
+                and np.array_equal(self.high, other.high))
+
+    def __repr__(self):
+        return f"Box({self.low}, {self.high}, shape={self.shape}, dtype={self.dtype})"

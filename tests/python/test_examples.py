@@ -1,0 +1,39 @@
+"""Every example script runs (with a small budget) and prints what it promises."""
+
+import os
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples" / "python"
+
+
+def run(name, *args):
+    return subprocess.run([sys.executable, str(EXAMPLES / name), *args], check=True,
+                          capture_output=True, text=True, env=os.environ, timeout=120).stdout
+
+
+def test_circuit_basics(tmp_path):
+    assert "saved and reloaded" in run("circuit_basics.py", str(tmp_path))
+    assert (tmp_path / "reflex.ncp").is_file()
+
+
+def test_gymnasium_loop(reference):
+    out = run("gymnasium_loop.py", reference("mountaincar_gym_tw_optimized.bnn"))
+    assert "100 episodes: mean 99.285" in out
+
+
+def test_train_builtin(tmp_path):
+    out = run("train_builtin.py", "5", str(tmp_path / "run"))
+    assert "best agent" in out and (tmp_path / "run" / "summary.json").is_file()
+
+
+def test_train_python_env():
+    assert "untrained 26.1, trained" in run("train_python_env.py", "10")
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.py")))
+def test_every_example_is_covered(name):
+    assert f"test_{name[:-3]}" in globals()

@@ -1,0 +1,124 @@
+"""ncp.train from Python: the CLI's options, progress, stopping, resuming, the GIL."""
+
+import json
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import ncp
+
+# A small budget on the real mountain car (as the C++ trainer tests use).
+SMALL = {"horizon": 150, "objective.rollouts": 6, "objective.filter": 3,
+         "search.eval_interval": 10, "search.eval_episodes": 4, "search.stall_limit": 5,
+         "success.episodes": 8, "sensory[1].bound": 0.05}
+
+
+def test_train_writes_the_run_directory_and_resumes(tmp_path):
+    out = tmp_path / "run"
+    result = ncp.train("mountaincar-gym", agents=2, iterations=20, seed=4, threads=2, out=out,
+                       overrides=SMALL)
+    assert not result.interrupted
+    assert len(result.agents) == 2 and 0 <= result.best_agent < 2
+    for name in ("run.json", "summary.json", "best.ncp", "agent-00/curve.csv",
+                 "agent-01/circuit.ncp", "agent-01/checkpoint.json"):
+        assert (out / name).is_file(), name
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["seed"] == 4 and summary["iterations"] == 20
+    assert summary["per_agent"][0]["final_mean"] == result.agents[0].final_mean
+    best = ncp.load_circuit(str(out / "best.ncp"))
+    np.testing.assert_array_equal(best.parameters, result.best_circuit.parameters)
+    # Resuming the finished run gives the same result; starting over in it is refused.
+    again = ncp.train("mountaincar-gym", agents=2, iterations=20, seed=4, out=out, resume=True,
+                      overrides=SMALL)
+    assert [a.final_mean for a in again.agents] == [a.final_mean for a in result.agents]
+    with pytest.raises(ncp.Error, match="holds another run"):
+        ncp.train("mountaincar-gym", agents=2, iterations=20, seed=4, out=out, overrides=SMALL)
+    with pytest.raises(ncp.Error, match="resume=True needs out"):
+        ncp.train("mountaincar-gym", resume=True)
+
+
+def test_progress_returning_false_stops_with_a_consistent_checkpoint(tmp_path):
+    out = tmp_path / "run"
+
+    def progress(p):
+        return p.iteration < 3
+
+    stopped = ncp.train("mountaincar-gym", agents=1, iterations=30, seed=1, out=out,
+                        overrides=SMALL, progress=progress)
+    assert stopped.interrupted and stopped.agents[0].iterations == 3
+    resumed = ncp.train("mountaincar-gym", agents=1, iterations=30, seed=1, out=out, resume=True,
+                        overrides=SMALL)
+    straight = ncp.train("mountaincar-gym", agents=1, iterations=30, seed=1, overrides=SMALL)
+    np.testing.assert_array_equal(resumed.agents[0].circuit.parameters,
+                                  straight.agents[0].circuit.parameters)
+
+
+def test_an_exception_in_the_progress_callback_propagates():
+    def progress(p):
+        if p.iteration == 2:
+            raise KeyError("enough")
+
+    with pytest.raises(KeyError, match="enough"):
+        ncp.train("mountaincar-gym", agents=2, iterations=50, seed=1, overrides=SMALL,
+                  progress=progress)
+
+
+def test_the_gil_is_released_while_cpp_rollouts_run():
+    ticks = []
+    done = threading.Event()
+
+    def tick():
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=tick)
+    thread.start()
+    try:
+        start = time.monotonic()
+        ncp.train("mountaincar-gym", agents=2, iterations=200, seed=3, overrides=SMALL)
+        end = time.monotonic()
+    finally:
+        done.set()
+        thread.join()
+    during = [t for t in ticks if start < t < end]
+    # The Python thread kept ticking during training (with the GIL held it could not at all).
+    assert end - start > 0.1
+    assert len(during) >= 3
+
+
+def test_bad_options_raise_ncp_errors():
+    with pytest.raises(ncp.Error, match="agents must be at least 0"):
+        ncp.train("mountaincar-gym", agents=-1, iterations=1, overrides=SMALL)
+    with pytest.raises(ncp.Error, match="iterations must be at least 0"):
+        ncp.train("mountaincar-gym", iterations=-5, overrides=SMALL)
+    with pytest.raises(ncp.Error, match="objective.filter \\(k = 9\\) cannot exceed"):
+        ncp.train("mountaincar-gym", iterations=1, overrides=dict(SMALL, **{"objective.filter": 9}))
+    with pytest.raises(ncp.Error, match="threads must be at least 0"):
+        ncp.train("mountaincar-gym", threads=-2)
+    with pytest.raises(ncp.Error, match="the circuit has no neuron 'PLM'"):
+        c = ncp.Circuit()
+        c.add_neuron("X", role="sensory")
+        ncp.train("mountaincar-gym", c, iterations=1, overrides=SMALL)
+
+
+def test_ctrl_c_stops_training_with_a_consistent_checkpoint(tmp_path):
+    out = tmp_path / "run"
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ncp.train("mountaincar-gym", agents=2, iterations=100000, seed=2, out=out,
+                      overrides=SMALL)
+    finally:
+        timer.cancel()
+    checkpoint = json.loads((out / "agent-00" / "checkpoint.json").read_text())
+    assert 0 < checkpoint["iteration"] < 100000
+    resumed = ncp.train("mountaincar-gym", agents=2, iterations=100000, seed=2, out=out,
+                        resume=True, overrides=SMALL, progress=lambda p: False)
+    assert resumed.interrupted
+    assert resumed.agents[0].iterations >= checkpoint["iteration"]
