@@ -10,8 +10,8 @@ namespace ncp::detail {
 std::string float_literal(double value, std::string_view what) {
   if (!std::isfinite(value) || std::abs(value) > std::numeric_limits<float>::max())
     throw Error(fmt::format("cannot export {} = {}: not a finite float32 value", what, value));
-  // 9 significant digits identify a float uniquely.
-  std::string text = fmt::format("{:.9g}", static_cast<float>(value));
+  // The float's exact value printed to 9 significant digits always reads back as that float.
+  std::string text = fmt::format("{:.9g}", static_cast<double>(static_cast<float>(value)));
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text + "f";
 }

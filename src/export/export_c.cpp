@@ -295,7 +295,7 @@ class Generator {
     w.line("/* Motor activation clamp((v - V_lo) / (V_hi - V_lo), 0, 1), V_lo {}, V_hi {} mV. */",
            o.motor_v_lo, o.motor_v_hi);
     w.line("static float {}_activation(float v) {{", name_);
-    w.line("  const float a = (v - {}) * {};", lit(o.motor_v_lo, range),
+    w.line("  const float a = (v + {}) * {};", lit(-o.motor_v_lo, range),
            lit(1.0 / (o.motor_v_hi - o.motor_v_lo), range));
     w.line("  return a < 0.0f ? 0.0f : (a > 1.0f ? 1.0f : a);");
     w.line("}}");
