@@ -21,7 +21,8 @@ endif()
 
 set(ncp_python_dir ${CMAKE_BINARY_DIR}/python/ncp)
 file(GLOB ncp_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
-# NO_EXTRAS: no LTO (slow links on these machines for no measurable gain in glue code).
+# NO_EXTRAS: no LTO, which made every link take minutes here; the work is done in libncp,
+# not in this glue.
 pybind11_add_module(ncp_python MODULE NO_EXTRAS ${ncp_binding_sources})
 target_include_directories(ncp_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
 target_link_libraries(ncp_python PRIVATE ncp ncp_warnings)

@@ -51,7 +51,7 @@ def test_episode_runs_to_the_time_limit():
 
 def test_reset_without_seed_is_a_deterministic_sequence():
     a, b = ncp.make("MountainCarContinuous-v0"), ncp.make("MountainCarContinuous-v0")
-    first = [a.reset(seed=10)[0] for _ in range(1)] + [a.reset()[0] for _ in range(3)]
+    first = [a.reset(seed=10)[0]] + [a.reset()[0] for _ in range(3)]
     second = [b.reset(seed=10)[0]] + [b.reset()[0] for _ in range(3)]
     np.testing.assert_array_equal(first, second)
     assert len({tuple(o) for o in first}) == 4
