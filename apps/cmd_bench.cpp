@@ -29,9 +29,11 @@ struct BenchOptions {
   TaskOptions task;
   std::string isa;  // empty: the widest this CPU has
   int lanes = 0;    // 0: the task's rollouts N
-  int steps = 20'000;
-  int estimates = 20;
-  int repeats = 7;
+  // Many short timings rather than a few long ones: the median of short ones is robust to
+  // other processes taking the core now and then.
+  int steps = 2'000;
+  int estimates = 2;
+  int repeats = 21;
   bool quick = false;
   bool json = false;
 };
@@ -125,7 +127,7 @@ SingleStats single_stats(const CompiledCircuit& compiled, Isa isa, const BenchOp
                  for (int t = 0; t < o.steps; ++t) solver.advance(table.at(t, 0));
                }) *
                1e9 / o.steps;
-  std::vector<double> each(static_cast<std::size_t>(o.steps)), clock(each.size());
+  std::vector<double> each(static_cast<std::size_t>(std::max(o.steps, 20'000))), clock(each.size());
   solver.reset();
   for (std::size_t t = 0; t < each.size(); ++t) {
     const auto start = Clock::now();
@@ -199,7 +201,7 @@ double reference_steps_per_second(const Task& task, const Circuit& circuit,
                                   const BenchOptions& o) {
   const Evaluator evaluator(task, circuit);
   long steps = 0;
-  const int estimates = std::max(1, o.estimates / 10);
+  const int estimates = 1;
   const double s = median_seconds(std::max(1, o.repeats / 2), [&] {
     steps = 0;
     for (int e = 0; e < estimates; ++e)
@@ -211,8 +213,8 @@ double reference_steps_per_second(const Task& task, const Circuit& circuit,
 
 int bench(BenchOptions o) {
   if (o.quick) {
-    o.steps = 500;
-    o.estimates = 2;
+    o.steps = 200;
+    o.estimates = 1;
     o.repeats = 1;
   }
   const Isa isa = o.isa.empty() ? best_isa() : parse_isa(o.isa);

@@ -128,8 +128,8 @@ Agreement compare(const Circuit& circuit, const std::vector<int>& clamped,
 
 TEST(Engine, ExpIsAccurate) {
   const double error = ncp::measure_exp_error(200'000);
-  RecordProperty("max_relative_error", std::to_string(error));
-  EXPECT_LT(error, 1e-15);
+  RecordProperty("max_relative_error", fmt::format("{:.3e}", error));
+  EXPECT_LT(error, 3e-14);  // the degree-9 polynomial's 1.4e-14 plus rounding
   EXPECT_GT(error, 0.0);  // measured, not assumed
 }
 
@@ -141,6 +141,8 @@ TEST(Engine, TwCircuitsAgreeWithReferenceSolver) {
       SCOPED_TRACE(fmt::format("{} {}", file, ncp::to_string(isa)));
       const auto a = compare(circuit, kTwSensory, {}, isa, 5, 10'000);
       EXPECT_LE(a.max_difference, 1e-3);
+      RecordProperty(fmt::format("max_mv_{}_{}", file, ncp::to_string(isa)),
+                     fmt::format("{:.3e}", a.max_difference));
       EXPECT_TRUE(a.batched_equals_single);
     }
   }
@@ -155,6 +157,8 @@ TEST(Engine, RandomCircuitsAgreeWithReferenceSolver) {
       SCOPED_TRACE(fmt::format("seed {} {}", seed, ncp::to_string(isa)));
       const auto a = compare(circuit, {0, 1, 2, 3}, options, isa, 3, 10'000);
       EXPECT_LE(a.max_difference, 1e-3);
+      RecordProperty(fmt::format("max_mv_seed{}_{}", seed, ncp::to_string(isa)),
+                     fmt::format("{:.3e}", a.max_difference));
       EXPECT_TRUE(a.batched_equals_single);
     }
   }
@@ -261,7 +265,7 @@ TEST_F(MountainCarEpisodes, ReturnsAgreeWithReferenceSolver) {
     EXPECT_EQ(fast[i].terminated, ref.terminated) << i;
     worst = std::max(worst, std::abs(fast[i].training_return - ref.training_return));
   }
-  RecordProperty("max_return_difference", std::to_string(worst));
+  RecordProperty("max_return_difference", fmt::format("{:.3e}", worst));
 }
 
 TEST_F(MountainCarEpisodes, SingleEpisodesEqualBatchedOnesExactly) {

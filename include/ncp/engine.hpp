@@ -28,8 +28,8 @@ Isa best_isa();
 // Lanes of one SIMD block of that kernel set (8 doubles for AVX-512, 4 for AVX2, 1 scalar).
 int block_lanes(Isa isa);
 
-// Largest |relative error| of the engine's exp against std::exp over the arguments a synapse
-// can see, measured on a dense grid (for docs and tests).
+// Largest |relative error| of the engine's 2^t against exp2l over [-60, 60] (the range the
+// kernels evaluate), measured on a dense grid (for docs and tests).
 double measure_exp_error(int samples = 1'000'000);
 
 namespace engine {

@@ -80,8 +80,9 @@ Isa best_isa() { return supported_isas().back(); }
 int block_lanes(Isa isa) { return 1 << lane_shift(isa); }
 
 double measure_exp_error(int samples) {
-  // 2^t over the arguments of synapses with sigma <= 0.5 and potentials in [-200, 200] mV.
-  const double lo = -250.0, hi = 250.0;
+  // 2^t over the range the kernels evaluate (they clamp the argument to [-60, 60], see
+  // kernel_impl.hpp; beyond it a synapse's conductance is unchanged to within rounding).
+  const double lo = -60.0, hi = 60.0;
   double worst = 0;
   for (int i = 0; i <= samples; ++i) {
     const double t = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(samples);
@@ -146,12 +147,17 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
       den0 += weight;
     }
     d.den0.push_back(den0);
-    for (const Synapse* s : in.chemical[i]) {
+    // Excitatory synapses first: the kernels skip their (zero) numerator term.
+    auto chemical = in.chemical[i];
+    std::stable_partition(chemical.begin(), chemical.end(), [](const Synapse* s) {
+      return s->kind == SynapseKind::excitatory;
+    });
+    for (const Synapse* s : chemical) {
       d.chem_src.push_back(s->source);
       d.chem_a.push_back(-s->sigma * log2e);
       d.chem_b.push_back(s->sigma * kSynapseMu * log2e);
       d.chem_w.push_back(s->weight);
-      d.chem_e.push_back(s->reversal());
+      d.chem_we.push_back(s->weight * s->reversal());
     }
     d.chem_begin.push_back(static_cast<int>(d.chem_src.size()));
     d.gap_begin.push_back(static_cast<int>(d.gap_other.size()));
@@ -162,7 +168,7 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
                d.den0.data(),      d.chem_begin.data(),
                d.chem_src.data(),  d.chem_a.data(),
                d.chem_b.data(),    d.chem_w.data(),
-               d.chem_e.data(),    d.gap_begin.data(),
+               d.chem_we.data(),   d.gap_begin.data(),
                d.gap_other.data(), d.gap_w.data()};
 }
 
@@ -185,9 +191,11 @@ void compile_registers(CompiledData& d) {
   d.reg_den0.assign(lanes, 1.0);  // unused lanes compute 0 / 1 and are never written back
   d.reg_chem_index.assign(chem_size, 0);
   d.reg_a.assign(chem_size, 0.0);
-  d.reg_b.assign(chem_size, 0.0);
-  d.reg_w.assign(chem_size, 0.0);  // padding: g = 0 exactly, so den and num stay unchanged
-  d.reg_e.assign(chem_size, 0.0);
+  // Padding: a = 0 and b = -1000 give a denominator of exactly 1 (the exponent is clamped to
+  // -60, and 1 + 2^-60 rounds to 1), w = 0: the sums stay unchanged bit for bit.
+  d.reg_b.assign(chem_size, -1000.0);
+  d.reg_w.assign(chem_size, 0.0);
+  d.reg_we.assign(chem_size, 0.0);
   d.reg_gap_index.assign(gap_size, 0);
   d.reg_gap_w.assign(gap_size, 0.0);
   d.reg_back.assign(static_cast<std::size_t>(kRegisterNeurons), 0);
@@ -204,7 +212,7 @@ void compile_registers(CompiledData& d) {
       d.reg_a[at] = d.chem_a[k];
       d.reg_b[at] = d.chem_b[k];
       d.reg_w[at] = d.chem_w[k];
-      d.reg_e[at] = d.chem_e[k];
+      d.reg_we[at] = d.chem_we[k];
     }
     for (int k = d.gap_begin[j]; k < d.gap_begin[j + 1]; ++k) {
       const auto at = static_cast<std::size_t>(k - d.gap_begin[j]) * lanes + lane;
@@ -226,7 +234,7 @@ void compile_registers(CompiledData& d) {
   r.chem_a = d.reg_a.data();
   r.chem_b = d.reg_b.data();
   r.chem_w = d.reg_w.data();
-  r.chem_e = d.reg_e.data();
+  r.chem_we = d.reg_we.data();
   r.gap_index = d.reg_gap_index.data();
   r.gap_w = d.reg_gap_w.data();
   r.back_index = d.reg_back.data();
@@ -307,7 +315,7 @@ BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
   const auto width = static_cast<std::size_t>(block_lanes(isa));
   const auto blocks = (static_cast<std::size_t>(lanes) + width - 1) / width;
   state_ = AlignedDoubles(blocks * width * static_cast<std::size_t>(neurons_));
-  scratch_ = AlignedDoubles(blocks * width * circuit_.data().integrated.size());
+  scratch_ = AlignedDoubles(engine::scratch_doubles(circuit_.data().program, block_lanes(isa)));
   for (std::size_t lane = 0; lane < blocks * width; ++lane) reset(static_cast<int>(lane));
 }
 
@@ -359,7 +367,7 @@ RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
   require_supported(isa);
   potentials_ = AlignedDoubles(
       register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
-  scratch_ = AlignedDoubles(circuit_.data().integrated.size());
+  scratch_ = AlignedDoubles(engine::scratch_doubles(circuit_.data().program, 1));
   reset();
 }
 

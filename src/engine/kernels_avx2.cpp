@@ -14,13 +14,23 @@ struct V256 {
   static void store(double* p, V256 a) { _mm256_storeu_pd(p, a.x); }
   friend V256 operator+(V256 a, V256 b) { return {_mm256_add_pd(a.x, b.x)}; }
   friend V256 operator-(V256 a, V256 b) { return {_mm256_sub_pd(a.x, b.x)}; }
+  friend V256 operator*(V256 a, V256 b) { return {_mm256_mul_pd(a.x, b.x)}; }
   friend V256 operator/(V256 a, V256 b) { return {_mm256_div_pd(a.x, b.x)}; }
   static V256 fma(V256 a, V256 b, V256 c) { return {_mm256_fmadd_pd(a.x, b.x, c.x)}; }
   static V256 min(V256 a, V256 b) { return {_mm256_min_pd(a.x, b.x)}; }
   static V256 max(V256 a, V256 b) { return {_mm256_max_pd(a.x, b.x)}; }
+  static V256 round(V256 a) {
+    return {_mm256_round_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+  }
   static V256 add_exponent(V256 p, V256 kd) {
     const __m256i shifted = _mm256_slli_epi64(_mm256_castpd_si256(kd.x), 52);
     return {_mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(p.x), shifted))};
+  }
+  static V256 inverse_power_of_two(V256 q) {
+    const __m256i exponent =
+        _mm256_and_si256(_mm256_castpd_si256(q.x), _mm256_set1_epi64x(0x7ff0000000000000LL));
+    return {_mm256_castsi256_pd(
+        _mm256_sub_epi64(_mm256_set1_epi64x(0x7fe0000000000000LL), exponent))};
   }
 };
 

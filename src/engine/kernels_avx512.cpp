@@ -14,13 +14,22 @@ struct V512 {
   static void store(double* p, V512 a) { _mm512_storeu_pd(p, a.x); }
   friend V512 operator+(V512 a, V512 b) { return {_mm512_add_pd(a.x, b.x)}; }
   friend V512 operator-(V512 a, V512 b) { return {_mm512_sub_pd(a.x, b.x)}; }
+  friend V512 operator*(V512 a, V512 b) { return {_mm512_mul_pd(a.x, b.x)}; }
   friend V512 operator/(V512 a, V512 b) { return {_mm512_div_pd(a.x, b.x)}; }
   static V512 fma(V512 a, V512 b, V512 c) { return {_mm512_fmadd_pd(a.x, b.x, c.x)}; }
   static V512 min(V512 a, V512 b) { return {_mm512_min_pd(a.x, b.x)}; }
   static V512 max(V512 a, V512 b) { return {_mm512_max_pd(a.x, b.x)}; }
+  static V512 round(V512 a) {
+    return {_mm512_roundscale_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+  }
   static V512 add_exponent(V512 p, V512 kd) {
     const __m512i shifted = _mm512_slli_epi64(_mm512_castpd_si512(kd.x), 52);
     return {_mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(p.x), shifted))};
+  }
+  static V512 inverse_power_of_two(V512 q) {
+    const __m512i exponent =
+        _mm512_and_si512(_mm512_castpd_si512(q.x), _mm512_set1_epi64(0x7ff0000000000000LL));
+    return {_mm512_castsi512_pd(_mm512_sub_epi64(_mm512_set1_epi64(0x7fe0000000000000LL), exponent))};
   }
 };
 
@@ -46,20 +55,21 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
   const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
   for (int u = 0; u < r.unfolds; ++u) {
-    V512 num = V512::fma(cm_dt, pick(low, r.self_index, high), leak);
-    V512 den = den0;
+    NeuronSums<V512> sums{V512::fma(cm_dt, pick(low, r.self_index, high), leak), den0,
+                          V512::set(1.0)};
+    for (int g = 0; g < r.gap_slots; ++g) {
+      const long at = static_cast<long>(g) * kRegisterLanes;
+      sums.num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), sums.num);
+    }
     for (int s = 0; s < r.chem_slots; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanes;
-      const V512 g = conductance(V512::load(r.chem_a + at), pick(low, r.chem_index + at, high),
-                                 V512::load(r.chem_b + at), V512::load(r.chem_w + at));
-      den = den + g;
-      num = V512::fma(g, V512::load(r.chem_e + at), num);
+      const V512 q = synapse_denominator(V512::load(r.chem_a + at),
+                                         pick(low, r.chem_index + at, high),
+                                         V512::load(r.chem_b + at));
+      add_synapse(sums, q, V512::load(r.chem_w + at), V512::load(r.chem_we + at), false);
+      if (s % kRescaleEvery == kRescaleEvery - 1) rescale(sums);
     }
-    for (int s = 0; s < r.gap_slots; ++s) {
-      const long at = static_cast<long>(s) * kRegisterLanes;
-      num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), num);
-    }
-    const V512 next = num / den;
+    const V512 next = sums.num / sums.den;
     low = _mm512_mask_permutexvar_pd(low, mask_low, back_low, next.x);
     high = _mm512_mask_permutexvar_pd(high, mask_high, back_high, next.x);
   }

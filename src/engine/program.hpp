@@ -4,6 +4,7 @@
 // The kernel translation units are compiled with ISA flags (-mavx2, -mavx512f, ...). To keep
 // such instructions out of code that runs before the CPU check, they see only the plain
 // pointer views below (no std:: templates are instantiated there).
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -12,9 +13,9 @@
 namespace ncp::engine {
 
 // The batched kernels' view: integrated neurons in order, each with its incoming chemical
-// synapses and gap junctions (CSR). Synapse k into neuron j contributes
-//   g = w[k] / (1 + 2^(a[k] v_src + b[k])),  den += g,  num = fma(g, e[k], num)
-// with a = -sigma log2(e), b = sigma mu log2(e), e = reversal potential.
+// synapses (CSR, excitatory ones first) and gap junctions. Synapse k into neuron j has the
+// conductance g = w[k] / (1 + 2^(a[k] v_src + b[k])), a = -sigma log2(e), b = sigma mu
+// log2(e), and we[k] = w[k] E[k] (E the reversal potential; 0 for excitatory synapses).
 struct Program {
   int neurons = 0;
   int integrated_count = 0;
@@ -28,7 +29,7 @@ struct Program {
   const double* chem_a = nullptr;
   const double* chem_b = nullptr;
   const double* chem_w = nullptr;
-  const double* chem_e = nullptr;
+  const double* chem_we = nullptr;
   const int* gap_begin = nullptr;  // integrated_count + 1 offsets
   const int* gap_other = nullptr;
   const double* gap_w = nullptr;
@@ -36,7 +37,8 @@ struct Program {
 
 // The AVX-512 single-rollout kernel's view: one vector lane per integrated neuron (at most
 // 8), the potentials of at most 16 neurons held in two registers. Slot s of lane j is the
-// s-th incoming synapse of integrated neuron j (padding: weight 0, which adds exact zeros),
+// s-th incoming synapse of integrated neuron j (padding: weight 0 and a denominator of exactly
+// 1, which leaves the sums unchanged),
 // so each lane performs exactly the operations of the batched kernel for that neuron.
 inline constexpr int kRegisterLanes = 8;
 inline constexpr int kRegisterNeurons = 16;
@@ -52,7 +54,7 @@ struct RegisterProgram {
   const double* chem_a = nullptr;            // [chem_slots][8]
   const double* chem_b = nullptr;
   const double* chem_w = nullptr;
-  const double* chem_e = nullptr;
+  const double* chem_we = nullptr;
   const std::int64_t* gap_index = nullptr;  // [gap_slots][8]
   const double* gap_w = nullptr;            // [gap_slots][8]
   const std::int64_t* back_index = nullptr;  // [16]: lane whose result neuron p takes
@@ -70,19 +72,25 @@ struct CompiledData {
   std::vector<int> integrated;
   std::vector<double> cm_dt, leak, den0;
   std::vector<int> chem_begin, chem_src;
-  std::vector<double> chem_a, chem_b, chem_w, chem_e;
+  std::vector<double> chem_a, chem_b, chem_w, chem_we;
   std::vector<int> gap_begin, gap_other;
   std::vector<double> gap_w;
   Program program;
 
   bool fits_registers = false;
   std::vector<std::int64_t> reg_self, reg_chem_index, reg_gap_index, reg_back;
-  std::vector<double> reg_cm_dt, reg_leak, reg_den0, reg_a, reg_b, reg_w, reg_e, reg_gap_w;
+  std::vector<double> reg_cm_dt, reg_leak, reg_den0, reg_a, reg_b, reg_w, reg_we, reg_gap_w;
   RegisterProgram registers;
 };
 
 // Batched kernels. `state` holds `blocks` blocks of neurons x L doubles (lane fastest);
-// `scratch` holds blocks x integrated_count x L doubles. L = 1 (scalar), 4 (avx2), 8 (avx512).
+// `scratch` holds scratch_doubles(program, L) doubles. L = 1 (scalar), 4 (avx2), 8 (avx512).
+inline constexpr int kMaxGroup = 3;  // blocks a kernel steps together
+inline std::size_t scratch_doubles(const Program& p, int lanes) {
+  return static_cast<std::size_t>(kMaxGroup) *
+         static_cast<std::size_t>(p.integrated_count + p.chem_begin[p.integrated_count]) *
+         static_cast<std::size_t>(lanes);
+}
 void advance_scalar(const Program& program, double* state, double* scratch, int blocks);
 void advance_avx2(const Program& program, double* state, double* scratch, int blocks);
 void advance_avx512(const Program& program, double* state, double* scratch, int blocks);
