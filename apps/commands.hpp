@@ -31,5 +31,7 @@ void add_tasks_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
 void add_export_command(CLI::App& app, Action& action);
 void add_train_command(CLI::App& app, Action& action);
+void add_reproduce_command(CLI::App& app, Action& action);
+void add_plot_command(CLI::App& app, Action& action);
 
 }  // namespace ncp::cli

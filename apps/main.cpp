@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   ncp::cli::add_bench_command(app, action);
   ncp::cli::add_export_command(app, action);
   ncp::cli::add_train_command(app, action);
+  ncp::cli::add_reproduce_command(app, action);
+  ncp::cli::add_plot_command(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

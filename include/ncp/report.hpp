@@ -1,0 +1,140 @@
+#pragma once
+// Reporting (results.md): the paper's tables and figures from training runs, circuits and
+// recorded episodes. Reporting reads what the trainer and the environments produce; neither
+// of them knows about it. Pictures are drawn by gnuplot (Debian gnuplot-nox) as PNG and SVG;
+// MP4 animations additionally need ffmpeg. A missing tool raises ncp::Error naming the
+// package to install.
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/rollout.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp::report {
+
+namespace fs = std::filesystem;
+
+// ---- One recorded closed-loop episode (the CSV written by `ncp trace`) ----
+struct Trace {
+  int observation_size = 0;
+  int action_size = 0;
+  std::vector<std::string> neuron_names;
+  // One entry per environment step, in order.
+  std::vector<int> steps;
+  std::vector<std::vector<double>> observations, actions, potentials;
+  std::vector<double> rewards, training_rewards;
+  int size() const { return static_cast<int>(steps.size()); }
+};
+
+Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
+                   EpisodeResult* result = nullptr);
+// Columns step, obs0.., action0.., reward, training_reward, then one per neuron.
+void write_trace(const Trace& trace, const fs::path& path);
+Trace read_trace(const fs::path& path);  // throws ncp::Error naming FILE:LINE
+
+// ---- Analysis ----
+// Paper Fig. 6: per neuron, V_leak -> 0, its maximum over the episode -> 1, its minimum -> -1
+// (linear on each side of V_leak; a side the neuron never reaches stays at 0).
+// Result [step][neuron]. Neurons are matched to trace columns by name.
+std::vector<std::vector<double>> normalised_potentials(const Trace& trace, const Circuit& circuit);
+
+// tau = C_m / (G_leak + sum of incoming chemical conductances + gap-junction conductances),
+// its minimum and maximum over the episode's steps (paper's later Table S7).
+struct TimeConstantRange {
+  double tau_min = 0, tau_max = 0;
+  double conductance_min = 0, conductance_max = 0;  // the denominator
+};
+std::vector<TimeConstantRange> time_constants(const Trace& trace, const Circuit& circuit,
+                                              GapJunctionMode gap_junctions);
+
+// The learning curves of an ensemble run directory (agent-NN/curve.csv): the evaluation
+// column where logged, per iteration: median, minimum and maximum over the agents.
+struct EnsembleCurve {
+  std::vector<int> iterations;
+  std::vector<double> median, min, max;
+  std::vector<std::vector<double>> per_agent;  // [agent][point], NaN where missing
+};
+EnsembleCurve read_ensemble_curve(const fs::path& run_dir);
+
+// ---- Tools and pictures ----
+struct Tools {
+  fs::path gnuplot, ffmpeg;  // empty when not on PATH
+  static Tools find();
+  void require_gnuplot() const;  // throws ncp::Error naming the Debian package
+};
+
+struct Figure {
+  fs::path png, svg;
+};
+
+// Each writes STEM.csv (the data), STEM.gp (the script), STEM.png and STEM.svg.
+Figure plot_curves(const Tools& tools, const EnsembleCurve& curve, std::string_view title,
+                   const fs::path& stem, double reference_line = std::nan(""));
+Figure plot_activity(const Tools& tools, const Trace& trace, const Circuit& circuit,
+                     const Task& task, const fs::path& stem);
+Figure plot_wiring(const Tools& tools, const Circuit& circuit, const fs::path& stem);
+Figure plot_time_constants(const Tools& tools, const Circuit& circuit,
+                           const std::vector<TimeConstantRange>& taus, const fs::path& stem);
+
+struct FilterStudyPoint {
+  int k = 0;
+  int run = 0;
+  double final_return = 0;
+};
+Figure plot_filter_study(const Tools& tools, const std::vector<FilterStudyPoint>& points,
+                         std::string_view title, const fs::path& stem);
+
+// An animation of the episode drawn from the trace's observations: STEM.gif, and STEM.mp4
+// when ffmpeg is present. Knows the scenes of the pendulums, cart-pole, both mountain cars and
+// the parking rover; throws ncp::Error for other environments.
+struct Animation {
+  fs::path gif, mp4;  // mp4 empty without ffmpeg
+};
+Animation animate_episode(const Tools& tools, const Trace& trace, const Task& task,
+                          const fs::path& stem, int max_frames = 150);
+bool has_scene(std::string_view environment);
+
+// Writes the files of trace-based figures and the wiring for one circuit on one task:
+// trace.csv, activity.*, time-constants.*, wiring.*, episode.gif/mp4 in `dir`.
+struct CircuitFigures {
+  Trace trace;
+  EpisodeResult episode;
+  std::vector<TimeConstantRange> taus;
+  Figure activity, time_constants, wiring;
+  Animation animation;
+  std::vector<std::string> notes;  // what was skipped and why
+};
+// Records one episode (seed) and draws every per-circuit picture; a missing tool or an
+// environment without a scene becomes a note, the data files are written regardless.
+CircuitFigures make_circuit_figures(const Tools& tools, const Task& task, const Circuit& circuit,
+                                    const fs::path& dir, std::uint64_t seed, int max_frames);
+
+// ---- Reproducing the paper ----
+enum class Budget { tiny, quick, full };
+
+struct ReproduceOptions {
+  Budget budget = Budget::quick;
+  double budget_scale = 1.0;       // multiplies the iterations of the chosen budget
+  std::vector<std::string> tasks;  // empty: the paper's five
+  fs::path out_dir = "reproduce";
+  std::uint64_t seed = 1;
+  bool filter_study = true;
+};
+
+// Runs the experiments, writes OUT/report.html and the data; returns the report's path.
+// `log` receives progress lines. Tasks that are not built in are skipped with a note.
+fs::path reproduce(const ReproduceOptions& options,
+                   const std::function<void(const std::string&)>& log);
+
+std::vector<std::string> paper_tasks();
+
+// Base64 of bytes (for pictures inline in the HTML report).
+std::string base64(std::string_view bytes);
+
+}  // namespace ncp::report

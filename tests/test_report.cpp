@@ -1,0 +1,301 @@
+// The report module: the analysis behind the figures by hand, and `ncp reproduce` / `ncp plot`
+// end to end, checking that every picture is a decodable PNG/SVG/GIF and every table has its
+// columns.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
+#include "ncp/report.hpp"
+#include "test_support.hpp"
+
+namespace ncp {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint32_t big_endian(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(bytes[at + i]);
+  return v;
+}
+
+// Signature, IHDR first with a sane size, chunks that chain up to IEND at the very end.
+void expect_png(const fs::path& path) {
+  SCOPED_TRACE(path.string());
+  const auto bytes = slurp(path);
+  ASSERT_GT(bytes.size(), 33u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+  const auto width = big_endian(bytes, 16), height = big_endian(bytes, 20);
+  EXPECT_GE(width, 200u);
+  EXPECT_GE(height, 200u);
+  EXPECT_LE(width, 4000u);
+  std::size_t at = 8;
+  std::string last;
+  while (at + 12 <= bytes.size()) {
+    last = bytes.substr(at + 4, 4);
+    at += 12 + big_endian(bytes, at);
+  }
+  EXPECT_EQ(last, "IEND");
+  EXPECT_EQ(at, bytes.size());
+}
+
+bool has_python() {
+  return std::system("/usr/bin/python3 -c 1 >/dev/null 2>&1") == 0;
+}
+
+// Well-formed XML whose root is <svg> (parsed by Python's expat when present).
+void expect_svg(const fs::path& path) {
+  SCOPED_TRACE(path.string());
+  const auto text = slurp(path);
+  EXPECT_NE(text.find("<svg"), std::string::npos);
+  EXPECT_NE(text.rfind("</svg>"), std::string::npos);
+  if (has_python()) {
+    const auto command =
+        "/usr/bin/python3 -c \"import sys, xml.etree.ElementTree as E; "
+        "r = E.parse(sys.argv[1]).getroot(); sys.exit(0 if r.tag.endswith('svg') "
+        "else 1)\" '" +
+        path.string() + "'";
+    EXPECT_EQ(std::system(command.c_str()), 0) << "not well-formed SVG";
+  }
+}
+
+void expect_gif(const fs::path& path, int min_frames) {
+  SCOPED_TRACE(path.string());
+  const auto bytes = slurp(path);
+  ASSERT_GT(bytes.size(), 13u);
+  EXPECT_EQ(bytes.substr(0, 6), "GIF89a");
+  const int width = static_cast<unsigned char>(bytes[6]) | static_cast<unsigned char>(bytes[7])
+                                                               << 8;
+  EXPECT_EQ(width, 640);
+  EXPECT_EQ(bytes.back(), '\x3b');  // the trailer
+  int frames = 0;                   // graphic control extensions, one per frame
+  for (std::size_t i = 0; i + 1 < bytes.size(); ++i)
+    if (bytes[i] == '\x21' && bytes[i + 1] == '\xf9') ++frames;
+  EXPECT_GE(frames, min_frames);
+}
+
+void expect_csv_header(const fs::path& path, const std::string& header_start, int min_rows) {
+  SCOPED_TRACE(path.string());
+  const auto text = slurp(path);
+  EXPECT_EQ(text.substr(0, header_start.size()), header_start);
+  int rows = 0;
+  for (char c : text) rows += c == '\n';
+  EXPECT_GE(rows - 1, min_rows);
+}
+
+void expect_figure(const fs::path& stem) {
+  expect_png(fs::path(stem).concat(".png"));
+  expect_svg(fs::path(stem).concat(".svg"));
+}
+
+bool has_gnuplot() {
+  return !report::Tools::find().gnuplot.empty();
+}
+
+report::Trace two_neuron_trace() {
+  report::Trace t;
+  t.observation_size = 1;
+  t.action_size = 1;
+  t.neuron_names = {"B", "A"};  // columns in another order than the circuit's
+  for (int s = 0; s < 3; ++s) {
+    t.steps.push_back(s + 1);
+    t.observations.push_back({0.1 * s});
+    t.actions.push_back({-0.1 * s});
+    t.rewards.push_back(1);
+    t.training_rewards.push_back(1);
+  }
+  t.potentials = {{-40, -70}, {-20, -80}, {-30, -50}};
+  return t;
+}
+
+Circuit two_neurons() {
+  Circuit c;
+  c.add_neuron({"A", Role::sensory, 0.5, 1.0, -70.0, {}});
+  c.add_neuron({"B", Role::motor, 0.2, 2.0, -40.0, {}});
+  c.add_synapse({0, 1, SynapseKind::excitatory, 1.5, 0.2});
+  c.add_synapse({0, 1, SynapseKind::gap_junction, 0.5, 0.1});
+  return c;
+}
+
+TEST(Report, NormalisesLikeThePaper) {
+  const auto v = report::normalised_potentials(two_neuron_trace(), two_neurons());
+  ASSERT_EQ(v.size(), 3u);
+  // A: V_leak -70, min -80, max -50.
+  EXPECT_DOUBLE_EQ(v[0][0], 0.0);
+  EXPECT_DOUBLE_EQ(v[1][0], -1.0);
+  EXPECT_DOUBLE_EQ(v[2][0], 1.0);
+  // B: V_leak -40 is its minimum: that side stays 0; max -20 -> 1, -30 -> 0.5.
+  EXPECT_DOUBLE_EQ(v[0][1], 0.0);
+  EXPECT_DOUBLE_EQ(v[1][1], 1.0);
+  EXPECT_DOUBLE_EQ(v[2][1], 0.5);
+}
+
+TEST(Report, TimeConstantsByHand) {
+  const auto trace = two_neuron_trace();
+  const auto c = two_neurons();
+  const auto both = report::time_constants(trace, c, GapJunctionMode::bidirectional);
+  const auto g = [](double pre) { return 1.5 / (1 + std::exp(-0.2 * (pre + 40))); };
+  // B receives the chemical synapse (from A at -70, -80, -50) and the junction.
+  const double b_max = 2.0 + g(-50) + 0.5, b_min = 2.0 + g(-80) + 0.5;
+  EXPECT_NEAR(both[1].conductance_max, b_max, 1e-12);
+  EXPECT_NEAR(both[1].conductance_min, b_min, 1e-12);
+  EXPECT_NEAR(both[1].tau_min, 0.2 / b_max, 1e-12);
+  EXPECT_NEAR(both[1].tau_max, 0.2 / b_min, 1e-12);
+  // A: its leak plus the junction in the bidirectional reading, only the leak one-sided.
+  EXPECT_NEAR(both[0].tau_min, 0.5 / 1.5, 1e-12);
+  const auto one_sided = report::time_constants(trace, c, GapJunctionMode::one_sided);
+  EXPECT_NEAR(one_sided[0].tau_max, 0.5 / 1.0, 1e-12);
+}
+
+TEST(Report, TraceRoundTripAndErrors) {
+  test::TempDir dir;
+  const auto t = two_neuron_trace();
+  report::write_trace(t, dir / "t.csv");
+  const auto back = report::read_trace(dir / "t.csv");
+  EXPECT_EQ(back.neuron_names, t.neuron_names);
+  EXPECT_EQ(back.potentials, t.potentials);
+  EXPECT_EQ(back.observations, t.observations);
+  test::write_file(dir / "bad.csv", "step,obs0,action0,reward,training_reward,A\n1,2,3,4\n");
+  try {
+    report::read_trace(dir / "bad.csv");
+    FAIL() << "a short row was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:2"), std::string::npos) << e.what();
+  }
+  test::write_file(dir / "other.csv", "iteration,objective\n1,2\n");
+  EXPECT_THROW(report::read_trace(dir / "other.csv"), Error);
+  Circuit other = two_neurons();
+  other.neuron(0).name = "C";
+  EXPECT_THROW(report::normalised_potentials(t, other), Error);
+}
+
+TEST(Report, Base64) {
+  EXPECT_EQ(report::base64(""), "");
+  EXPECT_EQ(report::base64("f"), "Zg==");
+  EXPECT_EQ(report::base64("fo"), "Zm8=");
+  EXPECT_EQ(report::base64("foo"), "Zm9v");
+  EXPECT_EQ(report::base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(report::base64(std::string("\xff\x00\x10", 3)), "/wAQ");
+}
+
+TEST(Report, MissingGnuplotNamesThePackage) {
+  report::Tools none;
+  try {
+    none.require_gnuplot();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos);
+  }
+  test::TempDir dir;
+  EXPECT_THROW(report::plot_wiring(none, load_circuit("tw"), dir / "wiring"), Error);
+  EXPECT_TRUE(fs::exists(dir / "wiring.csv")) << "the data is written even without gnuplot";
+}
+
+TEST(CliPlot, DrawsUserFigures) {
+  if (!has_gnuplot()) GTEST_SKIP() << "gnuplot-nox is not installed";
+  test::TempDir dir;
+  const auto circuit = test::reference("mountaincar_gym_tw_optimized.bnn").string();
+  auto r = test::run_cli("plot wiring " + circuit + " --out " + (dir / "w").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_figure(dir / "w");
+  expect_csv_header(dir / "w.csv", "source,target,kind,weight,sigma\n", 28);
+
+  r = test::run_cli("trace mountaincar-gym --circuit " + circuit + " --seed 3 --out " +
+                    (dir / "trace.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_cli("plot activity mountaincar-gym --circuit " + circuit + " --trace " +
+                    (dir / "trace.csv").string() + " --out " + (dir / "a").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_figure(dir / "a");
+  expect_figure(dir / "a-time-constants");
+  expect_csv_header(dir / "a.csv", "step,obs0,obs1,action0,PVD,PLM,AVA", 50);
+
+  r = test::run_cli("plot episode mountaincar-gym --circuit " + circuit + " --trace " +
+                    (dir / "trace.csv").string() + " --frames 12 --out " + (dir / "e").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_gif(dir / "e.gif", 10);
+
+  // A trace recorded with another circuit is refused with a clear message.
+  r = test::run_cli("plot activity parking --trace " + (dir / "trace.csv").string() + " --out " +
+                    (dir / "x").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("another circuit"), std::string::npos) << r.err;
+  r = test::run_cli("plot curves " + dir.path().string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("not a run directory"), std::string::npos) << r.err;
+}
+
+TEST(CliReproduce, TinyBudgetProducesEveryPictureAndTable) {
+  test::TempDir dir;
+  const auto out = dir / "report";
+  const auto r = test::run_cli("reproduce --quick --tiny --out " + out.string());
+  // --quick and --tiny exclude each other: the parse error names them.
+  EXPECT_NE(r.exit_code, 0);
+  const auto ok = test::run_cli("reproduce --tiny --threads 2 --out " + out.string());
+  ASSERT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+  const auto html = slurp(out / "report.html");
+  EXPECT_EQ(html.substr(0, 15), "<!DOCTYPE html>");
+  EXPECT_NE(html.find("</html>"), std::string::npos);
+  EXPECT_NE(html.find("Table 2"), std::string::npos);
+  expect_csv_header(out / "table2.csv", "task,agents,iterations,success_rate,final_mean", 1);
+  EXPECT_NE(slurp(out / "table2.json").find("\"paper\""), std::string::npos);
+
+  const auto builtin = builtin_task_names();
+  int tasks = 0;
+  for (const auto& task : report::paper_tasks()) {
+    if (std::find(builtin.begin(), builtin.end(), task) == builtin.end()) {
+      EXPECT_NE(ok.out.find("task '" + task + "' skipped"), std::string::npos);
+      continue;
+    }
+    ++tasks;
+    SCOPED_TRACE(task);
+    EXPECT_NE(html.find("id=\"" + task + "\""), std::string::npos);
+    const auto t = out / task;
+    expect_csv_header(t / "curves.csv", "iteration,median,min,max,agent0,agent1\n", 2);
+    expect_csv_header(t / "best/trace.csv", "step,obs0,", 1);
+    expect_csv_header(t / "best/activity.csv", "step,obs0,", 1);
+    expect_csv_header(t / "best/time-constants.csv",
+                      "neuron,role,cm,conductance_min,conductance_max,tau_min,tau_max\n", 11);
+    expect_csv_header(t / "best/wiring.csv", "source,target,kind,weight,sigma\n", 28);
+    if (!has_gnuplot()) continue;
+    for (const auto* stem : {"curves", "best/activity", "best/time-constants", "best/wiring"})
+      expect_figure(t / stem);
+    expect_gif(t / "best/episode.gif", 2);
+    if (!report::Tools::find().ffmpeg.empty()) {
+      const auto mp4 = slurp(t / "best/episode.mp4");
+      ASSERT_GT(mp4.size(), 12u);
+      EXPECT_EQ(mp4.substr(4, 4), "ftyp");
+    }
+  }
+  EXPECT_GT(tasks, 0);
+  if (std::find(builtin.begin(), builtin.end(), "mountaincar-gym") != builtin.end()) {
+    expect_csv_header(out / "filter-study/mountaincar-gym.csv", "k,run,final_return\n", 4);
+    if (has_gnuplot()) expect_figure(out / "filter-study/mountaincar-gym");
+  }
+  if (has_gnuplot()) {
+    // Every picture inline: curves, activity, time constants, wiring, animation per task.
+    std::size_t images = 0;
+    for (auto at = html.find("src=\"data:image/"); at != std::string::npos;
+         at = html.find("src=\"data:image/", at + 1))
+      ++images;
+    EXPECT_GE(images, static_cast<std::size_t>(5 * tasks));
+  } else {
+    EXPECT_NE(ok.out.find("gnuplot-nox"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ncp
