@@ -122,10 +122,11 @@ SingleStats single_stats(const CompiledCircuit& compiled, Isa isa, const BenchOp
   const InputTable table(compiled.clamped().size(), 1);
   SingleStats st;
   st.register_kernel = solver.uses_register_kernel();
-  st.mean_ns = median_seconds(o.repeats, [&] {
-                 solver.reset();
-                 for (int t = 0; t < o.steps; ++t) solver.advance(table.at(t, 0));
-               }) *
+  st.mean_ns = median_seconds(o.repeats,
+                              [&] {
+                                solver.reset();
+                                for (int t = 0; t < o.steps; ++t) solver.advance(table.at(t, 0));
+                              }) *
                1e9 / o.steps;
   std::vector<double> each(static_cast<std::size_t>(std::max(o.steps, 20'000))), clock(each.size());
   solver.reset();
@@ -184,10 +185,10 @@ double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa
       const Evaluator evaluator(task, circuit);
       steps[a] = 0;
       for (int e = 0; e < std::max(1, o.estimates / 2); ++e)
-        for (const auto& r : evaluator.episodes(
-                 episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
-                               task.objective.rollouts),
-                 isa))
+        for (const auto& r :
+             evaluator.episodes(episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
+                                              task.objective.rollouts),
+                                isa))
           steps[a] += r.steps;
     });
   });
@@ -197,8 +198,7 @@ double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa
 }
 
 // Reference estimates: the same episodes on ncp::Solver, one thread.
-double reference_steps_per_second(const Task& task, const Circuit& circuit,
-                                  const BenchOptions& o) {
+double reference_steps_per_second(const Task& task, const Circuit& circuit, const BenchOptions& o) {
   const Evaluator evaluator(task, circuit);
   long steps = 0;
   const int estimates = 1;
@@ -241,12 +241,15 @@ int bench(BenchOptions o) {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     const double batched = batched_ns(compiled, isa, lanes, o);
     j["batched"] = {{"lanes", lanes}, {"ns_per_step", batched}, {"speedup", ref / batched}};
-    for (Isa each : isas) j["batched_by_isa"][std::string(to_string(each))] =
-        batched_ns(compiled, each, lanes, o);
+    for (Isa each : isas)
+      j["batched_by_isa"][std::string(to_string(each))] = batched_ns(compiled, each, lanes, o);
     const auto single = single_stats(compiled, isa, o);
-    j["single"] = {{"ns_per_step", single.mean_ns}, {"p50_ns", single.p50_ns},
-                   {"p99_ns", single.p99_ns},       {"max_ns", single.max_ns},
-                   {"clock_ns", single.clock_ns},   {"speedup", ref / single.mean_ns},
+    j["single"] = {{"ns_per_step", single.mean_ns},
+                   {"p50_ns", single.p50_ns},
+                   {"p99_ns", single.p99_ns},
+                   {"max_ns", single.max_ns},
+                   {"clock_ns", single.clock_ns},
+                   {"speedup", ref / single.mean_ns},
                    {"register_kernel", single.register_kernel}};
   }
   const auto one = estimate_stats(task, circuit, isa, 1, o);

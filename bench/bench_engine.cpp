@@ -1,14 +1,13 @@
 // Microbenchmarks of the engine (Google Benchmark). `ncp bench` gives the summary figures;
-// these break them down: per kernel set, per batch width, and the exp alone.
+// these break them down per kernel set and batch width. Rates (items_per_second) are per
+// CPU second, so time taken by other processes on a shared machine does not count.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <cmath>
 #include <string>
 #include <vector>
 
-#include "engine/program.hpp"
 #include "ncp/circuit_io.hpp"
 #include "ncp/engine.hpp"
 #include "ncp/random.hpp"
@@ -35,6 +34,12 @@ std::vector<double> input_walk(std::size_t count) {
 
 constexpr std::size_t kInputSteps = 256;
 
+// With --benchmark_repetitions: the fastest repetition, i.e. the one least disturbed by other
+// processes on a shared machine (the median is reported too).
+double min_of(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
+
 void reference_solver(benchmark::State& state) {
   const ncp::Solver solver(tw(), kTwSensory);
   std::vector<double> v(11), scratch(11);
@@ -47,7 +52,7 @@ void reference_solver(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(reference_solver);
+BENCHMARK(reference_solver)->ComputeStatistics("min", min_of);
 
 // Items = environment steps of one rollout (lanes x batch steps).
 void batched(benchmark::State& state) {
@@ -71,7 +76,7 @@ void batched(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * lanes);
   state.SetLabel(std::string(ncp::to_string(isa)));
 }
-BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}});
+BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}})->ComputeStatistics("min", min_of);
 
 void single(benchmark::State& state) {
   const auto isa = static_cast<ncp::Isa>(state.range(0));
@@ -91,29 +96,7 @@ void single(benchmark::State& state) {
   state.SetLabel(std::string(ncp::to_string(isa)) +
                  (solver.uses_register_kernel() ? " registers" : " one lane"));
 }
-BENCHMARK(single)->DenseRange(0, 2);
-
-void exp_engine(benchmark::State& state) {
-  double t = -3.0, sum = 0;
-  for (auto _ : state) {
-    sum += ncp::engine::engine_exp2(t);
-    t = t > 3.0 ? -3.0 : t + 1e-3;
-  }
-  benchmark::DoNotOptimize(sum);
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(exp_engine);
-
-void exp_std(benchmark::State& state) {
-  double t = -3.0, sum = 0;
-  for (auto _ : state) {
-    sum += std::exp(t);
-    t = t > 3.0 ? -3.0 : t + 1e-3;
-  }
-  benchmark::DoNotOptimize(sum);
-  state.SetItemsProcessed(state.iterations());
-}
-BENCHMARK(exp_std);
+BENCHMARK(single)->DenseRange(0, 2)->ComputeStatistics("min", min_of);
 
 // One objective estimate (N = 20 rollouts of mountaincar-gym, environment included) on one
 // thread. Items = environment steps.
@@ -128,7 +111,7 @@ void estimate(benchmark::State& state) {
     for (const auto& r : evaluator.episodes(ncp::episode_seeds(seed++, 20), isa)) steps += r.steps;
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(estimate)->Unit(benchmark::kMillisecond);
+BENCHMARK(estimate)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
 
 }  // namespace
 

@@ -49,7 +49,8 @@ Circuit random_circuit(std::uint64_t seed, int neurons, int sensory, int synapse
   while (static_cast<int>(c.synapses().size()) < synapses) {
     ncp::Synapse s;
     s.source = static_cast<int>(random.below(static_cast<std::uint64_t>(neurons)));
-    s.target = sensory + static_cast<int>(random.below(static_cast<std::uint64_t>(neurons - sensory)));
+    s.target =
+        sensory + static_cast<int>(random.below(static_cast<std::uint64_t>(neurons - sensory)));
     if (s.source == s.target) continue;
     if (std::find(used.begin(), used.end(), std::pair{s.source, s.target}) != used.end()) continue;
     used.emplace_back(s.source, s.target);
@@ -130,12 +131,12 @@ TEST(Engine, ExpIsAccurate) {
   const double error = ncp::measure_exp_error(200'000);
   RecordProperty("max_relative_error", fmt::format("{:.3e}", error));
   EXPECT_LT(error, 3e-14);  // the degree-9 polynomial's 1.4e-14 plus rounding
-  EXPECT_GT(error, 0.0);  // measured, not assumed
+  EXPECT_GT(error, 0.0);    // measured, not assumed
 }
 
 TEST(Engine, TwCircuitsAgreeWithReferenceSolver) {
-  for (const char* file : {"tw_pure.bnn", "mountaincar_gym_tw_optimized.bnn",
-                           "invpend_roboschool_tw_optimized.bnn"}) {
+  for (const char* file :
+       {"tw_pure.bnn", "mountaincar_gym_tw_optimized.bnn", "invpend_roboschool_tw_optimized.bnn"}) {
     const Circuit circuit = reference_circuit(file);
     for (const ncp::Isa isa : ncp::supported_isas()) {
       SCOPED_TRACE(fmt::format("{} {}", file, ncp::to_string(isa)));

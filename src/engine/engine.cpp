@@ -75,9 +75,13 @@ std::vector<Isa> supported_isas() {
   return isas;
 }
 
-Isa best_isa() { return supported_isas().back(); }
+Isa best_isa() {
+  return supported_isas().back();
+}
 
-int block_lanes(Isa isa) { return 1 << lane_shift(isa); }
+int block_lanes(Isa isa) {
+  return 1 << lane_shift(isa);
+}
 
 double measure_exp_error(int samples) {
   // 2^t over the range the kernels evaluate (they clamp the argument to [-60, 60], see
@@ -149,9 +153,8 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
     d.den0.push_back(den0);
     // Excitatory synapses first: the kernels skip their (zero) numerator term.
     auto chemical = in.chemical[i];
-    std::stable_partition(chemical.begin(), chemical.end(), [](const Synapse* s) {
-      return s->kind == SynapseKind::excitatory;
-    });
+    std::stable_partition(chemical.begin(), chemical.end(),
+                          [](const Synapse* s) { return s->kind == SynapseKind::excitatory; });
     for (const Synapse* s : chemical) {
       d.chem_src.push_back(s->source);
       d.chem_a.push_back(-s->sigma * log2e);
@@ -266,17 +269,22 @@ CompiledCircuit::CompiledCircuit(const Circuit& circuit, std::vector<int> clampe
   data_ = std::move(d);
 }
 
-int CompiledCircuit::size() const { return data_->neurons; }
-const std::vector<int>& CompiledCircuit::clamped() const { return data_->clamped; }
-const SolverOptions& CompiledCircuit::options() const { return data_->options; }
+int CompiledCircuit::size() const {
+  return data_->neurons;
+}
+const std::vector<int>& CompiledCircuit::clamped() const {
+  return data_->clamped;
+}
+const SolverOptions& CompiledCircuit::options() const {
+  return data_->options;
+}
 
 // ---------------------------------------------------------------------------------------
 // Storage
 
 AlignedDoubles::AlignedDoubles(std::size_t count)
-    : values_(static_cast<double*>(::operator new[](std::max<std::size_t>(count, 1) *
-                                                        sizeof(double),
-                                                    std::align_val_t{64}))),
+    : values_(static_cast<double*>(::operator new[](
+          std::max<std::size_t>(count, 1) * sizeof(double), std::align_val_t{64}))),
       size_(count) {
   std::fill(values_.get(), values_.get() + count, 0.0);
 }
@@ -288,7 +296,8 @@ void AlignedDoubles::Free::operator()(double* p) const {
 namespace {
 
 void reset_potentials(const engine::CompiledData& d, double* potentials, std::size_t stride) {
-  for (int i = 0; i < d.neurons; ++i) potentials[static_cast<std::size_t>(i) * stride] = kRestPotential;
+  for (int i = 0; i < d.neurons; ++i)
+    potentials[static_cast<std::size_t>(i) * stride] = kRestPotential;
   for (std::size_t h = 0; h < d.held.size(); ++h)
     potentials[static_cast<std::size_t>(d.held[h]) * stride] = d.held_value[h];
 }
@@ -365,13 +374,15 @@ RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
       register_kernel_(isa == Isa::avx512 && circuit_.data().fits_registers),
       size_(static_cast<std::size_t>(circuit_.size())) {
   require_supported(isa);
-  potentials_ = AlignedDoubles(
-      register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
+  potentials_ =
+      AlignedDoubles(register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
   scratch_ = AlignedDoubles(engine::scratch_doubles(circuit_.data().program, 1));
   reset();
 }
 
-void RealtimeSolver::reset() { reset_potentials(circuit_.data(), potentials_.data(), 1); }
+void RealtimeSolver::reset() {
+  reset_potentials(circuit_.data(), potentials_.data(), 1);
+}
 
 void RealtimeSolver::advance(std::span<const double> clamp_values) {
   const auto& d = circuit_.data();

@@ -4,8 +4,8 @@
 // internal linkage, so no code compiled for one ISA can be picked by the linker for another.
 //
 // V provides: lanes, set, load, store, +, -, *, /, fma(a, b, c) = a*b + c rounded once,
-// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even), add_exponent(p, kd), which adds
-// the integer held in the low mantissa bits of kd to p's binary exponent, and
+// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even), add_exponent(p,
+// kd), which adds the integer held in the low mantissa bits of kd to p's binary exponent, and
 // inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel units are
 // compiled with -ffp-contract=off, so no compiler fuses a multiply and an add differently on
 // different ISAs.
@@ -28,8 +28,8 @@ struct ExpPolynomial;
 template <>
 struct ExpPolynomial<8> {
   static constexpr double c[9] = {
-      0x1.ffffffffff7a3p-1, 0x1.62e42fef8615ep-1,  0x1.ebfbdff9319e1p-3,
-      0x1.c6b08dd46d38fp-5, 0x1.3b2ab5c529311p-7,  0x1.5d87483855455p-10,
+      0x1.ffffffffff7a3p-1,  0x1.62e42fef8615ep-1,  0x1.ebfbdff9319e1p-3,
+      0x1.c6b08dd46d38fp-5,  0x1.3b2ab5c529311p-7,  0x1.5d87483855455p-10,
       0x1.430acca32fd76p-13, 0x1.00dad250bededp-16, 0x1.61afced541895p-20,
   };
 };
@@ -132,7 +132,7 @@ inline void step_blocks(const Program& p, double* state, double* scratch) {
   constexpr int L = V::lanes;
   const long block = static_cast<long>(p.neurons) * L;
   const int chemical = p.chem_begin[p.integrated_count];
-  double* next = scratch;                                                 // [B][m][L]
+  double* next = scratch;                                               // [B][m][L]
   double* q = scratch + static_cast<long>(B) * p.integrated_count * L;  // [chemical][B][L]
   for (int k = 0; k < chemical; ++k) {
     const double* source = state + static_cast<long>(p.chem_src[k]) * L;
@@ -214,8 +214,8 @@ struct Scalar {
     return {__builtin_bit_cast(double, bits)};
   }
   static Scalar inverse_power_of_two(Scalar q) {
-    const auto bits = 0x7fe0000000000000ULL - (__builtin_bit_cast(unsigned long long, q.x) &
-                                               0x7ff0000000000000ULL);
+    const auto bits = 0x7fe0000000000000ULL -
+                      (__builtin_bit_cast(unsigned long long, q.x) & 0x7ff0000000000000ULL);
     return {__builtin_bit_cast(double, bits)};
   }
 };

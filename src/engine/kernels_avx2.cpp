@@ -29,8 +29,8 @@ struct V256 {
   static V256 inverse_power_of_two(V256 q) {
     const __m256i exponent =
         _mm256_and_si256(_mm256_castpd_si256(q.x), _mm256_set1_epi64x(0x7ff0000000000000LL));
-    return {_mm256_castsi256_pd(
-        _mm256_sub_epi64(_mm256_set1_epi64x(0x7fe0000000000000LL), exponent))};
+    return {
+        _mm256_castsi256_pd(_mm256_sub_epi64(_mm256_set1_epi64x(0x7fe0000000000000LL), exponent))};
   }
 };
 

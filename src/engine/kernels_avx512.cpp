@@ -29,11 +29,14 @@ struct V512 {
   static V512 inverse_power_of_two(V512 q) {
     const __m512i exponent =
         _mm512_and_si512(_mm512_castpd_si512(q.x), _mm512_set1_epi64(0x7ff0000000000000LL));
-    return {_mm512_castsi512_pd(_mm512_sub_epi64(_mm512_set1_epi64(0x7fe0000000000000LL), exponent))};
+    return {
+        _mm512_castsi512_pd(_mm512_sub_epi64(_mm512_set1_epi64(0x7fe0000000000000LL), exponent))};
   }
 };
 
-__m512i load_index(const std::int64_t* p) { return _mm512_loadu_si512(p); }
+__m512i load_index(const std::int64_t* p) {
+  return _mm512_loadu_si512(p);
+}
 
 // Potentials of neurons 0-7 in `low`, 8-15 in `high`; picks one per lane by index.
 V512 pick(__m512d low, const std::int64_t* index, __m512d high) {
@@ -63,9 +66,8 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
     }
     for (int s = 0; s < r.chem_slots; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanes;
-      const V512 q = synapse_denominator(V512::load(r.chem_a + at),
-                                         pick(low, r.chem_index + at, high),
-                                         V512::load(r.chem_b + at));
+      const V512 q = synapse_denominator(
+          V512::load(r.chem_a + at), pick(low, r.chem_index + at, high), V512::load(r.chem_b + at));
       add_synapse(sums, q, V512::load(r.chem_w + at), V512::load(r.chem_we + at), false);
       if (s % kRescaleEvery == kRescaleEvery - 1) rescale(sums);
     }

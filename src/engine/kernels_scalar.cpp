@@ -8,6 +8,8 @@ void advance_scalar(const Program& program, double* state, double* scratch, int 
   advance<Scalar>(program, state, scratch, blocks);
 }
 
-double engine_exp2(double t) { return exp2(Scalar::set(t)).x; }
+double engine_exp2(double t) {
+  return exp2(Scalar::set(t)).x;
+}
 
 }  // namespace ncp::engine

@@ -55,8 +55,8 @@ struct RegisterProgram {
   const double* chem_b = nullptr;
   const double* chem_w = nullptr;
   const double* chem_we = nullptr;
-  const std::int64_t* gap_index = nullptr;  // [gap_slots][8]
-  const double* gap_w = nullptr;            // [gap_slots][8]
+  const std::int64_t* gap_index = nullptr;   // [gap_slots][8]
+  const double* gap_w = nullptr;             // [gap_slots][8]
   const std::int64_t* back_index = nullptr;  // [16]: lane whose result neuron p takes
   std::uint32_t back_mask = 0;               // bit p: neuron p is integrated
 };
