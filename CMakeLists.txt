@@ -24,6 +24,17 @@ find_package(mujoco CONFIG REQUIRED)
 find_package(box2d CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
+# Distributed training (docs/distributed.md): on when an MPI is found; the core never needs it.
+find_package(MPI COMPONENTS CXX QUIET)
+option(NCP_WITH_MPI "Distributed training over MPI (mpirun -n R ncp train ...)" ${MPI_CXX_FOUND})
+if(NCP_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "NCP_WITH_MPI is ON but no MPI was found: install libopenmpi-dev openmpi-bin "
+                      "(scripts/install-deps.sh) or configure with -DNCP_WITH_MPI=OFF")
+elseif(NOT NCP_WITH_MPI)
+  message(STATUS "ncp: distributed training is off; to enable it install libopenmpi-dev "
+                 "openmpi-bin and configure with -DNCP_WITH_MPI=ON (docs/distributed.md)")
+endif()
+
 # The reference circuits of the original release live beside the checkout (never copied in).
 set(NCP_REFERENCE_DIR "${PROJECT_SOURCE_DIR}/../shared/reference" CACHE PATH
     "Directory of the original release's reference circuits (for tests)")

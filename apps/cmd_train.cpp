@@ -9,9 +9,11 @@
 #include <csignal>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
+#include "ncp/distributed.hpp"
 #include "ncp/error.hpp"
 #include "ncp/search.hpp"
 
@@ -131,7 +133,17 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
     fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
 }
 
-int train_command(const TrainCliOptions& o) {
+// Builds without MPI cannot take part in an MPI job; started by mpirun they would run R
+// unaware copies of the whole training writing to the same directory.
+#if defined(NCP_WITH_MPI)
+using Session = distributed::Session;
+#else
+struct Session {
+  int rank() const { return 0; }
+};
+#endif
+
+int train_command(const TrainCliOptions& o, const Session* session) {
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
@@ -144,14 +156,26 @@ int train_command(const TrainCliOptions& o) {
   options.seed = o.seed;
   options.out_dir = o.out;
   options.resume = o.resume;
-  options.stop = &g_stop_requested;
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
   const int agents = o.agents > 0 ? o.agents : task.search.agents;
-  ProgressDisplay display(agents, ::isatty(STDOUT_FILENO) != 0);
-  const auto result =
-      train(task, circuit, options, [&display](const Progress& p) { display.update(p); });
-  display.finish();
+#if defined(NCP_WITH_MPI)
+  // Under MPI a stop must not be seen by one process sooner than by another (their agents
+  // would wait on each other), so signals end the job at once; the checkpoints stay intact.
+  std::optional<distributed::Cluster> cluster;
+  if (session) cluster.emplace(*session, agents).configure(options);
+#endif
+  if (!session) {
+    options.stop = &g_stop_requested;
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+  }
+  const bool leader = !session || session->rank() == 0;  // the one process that reports
+  std::optional<ProgressDisplay> display;
+  if (leader) display.emplace(agents, ::isatty(STDOUT_FILENO) != 0);
+  const auto result = train(task, circuit, options, [&display](const Progress& p) {
+    if (display) display->update(p);
+  });
+  if (!leader) return 0;
+  display->finish();
   if (result.interrupted) {
     fmt::print(stderr, "ncp: interrupted; the checkpoint in {} is consistent: continue with "
                        "the same command and --resume\n",
@@ -159,7 +183,33 @@ int train_command(const TrainCliOptions& o) {
     return 130;
   }
   print_summary(task, result, o.out);
+#if defined(NCP_WITH_MPI)
+  if (cluster) {
+    const auto t = cluster->traffic();
+    fmt::print("distributed over {} processes: this one ran {} episodes, {} exchanges, sent {} "
+               "bytes, received {} bytes\n",
+               session->size(), t.episodes_run, t.exchanges, t.bytes_sent, t.bytes_received);
+  }
+#endif
   return 0;
+}
+
+int train_command(const TrainCliOptions& o) {
+  if (!distributed::launched_by_mpi()) return train_command(o, nullptr);
+#if defined(NCP_WITH_MPI)
+  distributed::Session session;
+  try {
+    return train_command(o, &session);
+  } catch (const std::exception& e) {
+    // Peers would wait for this process's results for ever: end them all.
+    if (session.size() > 1) session.abort(e.what());
+    throw;
+  }
+#else
+  throw Error("ncp train was started by an MPI launcher, but this ncp was built without MPI: "
+              "install libopenmpi-dev openmpi-bin and configure with -DNCP_WITH_MPI=ON "
+              "(docs/distributed.md)");
+#endif
 }
 
 }  // namespace
@@ -177,6 +227,15 @@ void add_train_command(CLI::App& app, Action& action) {
   command->add_option("--seed", options->seed, "Seed of the run");
   command->add_option("--out", options->out, "Directory for circuits, curves, checkpoints, summary");
   command->add_flag("--resume", options->resume, "Continue the run in --out");
+  command->footer(
+#if defined(NCP_WITH_MPI)
+      "Distributed: mpirun -n R ncp train ... spreads the rollouts over R processes (machines) "
+      "with results bit-identical to one process (docs/distributed.md)."
+#else
+      "Distributed training over MPI is not built in: install libopenmpi-dev openmpi-bin and "
+      "configure with -DNCP_WITH_MPI=ON (docs/distributed.md)."
+#endif
+  );
   command->callback([options, &action] {
     if (options->resume && options->out.empty())
       throw CLI::ValidationError("--resume", "needs --out DIR");

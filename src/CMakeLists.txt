@@ -4,6 +4,7 @@
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
   ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models)
 file(GLOB_RECURSE ncp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ncp_sources EXCLUDE REGEX "/distributed/")  # MPI: its own library, below
 add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
 target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -11,6 +12,15 @@ target_link_libraries(ncp PUBLIC fmt::fmt TBB::tbb
                           PRIVATE ncp_warnings nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
                           mujoco::mujoco box2d::box2d)
 set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Distributed training over MPI (docs/distributed.md), kept out of the core library.
+if(NCP_WITH_MPI)
+  file(GLOB ncp_distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
+  add_library(ncp_distributed STATIC ${ncp_distributed_sources})
+  target_link_libraries(ncp_distributed PUBLIC ncp PRIVATE ncp_warnings MPI::MPI_CXX)
+  target_compile_definitions(ncp_distributed INTERFACE NCP_WITH_MPI=1
+                                             PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # C API only
+endif()
 
 # The engine's SIMD kernels (src/engine/kernels_*.cpp) are built for their instruction set;
 # engine.cpp calls one only after checking that the CPU has it (docs/performance.md).

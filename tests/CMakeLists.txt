@@ -11,4 +11,7 @@ target_compile_definitions(ncp_tests PRIVATE
   NCP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   NCP_CLI="$<TARGET_FILE:ncp_cli>")
 add_dependencies(ncp_tests ncp_cli)
+if(TARGET ncp_distributed)  # tests/test_distributed.cpp runs the CLI under mpirun
+  target_compile_definitions(ncp_tests PRIVATE NCP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 gtest_discover_tests(ncp_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,19 @@ namespace ncp {
 using RolloutRunner = std::function<std::vector<EpisodeResult>(
     const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent)>;
 
+// Runs body(a) for every agent a in [0, agents), in parallel, and returns when all are done
+// (rethrowing an exception of one). The default is a parallel_for over this process's threads,
+// which may run several agents one after the other on one thread; a distributed run needs
+// every agent under way at once (an agent waits for the other processes' share of its
+// rollouts, which they compute only when they run that agent too).
+using AgentScheduler = std::function<void(int agents, const std::function<void(int)>& body)>;
+
+// The text of agent `agent`'s checkpoint `file` when resuming; nullopt when it has none (it
+// starts afresh). The default reads the file; a distributed run reads it on the process that
+// writes the outputs and sends it to the others, which may not share its filesystem.
+using CheckpointSource =
+    std::function<std::optional<std::string>(int agent, const std::filesystem::path& file)>;
+
 struct TrainOptions {
   int agents = 0;           // 0: the task's
   int iterations = -1;      // -1: the task's
@@ -34,6 +48,8 @@ struct TrainOptions {
   const std::atomic<bool>* stop = nullptr;  // set to stop soon with a checkpoint
   RolloutRunner runner;      // empty: run every rollout in this process
   bool write_outputs = true;  // false on all but one process of a distributed run
+  AgentScheduler schedule_agents;      // empty: a parallel_for over the agents
+  CheckpointSource checkpoint_source;  // empty: read out_dir/agent-NN/checkpoint.json
 };
 
 // One row of an agent's learning curve.

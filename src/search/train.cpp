@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
@@ -143,15 +144,22 @@ void validate(const Task& task, int agents, int iterations) {
                             task.objective.filter, task.objective.rollouts));
 }
 
+std::optional<std::string> read_checkpoint(const TrainOptions& o, int agent, const fs::path& file) {
+  if (o.checkpoint_source) return o.checkpoint_source(agent, file);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  return read_text_file(file);
+}
+
 AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
                          const EnvironmentFactory& env, int agent,
                          std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
-  std::error_code ec;
-  if (o.resume && fs::exists(file, ec)) {
+  const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
+  if (checkpoint) {
     try {
-      out = std::make_unique<RandomSearchAgent>(
-          task, initial, env, o.seed, agent_from_json(json::parse(read_text_file(file))), o.runner);
+      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed,
+                                                agent_from_json(json::parse(*checkpoint)), o.runner);
     } catch (const json::exception& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }
@@ -177,7 +185,10 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
   const int checkpoint_every = std::max(1, task.search.eval_interval);
-  tbb::parallel_for(0, agents, [&](int a) {
+  const AgentScheduler schedule =
+      o.schedule_agents ? o.schedule_agents
+                        : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
+  schedule(agents, [&](int a) {
     std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(task, initial, o, env, a, agent);
     const auto report = [&] {

@@ -1,0 +1,180 @@
+// Distributed training (docs/distributed.md): the real CLI under the real mpirun.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "ncp/circuit_io.hpp"
+#include "test_support.hpp"
+
+namespace ncp {
+namespace {
+
+namespace fs = std::filesystem;
+
+#if defined(NCP_MPIEXEC)
+constexpr bool kMpiBuilt = true;
+const std::string kMpiexec = NCP_MPIEXEC;
+#else
+constexpr bool kMpiBuilt = false;
+const std::string kMpiexec;
+#endif
+
+#define SKIP_WITHOUT_MPI()                                                                       \
+  if (!kMpiBuilt)                                                                                \
+  GTEST_SKIP() << "ncp was built without MPI: install libopenmpi-dev openmpi-bin and configure " \
+                  "with -DNCP_WITH_MPI=ON"
+
+// A small run whose rollouts split unevenly over 2 or 3 processes (6 per estimate, 7 per final
+// evaluation), with a checkpoint every 5 iterations. Long enough (a few seconds) to kill a
+// process in the middle.
+const std::string kRun =
+    "train mountaincar-gym --set horizon=200 --set objective.rollouts=6 --set objective.filter=3 "
+    "--set search.eval_interval=5 --set search.eval_episodes=3 --set success.episodes=7 "
+    "--agents 3 --iterations 60 --threads 1 --seed 7 ";
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Shell {
+  int exit_code;
+  std::string out, err;
+};
+
+// Runs a shell script with its output captured; `timeout` guards every mpirun against a hang.
+Shell run_shell(const std::string& script, const test::TempDir& dir) {
+  const auto out = dir / "shell.out", err = dir / "shell.err";
+  const std::string command = "(" + script + ") </dev/null >" + out.string() + " 2>" + err.string();
+  const int status = std::system(command.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return {code, slurp(out), slurp(err)};
+}
+
+// Open MPI keeps its own allocations to the end; under the CI's LeakSanitizer those are not
+// ours to fix, so they are suppressed (ncp's own leaks are still reported).
+std::string lsan_options(const test::TempDir& dir) {
+  test::write_file(dir / "lsan-mpi.supp",
+                   "leak:libmpi.so\nleak:libopen-pal.so\nleak:libopen-rte.so\nleak:libpmix.so\n"
+                   "leak:libhwloc.so\nleak:libevent\n");
+  return "LSAN_OPTIONS=\"${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=" +
+         (dir / "lsan-mpi.supp").string() + "\" ";
+}
+
+std::string mpirun(int processes, const test::TempDir& dir) {
+  return lsan_options(dir) + "timeout 300 " + kMpiexec + " -n " + std::to_string(processes) +
+         " --oversubscribe --allow-run-as-root ";
+}
+
+// Every number and circuit of a finished run (not its timings, which the curves hold).
+void expect_same_results(const fs::path& expected, const fs::path& actual) {
+  ASSERT_TRUE(fs::exists(actual / "summary.json")) << actual;
+  EXPECT_EQ(nlohmann::json::parse(slurp(expected / "summary.json")),
+            nlohmann::json::parse(slurp(actual / "summary.json")));
+  EXPECT_EQ(slurp(expected / "best.ncp"), slurp(actual / "best.ncp"));
+  for (int a = 0; a < 3; ++a) {
+    const auto file = fs::path("agent-0" + std::to_string(a)) / "circuit.ncp";
+    EXPECT_EQ(slurp(expected / file), slurp(actual / file)) << file;
+    const auto state = [](const fs::path& run, int agent) {
+      auto j = nlohmann::json::parse(
+          slurp(run / ("agent-0" + std::to_string(agent)) / "checkpoint.json"));
+      return std::make_tuple(j.at("theta"), j.at("objective"), j.at("estimates"), j.at("random"));
+    };
+    EXPECT_EQ(state(expected, a), state(actual, a)) << "agent " << a;
+  }
+}
+
+class Distributed : public testing::Test {
+ protected:
+  // The single-process run every distributed run must reproduce bit for bit.
+  static void SetUpTestSuite() {
+    if (!kMpiBuilt) return;
+    reference_ = new test::TempDir;
+    const auto r = test::run_cli(kRun + "--out " + (*reference_ / "run").string());
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    reference_ = nullptr;
+  }
+  static fs::path reference() { return *reference_ / "run"; }
+
+  static test::TempDir* reference_;
+};
+test::TempDir* Distributed::reference_ = nullptr;
+
+TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
+  SKIP_WITHOUT_MPI();
+  test::TempDir dir;
+  const auto run = dir / "run";
+  const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " " + kRun + "--out " + run.string(), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("distributed over 2 processes"), std::string::npos) << r.out;
+  expect_same_results(reference(), run);
+}
+
+TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {
+  SKIP_WITHOUT_MPI();
+  test::TempDir dir;
+  const auto run = dir / "run";
+  const auto checkpoint = run / "agent-00" / "checkpoint.json";
+  // Each process records its pid, then becomes ncp; rank 1 is killed once a checkpoint exists.
+  const std::string ranks = "sh -c 'echo $$ > " + (dir / "pid.").string() +
+                            "$OMPI_COMM_WORLD_RANK; exec " + NCP_CLI + " " + kRun + "--out " +
+                            run.string() + "'";
+  const std::string script = mpirun(2, dir) + ranks +
+                             " & job=$!; "
+                             "for i in $(seq 1200); do [ -f " +
+                             checkpoint.string() +
+                             " ] && break; sleep 0.05; done; "
+                             "kill -9 $(cat " +
+                             (dir / "pid.1").string() + "); wait $job";
+  const auto killed = run_shell(script, dir);
+  EXPECT_NE(killed.exit_code, 0) << killed.out << killed.err;
+  EXPECT_NE(killed.exit_code, 124) << "the job hung after a process was killed";
+  EXPECT_NE(killed.err.find("rank 1"), std::string::npos) << killed.err;
+  EXPECT_NE(killed.err.find("signal 9"), std::string::npos) << killed.err;
+  ASSERT_FALSE(fs::exists(run / "summary.json")) << "the run finished before the kill";
+
+  // The last checkpoint is whole: it parses, names a completed iteration, its circuit loads.
+  const auto state = nlohmann::json::parse(slurp(checkpoint));
+  EXPECT_GE(state.at("iteration").get<int>(), 5);
+  EXPECT_NO_THROW(load_circuit((run / "agent-00" / "circuit.ncp").string()));
+
+  // Resumed on three processes, the run ends exactly as the uninterrupted single-process one.
+  const auto resumed =
+      run_shell(mpirun(3, dir) + NCP_CLI + " " + kRun + "--out " + run.string() + " --resume", dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  expect_same_results(reference(), run);
+}
+
+TEST_F(Distributed, AFailingProcessEndsTheJobWithItsMessage) {
+  SKIP_WITHOUT_MPI();
+  test::TempDir dir;
+  const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " train no-such-task --iterations 1", dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.exit_code, 124) << "the job hung";
+  EXPECT_NE(r.err.find("no-such-task"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ending the whole job"), std::string::npos) << r.err;
+}
+
+TEST(DistributedBuild, WithoutMpiAnMpiStartIsRefused) {
+  if (kMpiBuilt)
+    GTEST_SKIP() << "built with MPI: AFailingProcessEndsTheJobWithItsMessage covers it";
+  test::TempDir dir;
+  const auto refused = run_shell(
+      std::string("OMPI_COMM_WORLD_SIZE=2 ") + NCP_CLI + " train mountaincar-gym --iterations 1",
+      dir);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("built without MPI"), std::string::npos) << refused.err;
+}
+
+}  // namespace
+}  // namespace ncp
