@@ -193,7 +193,7 @@ Figure plot_activity(const Tools& tools, const Trace& trace, const Circuit& circ
   }
   std::string body = fmt::format(
       "reset\nset datafile separator ','\nset multiplot layout {},1 title {}\n"
-      "set lmargin 12\nset rmargin 27\nset tmargin 0.6\nset grid\n"
+      "set lmargin 12\nset rmargin 32\nset tmargin 0.6\nset grid\n"
       "set key outside right center vertical Left reverse\n",
       panels.size(),
       gnuplot_text(fmt::format("{}: one episode ({} steps); potentials: V_leak -> 0, max -> 1, "
