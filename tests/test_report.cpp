@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -295,6 +296,31 @@ TEST(CliReproduce, TinyBudgetProducesEveryPictureAndTable) {
   } else {
     EXPECT_NE(ok.out.find("gnuplot-nox"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace ncp
+
+namespace ncp {
+namespace {
+
+// Without gnuplot and ffmpeg on PATH the report and every data file are still written, and
+// the output names the package to install.
+TEST(CliReproduce, WithoutToolsWritesTheDataAndSaysWhatToInstall) {
+  test::TempDir dir;
+  const std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", (dir / "no-tools").c_str(), 1);
+  const auto r = test::run_cli("reproduce --tiny --tasks parking --no-filter-study --out " +
+                               (dir / "out").string());
+  ::setenv("PATH", saved.c_str(), 1);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("install the Debian package gnuplot-nox"), std::string::npos) << r.out;
+  const auto html = slurp(dir / "out/report.html");
+  EXPECT_NE(html.find("gnuplot-nox"), std::string::npos);
+  EXPECT_NE(html.find("ffmpeg"), std::string::npos);
+  expect_csv_header(dir / "out/parking/best/activity.csv", "step,obs0,", 1);
+  expect_csv_header(dir / "out/parking/curves.csv", "iteration,median,min,max", 1);
+  EXPECT_FALSE(fs::exists(dir / "out/parking/best/activity.png"));
 }
 
 }  // namespace
