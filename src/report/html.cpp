@@ -69,14 +69,19 @@ std::string table2(const ReportData& data) {
   std::string out =
       "<table>\n<tr><th rowspan=2>environment</th><th colspan=2>final return</th>"
       "<th colspan=2>average return over training</th><th colspan=2>success rate</th>"
-      "<th rowspan=2>this run: final return, all agents</th><th rowspan=2>this run: budget "
+      "<th rowspan=2>this run, all agents: final return; average over training</th><th "
+      "rowspan=2>this run: budget "
       "(agents &times; iterations, N, k)</th></tr>\n"
       "<tr><th>paper</th><th>this run</th><th>paper</th><th>this run</th><th>paper</th><th>this "
       "run</th></tr>\n";
   for (const auto& t : data.tasks) {
-    std::vector<double> finals;
-    for (const auto& a : t.result.agents) finals.push_back(a.final_mean);
+    std::vector<double> finals, averages;
+    for (const auto& a : t.result.agents) {
+      finals.push_back(a.final_mean);
+      averages.push_back(a.average_over_training);
+    }
     const auto all = summarize(finals);
+    const auto all_average = summarize(averages);
     const bool any = t.result.success_rate > 0;
     const int decimals = t.task.name == "parking" ? 2 : 1;
     out += fmt::format(
@@ -92,8 +97,10 @@ std::string table2(const ReportData& data) {
             : "-",
         t.paper ? fmt::format("{:.0f}%", 100 * t.paper->success_rate) : "-",
         100 * t.result.success_rate, std::lround(t.result.success_rate * t.settings.agents),
-        t.settings.agents, mean_std(all.mean, all.std, decimals), t.settings.agents,
-        t.settings.iterations, t.settings.rollouts, t.settings.filter);
+        t.settings.agents,
+        mean_std(all.mean, all.std, decimals) + "; " +
+            mean_std(all_average.mean, all_average.std, decimals),
+        t.settings.agents, t.settings.iterations, t.settings.rollouts, t.settings.filter);
   }
   return out + "</table>\n";
 }
