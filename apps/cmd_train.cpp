@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <ctime>
 #include <csignal>
 #include <memory>
 #include <mutex>
@@ -133,6 +134,16 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
     fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
 }
 
+// runs/TASK-YYYYmmdd-HHMMSS: a long run is never kept only in memory.
+std::string default_out_dir(const std::string& task) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  return fmt::format("runs/{}-{}", task, stamp);
+}
+
 // Builds without MPI cannot take part in an MPI job; started by mpirun they would run R
 // unaware copies of the whole training writing to the same directory.
 #if defined(NCP_WITH_MPI)
@@ -143,13 +154,19 @@ struct Session {
 };
 #endif
 
-int train_command(const TrainCliOptions& o, const Session* session) {
+int train_command(TrainCliOptions& o, const Session* session) {
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   o.threads);
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
+  if (o.out.empty()) {
+    // Ranks could disagree on a time-stamped name.
+    if (session) throw Error("--out DIR is required when training under mpirun");
+    o.out = default_out_dir(task.name);
+    fmt::print("writing the run to {}\n", o.out);
+  }
   TrainOptions options;
   options.agents = o.agents;
   options.iterations = o.iterations;
@@ -179,7 +196,7 @@ int train_command(const TrainCliOptions& o, const Session* session) {
   if (result.interrupted) {
     fmt::print(stderr, "ncp: interrupted; the checkpoint in {} is consistent: continue with "
                        "the same command and --resume\n",
-               o.out.empty() ? std::string("(no --out given, nothing kept)") : o.out);
+               o.out);
     return 130;
   }
   print_summary(task, result, o.out);
@@ -194,7 +211,7 @@ int train_command(const TrainCliOptions& o, const Session* session) {
   return 0;
 }
 
-int train_command(const TrainCliOptions& o) {
+int train_command(TrainCliOptions o) {
   if (!distributed::launched_by_mpi()) return train_command(o, nullptr);
 #if defined(NCP_WITH_MPI)
   distributed::Session session;
@@ -225,7 +242,9 @@ void add_train_command(CLI::App& app, Action& action) {
   command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 4096));
   command->add_option("--seed", options->seed, "Seed of the run");
-  command->add_option("--out", options->out, "Directory for circuits, curves, checkpoints, summary");
+  command->add_option("--out", options->out,
+                      "Directory for circuits, curves, checkpoints, summary (default: "
+                      "runs/TASK-DATE-TIME)");
   command->add_flag("--resume", options->resume, "Continue the run in --out");
   command->footer(
 #if defined(NCP_WITH_MPI)

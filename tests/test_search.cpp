@@ -166,6 +166,16 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   for (const char* f : {"run.json", "summary.json", "best.ncp", "agent-00/curve.csv",
                         "agent-01/circuit.ncp", "agent-01/checkpoint.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / f)) << f;
+  // `ncp run` with the recorded seed repeats an agent's final evaluation exactly.
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
+  const auto& agent = summary["per_agent"][1];
+  const auto rerun = test::run_cli(
+      common.substr(std::string("train").size()).insert(0, "run") + "--circuit " +
+      (dir / "run" / "agent-01" / "circuit.ncp").string() + " --episodes " +
+      std::to_string(agent["final_episodes"].get<int>()) + " --seed " +
+      std::to_string(agent["final_seed"].get<std::uint64_t>()) + " --json");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  EXPECT_EQ(nlohmann::json::parse(rerun.out)["mean"].get<double>(), agent["final_mean"].get<double>());
   const auto again = test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
   EXPECT_NE(again.exit_code, 0);
   EXPECT_NE(again.err.find("holds another run"), std::string::npos) << again.err;

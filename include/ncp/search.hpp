@@ -83,6 +83,7 @@ struct AgentResult {
   int agent = 0;
   Circuit circuit;
   double final_mean = 0, final_std = 0;  // over the task's success.episodes fresh episodes
+  std::uint64_t final_seed = 0;          // `ncp run --seed` repeating that evaluation
   double average_over_training = 0;      // running mean of all objective estimates
   bool success = false;
   int iterations = 0;
@@ -129,6 +130,9 @@ class RandomSearchAgent {
   const AgentState& state() const { return state_; }
   Circuit circuit() const;  // with the current theta
   double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
+  // The seed whose episode_seeds() evaluate(.., salt) uses now: `ncp run --seed` with it
+  // repeats that evaluation exactly.
+  std::uint64_t evaluation_seed(std::uint64_t salt) const;
 
  private:
   double estimate(std::span<const double> theta);

@@ -104,12 +104,14 @@ double RandomSearchAgent::estimate(std::span<const double> theta) {
   return f;
 }
 
+std::uint64_t RandomSearchAgent::evaluation_seed(std::uint64_t salt) const {
+  return derive_seed(seed_, {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)});
+}
+
 double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std_out) const {
   const Circuit c = circuit();
   const Evaluator evaluator(task_, c, environment_);
-  const auto seeds = episode_seeds(
-      derive_seed(seed_, {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)}),
-      episodes);
+  const auto seeds = episode_seeds(evaluation_seed(salt), episodes);
   const auto results = run(evaluator, seeds);
   const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
                                                                    : training_returns(results));

@@ -223,6 +223,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     if (keep) save_agent(o.out_dir, s, r.circuit);
     if (s.iteration < iterations) return;
     r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
+    r.final_seed = agent->evaluation_seed(1);
     r.success = r.final_mean >= task.success.threshold;
   });
   result.interrupted = interrupted;
@@ -246,6 +247,8 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
                            {"final_mean", r.final_mean},
                            {"final_std", r.final_std},
                            {"final_episodes", task.success.episodes},
+                           {"final_seed", r.final_seed},
+                           {"final_return", task.success.on_environment_return ? "environment" : "training"},
                            {"average_over_training", r.average_over_training},
                            {"success", r.success},
                            {"iterations", r.iterations},

@@ -80,15 +80,15 @@ def test_the_gil_is_released_while_cpp_rollouts_run():
     thread.start()
     try:
         start = time.monotonic()
-        ncp.train("mountaincar-gym", agents=2, iterations=200, seed=3, overrides=SMALL)
+        # Long enough (about 0.4 s on a quiet machine) for many 5 ms ticks.
+        ncp.train("mountaincar-gym", agents=2, iterations=1500, seed=3, overrides=SMALL)
         end = time.monotonic()
     finally:
         done.set()
         thread.join()
     during = [t for t in ticks if start < t < end]
     # The Python thread kept ticking during training (with the GIL held it could not at all).
-    assert end - start > 0.1
-    assert len(during) >= 3
+    assert len(during) >= 3, f"{len(during)} ticks in {end - start:.3f} s of training"
 
 
 def test_bad_options_raise_ncp_errors():
