@@ -11,9 +11,10 @@ cmake -S . -B build -G Ninja -DNCP_WERROR=ON -DCMAKE_BUILD_TYPE=Release >/dev/nu
 cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 900
 
+# MPI runs are covered by the release build; Open MPI's own allocations are not ASan-clean.
 echo "== AddressSanitizer + UBSan build =="
 cmake -S . -B build-asan -G Ninja -DNCP_WERROR=ON -DNCP_SANITIZE=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNCP_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNCP_BUILD_BENCH=OFF -DNCP_WITH_MPI=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 1800
