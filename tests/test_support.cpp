@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ncp/error.hpp"
+
 namespace ncp::test {
 
 TempDir::TempDir() {
@@ -22,6 +24,15 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 void write_file(const std::filesystem::path& path, const std::string& text) {

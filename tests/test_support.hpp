@@ -2,6 +2,7 @@
 // Helpers shared by the tests: paths of the reference data, temporary directories, and
 // running the real `ncp` binary.
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace ncp::test {
@@ -24,6 +25,9 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The message of the ncp::Error that `f` throws, or "no error".
+std::string error_of(const std::function<void()>& f);
 
 void write_file(const std::filesystem::path& path, const std::string& text);
 

@@ -5,18 +5,12 @@
 
 #include "ncp/error.hpp"
 #include "ncp/task.hpp"
+#include "test_support.hpp"
 
 namespace ncp {
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 TEST(Task, MountainCarPresetHasThePapersSettings) {
   const Task t = load_task("mountaincar-gym");
