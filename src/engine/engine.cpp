@@ -151,10 +151,14 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
       den0 += weight;
     }
     d.den0.push_back(den0);
-    // Excitatory synapses first: the kernels skip their (zero) numerator term.
+    // Synapses from constant sources first (their denominators are computed once per
+    // environment step); within each group excitatory ones first (no numerator term).
     auto chemical = in.chemical[i];
     std::stable_partition(chemical.begin(), chemical.end(),
                           [](const Synapse* s) { return s->kind == SynapseKind::excitatory; });
+    const auto varying = std::stable_partition(
+        chemical.begin(), chemical.end(), [&](const Synapse* s) { return !integrated[s->source]; });
+    d.chem_vary.push_back(static_cast<int>(d.chem_src.size() + (varying - chemical.begin())));
     for (const Synapse* s : chemical) {
       d.chem_src.push_back(s->source);
       d.chem_a.push_back(-s->sigma * log2e);
@@ -165,14 +169,24 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
     d.chem_begin.push_back(static_cast<int>(d.chem_src.size()));
     d.gap_begin.push_back(static_cast<int>(d.gap_other.size()));
   }
-  d.program = {d.neurons,          static_cast<int>(d.integrated.size()),
-               d.options.unfolds,  d.integrated.data(),
-               d.cm_dt.data(),     d.leak.data(),
-               d.den0.data(),      d.chem_begin.data(),
-               d.chem_src.data(),  d.chem_a.data(),
-               d.chem_b.data(),    d.chem_w.data(),
-               d.chem_we.data(),   d.gap_begin.data(),
-               d.gap_other.data(), d.gap_w.data()};
+  auto& p = d.program;
+  p.neurons = d.neurons;
+  p.integrated_count = static_cast<int>(d.integrated.size());
+  p.unfolds = d.options.unfolds;
+  p.integrated = d.integrated.data();
+  p.cm_dt = d.cm_dt.data();
+  p.leak = d.leak.data();
+  p.den0 = d.den0.data();
+  p.chem_begin = d.chem_begin.data();
+  p.chem_vary = d.chem_vary.data();
+  p.chem_src = d.chem_src.data();
+  p.chem_a = d.chem_a.data();
+  p.chem_b = d.chem_b.data();
+  p.chem_w = d.chem_w.data();
+  p.chem_we = d.chem_we.data();
+  p.gap_begin = d.gap_begin.data();
+  p.gap_other = d.gap_other.data();
+  p.gap_w = d.gap_w.data();
 }
 
 // The neuron-per-lane tables of the AVX-512 single-rollout kernel, from the batched ones.
@@ -180,11 +194,14 @@ void compile_registers(CompiledData& d) {
   const int m = static_cast<int>(d.integrated.size());
   d.fits_registers = d.neurons <= kRegisterNeurons && m <= kRegisterLanes;
   if (!d.fits_registers) return;
-  int chem_slots = 0, gap_slots = 0;
+  // Slots [0, fixed_slots) hold each lane's constant-source synapses, the rest its others.
+  int fixed_slots = 0, varying_slots = 0, gap_slots = 0;
   for (int j = 0; j < m; ++j) {
-    chem_slots = std::max(chem_slots, d.chem_begin[j + 1] - d.chem_begin[j]);
+    fixed_slots = std::max(fixed_slots, d.chem_vary[j] - d.chem_begin[j]);
+    varying_slots = std::max(varying_slots, d.chem_begin[j + 1] - d.chem_vary[j]);
     gap_slots = std::max(gap_slots, d.gap_begin[j + 1] - d.gap_begin[j]);
   }
+  const int chem_slots = fixed_slots + varying_slots;
   constexpr auto lanes = static_cast<std::size_t>(kRegisterLanes);
   const auto chem_size = static_cast<std::size_t>(chem_slots) * lanes;
   const auto gap_size = static_cast<std::size_t>(gap_slots) * lanes;
@@ -210,7 +227,8 @@ void compile_registers(CompiledData& d) {
     d.reg_leak[lane] = d.leak[lane];
     d.reg_den0[lane] = d.den0[lane];
     for (int k = d.chem_begin[j]; k < d.chem_begin[j + 1]; ++k) {
-      const auto at = static_cast<std::size_t>(k - d.chem_begin[j]) * lanes + lane;
+      const int slot = k < d.chem_vary[j] ? k - d.chem_begin[j] : fixed_slots + k - d.chem_vary[j];
+      const auto at = static_cast<std::size_t>(slot) * lanes + lane;
       d.reg_chem_index[at] = d.chem_src[k];
       d.reg_a[at] = d.chem_a[k];
       d.reg_b[at] = d.chem_b[k];
@@ -227,6 +245,7 @@ void compile_registers(CompiledData& d) {
   }
   auto& r = d.registers;
   r.unfolds = d.options.unfolds;
+  r.fixed_slots = fixed_slots;
   r.chem_slots = chem_slots;
   r.gap_slots = gap_slots;
   r.self_index = d.reg_self.data();

@@ -123,62 +123,113 @@ inline V synapse_denominator(V a, V v, V b) {
   return V::set(1.0) + exp2(V::fma(a, v, b));
 }
 
-// One solver step of B blocks at once (B small: the parameters are loaded once per step
-// for all of them, and the blocks give the core independent work to overlap). Two phases:
-// first every synapse's denominator q (long chains of operations, but independent of each
-// other, so the core overlaps many), then per neuron the short accumulations.
+// Where the kernels keep things in `scratch`, for a group of B blocks of L lanes.
+template <int B, int L>
+struct ScratchLayout {
+  const Program& p;
+  double* scratch;
+  double* next(int b, int j) const {  // [B][m][L]
+    return scratch + (static_cast<long>(b) * p.integrated_count + j) * L;
+  }
+  // [m][3][B][L]: a neuron's constant-source sums (numerator, denominator, common factor).
+  double* fixed(int j, int part, int b) const {
+    return scratch + static_cast<long>(B) * p.integrated_count * L +
+           ((static_cast<long>(j) * 3 + part) * B + b) * L;
+  }
+  double* q(int k, int b) const {  // [chemical][B][L]
+    return scratch + 4L * B * p.integrated_count * L + (static_cast<long>(k) * B + b) * L;
+  }
+};
+
+// The denominators q of chemical synapses [begin, end), for every lane of B blocks.
 template <class V, int B>
-inline void step_blocks(const Program& p, double* state, double* scratch) {
-  constexpr int L = V::lanes;
-  const long block = static_cast<long>(p.neurons) * L;
-  const int chemical = p.chem_begin[p.integrated_count];
-  double* next = scratch;                                               // [B][m][L]
-  double* q = scratch + static_cast<long>(B) * p.integrated_count * L;  // [chemical][B][L]
-  for (int k = 0; k < chemical; ++k) {
-    const double* source = state + static_cast<long>(p.chem_src[k]) * L;
+inline void store_denominators(const Program& p, const double* state,
+                               const ScratchLayout<B, V::lanes>& at, int begin, int end) {
+  const long block = static_cast<long>(p.neurons) * V::lanes;
+  for (int k = begin; k < end; ++k) {
+    const double* source = state + static_cast<long>(p.chem_src[k]) * V::lanes;
     const V a = V::set(p.chem_a[k]), bias = V::set(p.chem_b[k]);
     for (int b = 0; b < B; ++b)
-      V::store(q + (static_cast<long>(k) * B + b) * L,
-               synapse_denominator(a, V::load(source + b * block), bias));
+      V::store(at.q(k, b), synapse_denominator(a, V::load(source + b * block), bias));
   }
+}
+
+// Adds chemical synapses [begin, end) (denominators already stored) to the sums of B blocks.
+template <class V, int B>
+inline void add_synapses(const Program& p, const ScratchLayout<B, V::lanes>& at, int begin, int end,
+                         NeuronSums<V> (&s)[B]) {
+  for (int k = begin; k < end; ++k) {
+    const V w = V::set(p.chem_w[k]), we = V::set(p.chem_we[k]);
+    const bool excitatory = p.chem_we[k] == 0.0;
+    for (int b = 0; b < B; ++b) add_synapse(s[b], V::load(at.q(k, b)), w, we, excitatory);
+    if ((k - begin) % kRescaleEvery == kRescaleEvery - 1)
+      for (int b = 0; b < B; ++b) rescale(s[b]);
+  }
+}
+
+// Once per environment step: the effect of the synapses from constant sources. The update of
+// add_synapse is linear in (num, den, common), so starting from (num0, den0, 1) these synapses
+// lead to (num0 Qf + Nf, den0 Qf + Df, Qf), where (Nf, Df, Qf) is where they lead (0, 0, 1).
+// Stored: Nf, den0 Qf + Df and Qf, scaled so that Qf is in [1, 2).
+template <class V, int B>
+inline void store_fixed_sums(const Program& p, const double* state,
+                             const ScratchLayout<B, V::lanes>& at) {
+  for (int j = 0; j < p.integrated_count; ++j) {
+    store_denominators<V, B>(p, state, at, p.chem_begin[j], p.chem_vary[j]);
+    NeuronSums<V> s[B];
+    for (int b = 0; b < B; ++b) s[b] = {V::set(0.0), V::set(0.0), V::set(1.0)};
+    add_synapses<V, B>(p, at, p.chem_begin[j], p.chem_vary[j], s);
+    for (int b = 0; b < B; ++b) {
+      s[b].den = V::fma(V::set(p.den0[j]), s[b].common, s[b].den);
+      rescale(s[b]);
+      V::store(at.fixed(j, 0, b), s[b].num);
+      V::store(at.fixed(j, 1, b), s[b].den);
+      V::store(at.fixed(j, 2, b), s[b].common);
+    }
+  }
+}
+
+// One solver step of B blocks at once (B small: the parameters are loaded once per step
+// for all of them, and the blocks give the core independent work to overlap). Two phases:
+// first every varying-source synapse's denominator q (long chains of operations, but
+// independent of each other, so the core overlaps many), then per neuron the short
+// accumulations.
+template <class V, int B>
+inline void step_blocks(const Program& p, double* state, const ScratchLayout<B, V::lanes>& at) {
+  constexpr int L = V::lanes;
+  const long block = static_cast<long>(p.neurons) * L;
+  for (int j = 0; j < p.integrated_count; ++j)
+    store_denominators<V, B>(p, state, at, p.chem_vary[j], p.chem_begin[j + 1]);
   for (int j = 0; j < p.integrated_count; ++j) {
     const double* self = state + static_cast<long>(p.integrated[j]) * L;
     const V cm_dt = V::set(p.cm_dt[j]), leak = V::set(p.leak[j]);
-    NeuronSums<V> s[B];
-    for (int b = 0; b < B; ++b) {
-      s[b].num = V::fma(cm_dt, V::load(self + b * block), leak);
-      s[b].den = V::set(p.den0[j]);
-      s[b].common = V::set(1.0);
-    }
-    // Gap junctions first, while the common denominator is still 1.
+    V num[B];
+    for (int b = 0; b < B; ++b) num[b] = V::fma(cm_dt, V::load(self + b * block), leak);
     for (int k = p.gap_begin[j]; k < p.gap_begin[j + 1]; ++k) {
       const double* other = state + static_cast<long>(p.gap_other[k]) * L;
       const V w = V::set(p.gap_w[k]);
-      for (int b = 0; b < B; ++b) s[b].num = V::fma(w, V::load(other + b * block), s[b].num);
+      for (int b = 0; b < B; ++b) num[b] = V::fma(w, V::load(other + b * block), num[b]);
     }
-    // Chemical synapses, excitatory ones (E = 0) first.
-    const int first = p.chem_begin[j];
-    for (int k = first; k < p.chem_begin[j + 1]; ++k) {
-      const V w = V::set(p.chem_w[k]), we = V::set(p.chem_we[k]);
-      const bool excitatory = p.chem_we[k] == 0.0;
-      for (int b = 0; b < B; ++b)
-        add_synapse(s[b], V::load(q + (static_cast<long>(k) * B + b) * L), w, we, excitatory);
-      if ((k - first) % kRescaleEvery == kRescaleEvery - 1)
-        for (int b = 0; b < B; ++b) rescale(s[b]);
+    NeuronSums<V> s[B];
+    for (int b = 0; b < B; ++b) {
+      const V common = V::load(at.fixed(j, 2, b));
+      s[b] = {V::fma(num[b], common, V::load(at.fixed(j, 0, b))), V::load(at.fixed(j, 1, b)),
+              common};
     }
-    for (int b = 0; b < B; ++b)
-      V::store(next + (static_cast<long>(b) * p.integrated_count + j) * L, s[b].num / s[b].den);
+    add_synapses<V, B>(p, at, p.chem_vary[j], p.chem_begin[j + 1], s);
+    for (int b = 0; b < B; ++b) V::store(at.next(b, j), s[b].num / s[b].den);
   }
   // Jacobi: every neuron read the old potentials; now write the new ones.
   for (int b = 0; b < B; ++b)
     for (int j = 0; j < p.integrated_count; ++j)
-      V::store(state + b * block + static_cast<long>(p.integrated[j]) * L,
-               V::load(next + (static_cast<long>(b) * p.integrated_count + j) * L));
+      V::store(state + b * block + static_cast<long>(p.integrated[j]) * L, V::load(at.next(b, j)));
 }
 
 template <class V, int B>
 inline void advance_group(const Program& p, double* state, double* scratch) {
-  for (int u = 0; u < p.unfolds; ++u) step_blocks<V, B>(p, state, scratch);
+  const ScratchLayout<B, V::lanes> at{p, scratch};
+  store_fixed_sums<V, B>(p, state, at);
+  for (int u = 0; u < p.unfolds; ++u) step_blocks<V, B>(p, state, at);
 }
 
 // All unfolds of `blocks` blocks, in groups of up to kMaxGroup blocks (one scratch serves

@@ -57,20 +57,28 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   const __m512i back_low = load_index(r.back_index), back_high = load_index(r.back_index + 8);
   const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
   const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
-  for (int u = 0; u < r.unfolds; ++u) {
-    NeuronSums<V512> sums{V512::fma(cm_dt, pick(low, r.self_index, high), leak), den0,
-                          V512::set(1.0)};
-    for (int g = 0; g < r.gap_slots; ++g) {
-      const long at = static_cast<long>(g) * kRegisterLanes;
-      sums.num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), sums.num);
-    }
-    for (int s = 0; s < r.chem_slots; ++s) {
+  const auto add_slots = [&](NeuronSums<V512>& sums, int begin, int end) {
+    for (int s = begin; s < end; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanes;
       const V512 q = synapse_denominator(
           V512::load(r.chem_a + at), pick(low, r.chem_index + at, high), V512::load(r.chem_b + at));
       add_synapse(sums, q, V512::load(r.chem_w + at), V512::load(r.chem_we + at), false);
-      if (s % kRescaleEvery == kRescaleEvery - 1) rescale(sums);
+      if ((s - begin) % kRescaleEvery == kRescaleEvery - 1) rescale(sums);
     }
+  };
+  // Constant sources, once per environment step, as store_fixed_sums() does.
+  NeuronSums<V512> fixed{V512::set(0.0), V512::set(0.0), V512::set(1.0)};
+  add_slots(fixed, 0, r.fixed_slots);
+  fixed.den = V512::fma(den0, fixed.common, fixed.den);
+  rescale(fixed);
+  for (int u = 0; u < r.unfolds; ++u) {
+    V512 num = V512::fma(cm_dt, pick(low, r.self_index, high), leak);
+    for (int g = 0; g < r.gap_slots; ++g) {
+      const long at = static_cast<long>(g) * kRegisterLanes;
+      num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), num);
+    }
+    NeuronSums<V512> sums{V512::fma(num, fixed.common, fixed.num), fixed.den, fixed.common};
+    add_slots(sums, r.fixed_slots, r.chem_slots);
     const V512 next = sums.num / sums.den;
     low = _mm512_mask_permutexvar_pd(low, mask_low, back_low, next.x);
     high = _mm512_mask_permutexvar_pd(high, mask_high, back_high, next.x);

@@ -13,8 +13,11 @@
 namespace ncp::engine {
 
 // The batched kernels' view: integrated neurons in order, each with its incoming chemical
-// synapses (CSR, excitatory ones first) and gap junctions. Synapse k into neuron j has the
-// conductance g = w[k] / (1 + 2^(a[k] v_src + b[k])), a = -sigma log2(e), b = sigma mu
+// synapses (CSR) and gap junctions. A neuron's chemical synapses [chem_begin[j], chem_vary[j])
+// come from neurons that keep their potential through an environment step (clamped sensory
+// neurons, held ones): their denominators are computed once per environment step, not once
+// per unfold. Within each of the two groups excitatory synapses come first. Synapse k into neuron j
+// has the conductance g = w[k] / (1 + 2^(a[k] v_src + b[k])), a = -sigma log2(e), b = sigma mu
 // log2(e), and we[k] = w[k] E[k] (E the reversal potential; 0 for excitatory synapses).
 struct Program {
   int neurons = 0;
@@ -25,6 +28,7 @@ struct Program {
   const double* leak = nullptr;     // G_leak V_leak
   const double* den0 = nullptr;     // C_m / dt + G_leak + sum of gap-junction weights
   const int* chem_begin = nullptr;  // integrated_count + 1 offsets
+  const int* chem_vary = nullptr;   // integrated_count offsets: first synapse of a varying source
   const int* chem_src = nullptr;
   const double* chem_a = nullptr;
   const double* chem_b = nullptr;
@@ -44,7 +48,8 @@ inline constexpr int kRegisterLanes = 8;
 inline constexpr int kRegisterNeurons = 16;
 struct RegisterProgram {
   int unfolds = 0;
-  int chem_slots = 0;
+  int fixed_slots = 0;  // slots [0, fixed_slots): synapses from constant sources
+  int chem_slots = 0;   // all slots, fixed ones included
   int gap_slots = 0;
   const std::int64_t* self_index = nullptr;  // [8]: potential index of each lane's neuron
   const double* cm_dt = nullptr;             // [8]
@@ -71,7 +76,7 @@ struct CompiledData {
 
   std::vector<int> integrated;
   std::vector<double> cm_dt, leak, den0;
-  std::vector<int> chem_begin, chem_src;
+  std::vector<int> chem_begin, chem_vary, chem_src;
   std::vector<double> chem_a, chem_b, chem_w, chem_we;
   std::vector<int> gap_begin, gap_other;
   std::vector<double> gap_w;
@@ -86,9 +91,11 @@ struct CompiledData {
 // Batched kernels. `state` holds `blocks` blocks of neurons x L doubles (lane fastest);
 // `scratch` holds scratch_doubles(program, L) doubles. L = 1 (scalar), 4 (avx2), 8 (avx512).
 inline constexpr int kMaxGroup = 3;  // blocks a kernel steps together
+// Per block: the next potentials (one per integrated neuron), the constant-source sums (three
+// per integrated neuron) and one denominator per chemical synapse.
 inline std::size_t scratch_doubles(const Program& p, int lanes) {
   return static_cast<std::size_t>(kMaxGroup) *
-         static_cast<std::size_t>(p.integrated_count + p.chem_begin[p.integrated_count]) *
+         static_cast<std::size_t>(4 * p.integrated_count + p.chem_begin[p.integrated_count]) *
          static_cast<std::size_t>(lanes);
 }
 void advance_scalar(const Program& program, double* state, double* scratch, int blocks);
