@@ -18,19 +18,20 @@ const std::string kTrain =
     std::string(NCP_CLI) +
     " train mountaincar-gym --set horizon=300 --set objective.rollouts=8 --set objective.filter=4 "
     "--set search.eval_interval=5 --set search.eval_episodes=4 --set success.episodes=10 "
-    "--agents 2 --iterations 400 --seed 9 --threads 2";
+    "--agents 2 --iterations 1500 --seed 9 --threads 2";
 
 nlohmann::json summary(const std::filesystem::path& dir) {
   return nlohmann::json::parse(std::ifstream(dir / "summary.json"));
 }
 
-// Starts the run, sends `signal` `delay` seconds after the run directory appeared (by then
-// the signal handlers are installed), returns the exit code.
+// Starts the run, sends `signal` `delay` seconds after the first checkpoint appeared (the
+// run is then under way, with its signal handlers installed, and far from its end), returns
+// the exit code.
 int run_and_signal(const std::filesystem::path& out, const char* signal, double delay) {
-  const std::string run_file = (out / "run.json").string();
+  const std::string checkpoint = (out / "agent-00" / "checkpoint.json").string();
   const std::string script = "( " + kTrain + " --out " + out.string() +
-                             " >/dev/null 2>&1 & pid=$!; for i in $(seq 600); do [ -e " +
-                             run_file + " ] && break; sleep 0.05; done; sleep " +
+                             " >/dev/null 2>&1 & pid=$!; for i in $(seq 3000); do [ -e " +
+                             checkpoint + " ] && break; sleep 0.01; done; sleep " +
                              std::to_string(delay) + "; kill -" + signal +
                              " $pid; wait $pid; exit $? )";
   const int status = std::system(script.c_str());
@@ -63,7 +64,7 @@ test::TempDir* Interrupt::reference_ = nullptr;
 TEST_F(Interrupt, CtrlCThenResume) {
   test::TempDir dir;
   const auto out = dir / "run";
-  const int code = run_and_signal(out, "INT", 0.4);
+  const int code = run_and_signal(out, "INT", 0.1);
   if (code == 0) GTEST_SKIP() << "the run finished before the signal; nothing was interrupted";
   EXPECT_EQ(code, 130);
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
@@ -74,7 +75,7 @@ TEST_F(Interrupt, CtrlCThenResume) {
 TEST_F(Interrupt, KillNineThenResume) {
   test::TempDir dir;
   const auto out = dir / "run";
-  const int code = run_and_signal(out, "9", 0.6);
+  const int code = run_and_signal(out, "9", 0.2);
   if (code == 0) GTEST_SKIP() << "the run finished before the signal; nothing was interrupted";
   // Whatever was on disk at the kill is consistent: every checkpoint parses.
   for (const char* agent : {"agent-00", "agent-01"}) {
