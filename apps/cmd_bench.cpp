@@ -174,7 +174,8 @@ EstimateStats estimate_stats(const Task& task, const Circuit& circuit, Isa isa, 
           total / (static_cast<double>(o.estimates) * task.objective.rollouts)};
 }
 
-// The trainer's load: `agents` independent streams of estimates in parallel on `threads`.
+// The trainer's load: `agents` independent streams of estimates in parallel on `threads`, each
+// estimate one SIMD batch on its agent's thread, as train() runs them.
 double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa, int threads,
                                const BenchOptions& o) {
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -188,7 +189,7 @@ double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa
         for (const auto& r :
              evaluator.episodes(episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
                                               task.objective.rollouts),
-                                isa))
+                                isa, 1))
           steps[a] += r.steps;
     });
   });

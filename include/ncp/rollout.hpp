@@ -52,8 +52,12 @@ class Evaluator {
   // the batched SIMD engine; every result equals episode(seed) exactly, whatever the number
   // of threads.
   std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds) const;
-  // The same with a chosen kernel set (tests, benchmarks); results do not depend on it.
-  std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa) const;
+  // The same with a chosen kernel set (tests, benchmarks) and at most `max_workers` batches
+  // run in parallel (0: as many as there are threads). Results depend on neither. Callers that
+  // already keep every thread busy (the trainer's parallel agents) pass 1: splitting an
+  // estimate's 20 rollouts over two batches leaves SIMD lanes empty.
+  std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa,
+                                      int max_workers = 0) const;
   // The episode on the scalar reference solver (ncp::Solver with std::exp), for validation.
   EpisodeResult reference_episode(std::uint64_t seed, const StepObserver& observer = {}) const;
 

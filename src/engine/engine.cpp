@@ -161,8 +161,9 @@ void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in
     d.chem_vary.push_back(static_cast<int>(d.chem_src.size() + (varying - chemical.begin())));
     for (const Synapse* s : chemical) {
       d.chem_src.push_back(s->source);
-      d.chem_a.push_back(-s->sigma * log2e);
-      d.chem_b.push_back(s->sigma * kSynapseMu * log2e);
+      // Scaled by 16 (exactly) for the table exp: a v + b = 16 x, where q = 1 + 2^x.
+      d.chem_a.push_back(-16 * s->sigma * log2e);
+      d.chem_b.push_back(16 * s->sigma * kSynapseMu * log2e);
       d.chem_w.push_back(s->weight);
       d.chem_we.push_back(s->weight * s->reversal());
     }
@@ -211,8 +212,8 @@ void compile_registers(CompiledData& d) {
   d.reg_den0.assign(lanes, 1.0);  // unused lanes compute 0 / 1 and are never written back
   d.reg_chem_index.assign(chem_size, 0);
   d.reg_a.assign(chem_size, 0.0);
-  // Padding: a = 0 and b = -1000 give a denominator of exactly 1 (the exponent is clamped to
-  // -60, and 1 + 2^-60 rounds to 1), w = 0: the sums stay unchanged bit for bit.
+  // Padding: a = 0 and b = -1000 give a denominator of exactly 1 (16 x is clamped to -960,
+  // and 1 + 2^-60 rounds to 1), w = 0: the sums stay unchanged bit for bit.
   d.reg_b.assign(chem_size, -1000.0);
   d.reg_w.assign(chem_size, 0.0);
   d.reg_we.assign(chem_size, 0.0);

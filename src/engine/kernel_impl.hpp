@@ -4,11 +4,11 @@
 // internal linkage, so no code compiled for one ISA can be picked by the linker for another.
 //
 // V provides: lanes, set, load, store, +, -, *, /, fma(a, b, c) = a*b + c rounded once,
-// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even), add_exponent(p,
-// kd), which adds the integer held in the low mantissa bits of kd to p's binary exponent, and
-// inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel units are
-// compiled with -ffp-contract=off, so no compiler fuses a multiply and an add differently on
-// different ISAs.
+// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even),
+// table_power(kd) = 2^(n >> 4) kExpTable[n & 15] for the integer n held in the low mantissa
+// bits of kd, and inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel
+// units are compiled with -ffp-contract=off, so no compiler fuses a multiply and an add differently
+// on different ISAs.
 #include "engine/program.hpp"
 
 #ifndef NCP_ENGINE_EXP_DEGREE
@@ -18,74 +18,60 @@
 namespace ncp::engine {
 namespace {  // NOLINT: deliberately one private copy per kernel translation unit
 
-// Minimax polynomials (relative error) for 2^f on [-1/2, 1/2], computed by
-// bench/exp_coefficients.py (Remez exchange in 60-digit arithmetic, rounded to double).
-// Error of the polynomial alone with these double coefficients: degree 8: 7.7e-13,
-// degree 9: 1.4e-14, degree 10: 2.8e-16. The measured error of the whole engine_exp2 is in
-// docs/performance.md.
-template <int Degree>
-struct ExpPolynomial;
-template <>
-struct ExpPolynomial<8> {
-  static constexpr double c[9] = {
-      0x1.ffffffffff7a3p-1,  0x1.62e42fef8615ep-1,  0x1.ebfbdff9319e1p-3,
-      0x1.c6b08dd46d38fp-5,  0x1.3b2ab5c529311p-7,  0x1.5d87483855455p-10,
-      0x1.430acca32fd76p-13, 0x1.00dad250bededp-16, 0x1.61afced541895p-20,
-  };
+// 2^x is computed as 2^(n/16) 2^(f/16) with n = round(16 x) and f = 16 x - n in [-1/2, 1/2]:
+// 2^(n/16) = 2^(n >> 4) T[n & 15] from a 16-entry table (one permute on AVX-512), and
+// 2^(f/16) by a degree-5 minimax polynomial (relative error) computed by
+// bench/exp_coefficients.py 5 16 (Remez exchange in 60-digit arithmetic, rounded to double).
+// Error of the polynomial alone with these double coefficients: 4.5e-15; the measured error
+// of the whole engine_exp2 is in docs/performance.md.
+inline constexpr int kExpTableSize = 16;
+alignas(64) inline constexpr double kExpTable[kExpTableSize] = {
+    0x1.0000000000000p+0, 0x1.0b5586cf9890fp+0, 0x1.172b83c7d517bp+0, 0x1.2387a6e756238p+0,
+    0x1.306fe0a31b715p+0, 0x1.3dea64c123422p+0, 0x1.4bfdad5362a27p+0, 0x1.5ab07dd485429p+0,
+    0x1.6a09e667f3bcdp+0, 0x1.7a11473eb0187p+0, 0x1.8ace5422aa0dbp+0, 0x1.9c49182a3f090p+0,
+    0x1.ae89f995ad3adp+0, 0x1.c199bdd85529cp+0, 0x1.d5818dcfba487p+0, 0x1.ea4afa2a490dap+0,
 };
-template <>
-struct ExpPolynomial<9> {
-  static constexpr double c[10] = {
-      0x1.0000000000039p+0,  0x1.62e42fefa3752p-1,  0x1.ebfbdff81570dp-3,  0x1.c6b08d70d2003p-5,
-      0x1.3b2ab72a1098dp-7,  0x1.5d87fd9011eeep-10, 0x1.43088fca9a183p-13, 0x1.ffce24611c0dap-17,
-      0x1.63edf1058a76ep-20, 0x1.b3f421492867dp-24,
-  };
+inline constexpr double kExpPolynomial[6] = {
+    0x1.0000000000014p+0,  0x1.62e42fefa397bp-5,  0x1.ebfbdff55592dp-11,
+    0x1.c6b08d76a9685p-17, 0x1.3b2c9b8648fc0p-23, 0x1.5d867e9c56fc2p-30,
 };
-template <>
-struct ExpPolynomial<10> {
-  static constexpr double c[11] = {
-      0x1.0000000000000p+0,  0x1.62e42fefa3a17p-1,  0x1.ebfbdff82c3b9p-3,  0x1.c6b08d703d48ap-5,
-      0x1.3b2ab6fbde0f7p-7,  0x1.5d87fe9cc5d6fp-10, 0x1.4309126056718p-13, 0x1.ffcb55e82f22cp-17,
-      0x1.62c157ee59177p-20, 0x1.b6740fc28f781p-24, 0x1.e3991e644e6abp-28,
-  };
-};
-inline constexpr int kExpDegree = NCP_ENGINE_EXP_DEGREE;
 
-// The argument is clamped to [-60, 60]: below, 1 + 2^t rounds to exactly 1 anyway; above, a
-// synapse's conductance w / (1 + 2^t) is below 1e-18 w, under half an ulp of any denominator
-// (which is at least C_m/dt + G_leak >= 0.15). It also keeps products of many such
-// denominators finite (see add_synapse).
+// The argument is clamped to [-60, 60] (16 x to [-960, 960]): below, 1 + 2^x rounds to
+// exactly 1 anyway; above, a synapse's conductance w / (1 + 2^x) is below 1e-18 w, under half
+// an ulp of any denominator (which is at least C_m/dt + G_leak >= 0.15). It also keeps
+// products of many such denominators finite (see add_synapse).
 inline constexpr double kExpClamp = 60.0;
+inline constexpr double kTableClamp = kExpClamp * kExpTableSize;
 // Adding 1.5 * 2^52 rounds to an integer (round to nearest even) held in the low bits.
 inline constexpr double kRoundShifter = 0x1.8p52;
+// (n << 48) & this = (n >> 4) << 52 (mod 2^64): the power of two to add to the exponent.
+inline constexpr unsigned long long kTableExponentMask = 0xfff0000000000000ULL;
 
-// Estrin's scheme: pairs (c0 + c1 f), (c2 + c3 f), ... combined with f^2, f^4, f^8. Two
-// operations more than Horner's rule, but 16 cycles of latency instead of 36: the kernels
-// are bound by how many such chains the core can keep in flight.
+// 2^(x) = scale * poly, from t = 16 x, for every lane.
 template <class V>
-inline V exp_polynomial(V f) {
-  static_assert(kExpDegree == 9, "Estrin's scheme below is written out for degree 9");
-  constexpr const double* c = ExpPolynomial<kExpDegree>::c;
+struct ExpParts {
+  V scale, poly;
+};
+template <class V>
+inline ExpParts<V> exp2_parts(V t) {
+  t = V::min(V::max(t, V::set(-kTableClamp)), V::set(kTableClamp));
+  const V kd = t + V::set(kRoundShifter);  // n in the low bits
+  const V f = t - V::round(t);             // exact, in [-1/2, 1/2]; round to nearest even
+  // (c0 + c1 f) + f^2 ((c2 + c3 f) + f^2 (c4 + c5 f)): one operation more than Horner's rule,
+  // 12 cycles of latency instead of 20 (the single-rollout kernel waits for them).
+  constexpr const double* c = kExpPolynomial;
   const V f2 = f * f;
-  const V f4 = f2 * f2;
-  const V f8 = f4 * f4;
   const V p01 = V::fma(V::set(c[1]), f, V::set(c[0]));
   const V p23 = V::fma(V::set(c[3]), f, V::set(c[2]));
   const V p45 = V::fma(V::set(c[5]), f, V::set(c[4]));
-  const V p67 = V::fma(V::set(c[7]), f, V::set(c[6]));
-  const V p89 = V::fma(V::set(c[9]), f, V::set(c[8]));
-  const V p03 = V::fma(p23, f2, p01);
-  const V p47 = V::fma(p67, f2, p45);
-  return V::fma(p89, f8, V::fma(p47, f4, p03));
+  return {V::table_power(kd), V::fma(V::fma(p45, f2, p23), f2, p01)};
 }
 
-// 2^t for every lane.
+// 2^x for every lane (docs and tests; the kernels fuse the last step into q, below).
 template <class V>
-inline V exp2(V t) {
-  t = V::min(V::max(t, V::set(-kExpClamp)), V::set(kExpClamp));
-  const V kd = t + V::set(kRoundShifter);  // the integer part, for the exponent
-  const V f = t - V::round(t);             // exact, in [-1/2, 1/2]; round to nearest even
-  return V::add_exponent(exp_polynomial(f), kd);
+inline V exp2(V x) {
+  const ExpParts<V> e = exp2_parts(x * V::set(kExpTableSize));
+  return e.scale * e.poly;
 }
 
 // The update of one neuron without a division per synapse. With a common denominator Q the
@@ -117,28 +103,30 @@ inline void rescale(NeuronSums<V>& s) {
 
 inline constexpr int kRescaleEvery = 8;
 
-// q = 1 + 2^(a v + b) for every lane.
+// q = 1 + 2^x for every lane, with a and b scaled by 16 so that a v + b = 16 x.
 template <class V>
 inline V synapse_denominator(V a, V v, V b) {
-  return V::set(1.0) + exp2(V::fma(a, v, b));
+  const ExpParts<V> e = exp2_parts(V::fma(a, v, b));
+  return V::fma(e.scale, e.poly, V::set(1.0));
 }
 
-// Where the kernels keep things in `scratch`, for a group of B blocks of L lanes.
+// Where the kernels keep things in `scratch`, for a group of B blocks of L lanes. Plain
+// pointers, not a reference to the Program: the vector stores may alias anything, and the
+// compiler would reload every field after each of them.
 template <int B, int L>
 struct ScratchLayout {
-  const Program& p;
-  double* scratch;
-  double* next(int b, int j) const {  // [B][m][L]
-    return scratch + (static_cast<long>(b) * p.integrated_count + j) * L;
-  }
-  // [m][3][B][L]: a neuron's constant-source sums (numerator, denominator, common factor).
+  double* start_;  // [m][B][L]: a neuron's numerator before its chemical synapses
+  double* fixed_;  // [m][3][B][L]: its constant-source sums (numerator, denominator, common)
+  double* q_;      // [chemical][B][L]: the synapses' denominators
+  ScratchLayout(const Program& p, double* scratch)
+      : start_(scratch),
+        fixed_(scratch + static_cast<long>(B) * p.integrated_count * L),
+        q_(scratch + 4L * B * p.integrated_count * L) {}
+  double* start(int j, int b) const { return start_ + (static_cast<long>(j) * B + b) * L; }
   double* fixed(int j, int part, int b) const {
-    return scratch + static_cast<long>(B) * p.integrated_count * L +
-           ((static_cast<long>(j) * 3 + part) * B + b) * L;
+    return fixed_ + ((static_cast<long>(j) * 3 + part) * B + b) * L;
   }
-  double* q(int k, int b) const {  // [chemical][B][L]
-    return scratch + 4L * B * p.integrated_count * L + (static_cast<long>(k) * B + b) * L;
-  }
+  double* q(int k, int b) const { return q_ + (static_cast<long>(k) * B + b) * L; }
 };
 
 // The denominators q of chemical synapses [begin, end), for every lane of B blocks.
@@ -190,17 +178,17 @@ inline void store_fixed_sums(const Program& p, const double* state,
 }
 
 // One solver step of B blocks at once (B small: the parameters are loaded once per step
-// for all of them, and the blocks give the core independent work to overlap). Two phases:
-// first every varying-source synapse's denominator q (long chains of operations, but
-// independent of each other, so the core overlaps many), then per neuron the short
-// accumulations.
+// for all of them, and the blocks give the core independent work to overlap). Jacobi in two
+// phases: the first reads the old potentials (every varying-source synapse's denominator q,
+// long chains of operations but independent of each other, and each neuron's starting
+// numerator with its gap junctions), the second writes the new ones (per neuron the short
+// accumulations, then one division).
 template <class V, int B>
 inline void step_blocks(const Program& p, double* state, const ScratchLayout<B, V::lanes>& at) {
   constexpr int L = V::lanes;
   const long block = static_cast<long>(p.neurons) * L;
-  for (int j = 0; j < p.integrated_count; ++j)
-    store_denominators<V, B>(p, state, at, p.chem_vary[j], p.chem_begin[j + 1]);
   for (int j = 0; j < p.integrated_count; ++j) {
+    store_denominators<V, B>(p, state, at, p.chem_vary[j], p.chem_begin[j + 1]);
     const double* self = state + static_cast<long>(p.integrated[j]) * L;
     const V cm_dt = V::set(p.cm_dt[j]), leak = V::set(p.leak[j]);
     V num[B];
@@ -210,24 +198,25 @@ inline void step_blocks(const Program& p, double* state, const ScratchLayout<B, 
       const V w = V::set(p.gap_w[k]);
       for (int b = 0; b < B; ++b) num[b] = V::fma(w, V::load(other + b * block), num[b]);
     }
+    for (int b = 0; b < B; ++b) V::store(at.start(j, b), num[b]);
+  }
+  for (int j = 0; j < p.integrated_count; ++j) {
     NeuronSums<V> s[B];
     for (int b = 0; b < B; ++b) {
       const V common = V::load(at.fixed(j, 2, b));
-      s[b] = {V::fma(num[b], common, V::load(at.fixed(j, 0, b))), V::load(at.fixed(j, 1, b)),
-              common};
+      s[b] = {V::fma(V::load(at.start(j, b)), common, V::load(at.fixed(j, 0, b))),
+              V::load(at.fixed(j, 1, b)), common};
     }
     add_synapses<V, B>(p, at, p.chem_vary[j], p.chem_begin[j + 1], s);
-    for (int b = 0; b < B; ++b) V::store(at.next(b, j), s[b].num / s[b].den);
+    double* self = state + static_cast<long>(p.integrated[j]) * L;
+    for (int b = 0; b < B; ++b) V::store(self + b * block, s[b].num / s[b].den);
   }
-  // Jacobi: every neuron read the old potentials; now write the new ones.
-  for (int b = 0; b < B; ++b)
-    for (int j = 0; j < p.integrated_count; ++j)
-      V::store(state + b * block + static_cast<long>(p.integrated[j]) * L, V::load(at.next(b, j)));
 }
 
 template <class V, int B>
-inline void advance_group(const Program& p, double* state, double* scratch) {
-  const ScratchLayout<B, V::lanes> at{p, scratch};
+inline void advance_group(const Program& program, double* state, double* scratch) {
+  const Program p = program;  // a local copy: the stores below cannot alias it
+  const ScratchLayout<B, V::lanes> at(p, scratch);
   store_fixed_sums<V, B>(p, state, at);
   for (int u = 0; u < p.unfolds; ++u) step_blocks<V, B>(p, state, at);
 }
@@ -259,9 +248,10 @@ struct Scalar {
   static Scalar min(Scalar a, Scalar b) { return {a.x < b.x ? a.x : b.x}; }
   static Scalar max(Scalar a, Scalar b) { return {a.x > b.x ? a.x : b.x}; }
   static Scalar round(Scalar a) { return {__builtin_roundeven(a.x)}; }
-  static Scalar add_exponent(Scalar p, Scalar kd) {
-    const auto bits = __builtin_bit_cast(unsigned long long, p.x) +
-                      (__builtin_bit_cast(unsigned long long, kd.x) << 52);
+  static Scalar table_power(Scalar kd) {
+    const auto n = __builtin_bit_cast(unsigned long long, kd.x);
+    const auto bits = __builtin_bit_cast(unsigned long long, kExpTable[n & 15]) +
+                      ((n << 48) & kTableExponentMask);
     return {__builtin_bit_cast(double, bits)};
   }
   static Scalar inverse_power_of_two(Scalar q) {

@@ -22,9 +22,13 @@ struct V256 {
   static V256 round(V256 a) {
     return {_mm256_round_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
   }
-  static V256 add_exponent(V256 p, V256 kd) {
-    const __m256i shifted = _mm256_slli_epi64(_mm256_castpd_si256(kd.x), 52);
-    return {_mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(p.x), shifted))};
+  static V256 table_power(V256 kd) {
+    const __m256i n = _mm256_castpd_si256(kd.x);
+    const __m256i index = _mm256_and_si256(n, _mm256_set1_epi64x(kExpTableSize - 1));
+    const __m256d table = _mm256_i64gather_pd(kExpTable, index, 8);
+    const __m256i exponent = _mm256_and_si256(
+        _mm256_slli_epi64(n, 48), _mm256_set1_epi64x(static_cast<long long>(kTableExponentMask)));
+    return {_mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(table), exponent))};
   }
   static V256 inverse_power_of_two(V256 q) {
     const __m256i exponent =

@@ -22,9 +22,14 @@ struct V512 {
   static V512 round(V512 a) {
     return {_mm512_roundscale_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
   }
-  static V512 add_exponent(V512 p, V512 kd) {
-    const __m512i shifted = _mm512_slli_epi64(_mm512_castpd_si512(kd.x), 52);
-    return {_mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(p.x), shifted))};
+  static V512 table_power(V512 kd) {
+    const __m512i n = _mm512_castpd_si512(kd.x);
+    // vpermt2pd picks by the low 4 bits of each index: n & 15.
+    const __m512d table =
+        _mm512_permutex2var_pd(_mm512_load_pd(kExpTable), n, _mm512_load_pd(kExpTable + 8));
+    const __m512i exponent = _mm512_and_si512(
+        _mm512_slli_epi64(n, 48), _mm512_set1_epi64(static_cast<long long>(kTableExponentMask)));
+    return {_mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(table), exponent))};
   }
   static V512 inverse_power_of_two(V512 q) {
     const __m512i exponent =

@@ -17,8 +17,9 @@ namespace ncp::engine {
 // come from neurons that keep their potential through an environment step (clamped sensory
 // neurons, held ones): their denominators are computed once per environment step, not once
 // per unfold. Within each of the two groups excitatory synapses come first. Synapse k into neuron j
-// has the conductance g = w[k] / (1 + 2^(a[k] v_src + b[k])), a = -sigma log2(e), b = sigma mu
-// log2(e), and we[k] = w[k] E[k] (E the reversal potential; 0 for excitatory synapses).
+// has the conductance g = w[k] / (1 + 2^((a[k] v_src + b[k]) / 16)), a = -16 sigma log2(e),
+// b = 16 sigma mu log2(e) (the factor 16 serves the table exp, kernel_impl.hpp), and
+// we[k] = w[k] E[k] (E the reversal potential; 0 for excitatory synapses).
 struct Program {
   int neurons = 0;
   int integrated_count = 0;
@@ -91,8 +92,8 @@ struct CompiledData {
 // Batched kernels. `state` holds `blocks` blocks of neurons x L doubles (lane fastest);
 // `scratch` holds scratch_doubles(program, L) doubles. L = 1 (scalar), 4 (avx2), 8 (avx512).
 inline constexpr int kMaxGroup = 3;  // blocks a kernel steps together
-// Per block: the next potentials (one per integrated neuron), the constant-source sums (three
-// per integrated neuron) and one denominator per chemical synapse.
+// Per block: a starting numerator and three constant-source sums per integrated neuron, and
+// one denominator per chemical synapse.
 inline std::size_t scratch_doubles(const Program& p, int lanes) {
   return static_cast<std::size_t>(kMaxGroup) *
          static_cast<std::size_t>(4 * p.integrated_count + p.chem_begin[p.integrated_count]) *

@@ -221,15 +221,16 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   return episodes(seeds, best_isa());
 }
 
-std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds,
-                                               Isa isa) const {
+std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
+                                               int max_workers) const {
   std::vector<EpisodeResult> results(seeds.size());
   if (seeds.empty()) return results;
   // Enough workers for the threads, each with about an equal share of the episodes; a
   // worker's share is its number of lanes (rounded up to whole SIMD blocks).
   const std::size_t width = static_cast<std::size_t>(block_lanes(isa));
   const std::size_t blocks = (seeds.size() + width - 1) / width;
-  const std::size_t workers = std::min(blocks, static_cast<std::size_t>(available_threads()));
+  const int threads = max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
+  const std::size_t workers = std::min(blocks, static_cast<std::size_t>(threads));
   const std::size_t quota = (seeds.size() + workers - 1) / workers;
   const int lanes = static_cast<int>((quota + width - 1) / width * width);
   std::atomic<std::size_t> next{0};
@@ -240,12 +241,16 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   if (workers == 1) {
     work();
   } else {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, workers, 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          for (std::size_t w = range.begin(); w != range.end(); ++w) work();
-        },
-        tbb::simple_partitioner());
+    // Isolated: while waiting for its workers this thread must not pick up unrelated tasks
+    // (another agent's whole run, when called from the trainer's parallel loop).
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, workers, 1),
+          [&](const tbb::blocked_range<std::size_t>& range) {
+            for (std::size_t w = range.begin(); w != range.end(); ++w) work();
+          },
+          tbb::simple_partitioner());
+    });
   }
   return results;
 }

@@ -1,11 +1,14 @@
 #include <fmt/format.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "ncp/circuit_io.hpp"
+#include "ncp/engine.hpp"
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
@@ -151,20 +154,33 @@ std::optional<std::string> read_checkpoint(const TrainOptions& o, int agent, con
   return read_text_file(file);
 }
 
+// With at least as many agents as threads the agents keep every thread busy, and each
+// estimate runs as one SIMD batch on its agent's thread (splitting 20 rollouts over two
+// batches would leave lanes empty). With fewer agents the estimates use the idle threads.
+RolloutRunner default_runner(int agents) {
+  const int threads = std::min<int>(tbb::this_task_arena::max_concurrency(),
+                                    static_cast<int>(tbb::global_control::active_value(
+                                        tbb::global_control::max_allowed_parallelism)));
+  if (agents < threads) return {};
+  return [](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
+    return evaluator.episodes(seeds, best_isa(), 1);
+  };
+}
+
 AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
-                         const EnvironmentFactory& env, int agent,
+                         const EnvironmentFactory& env, const RolloutRunner& runner, int agent,
                          std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
     try {
       out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed,
-                                                agent_from_json(json::parse(*checkpoint)), o.runner);
+                                                agent_from_json(json::parse(*checkpoint)), runner);
     } catch (const json::exception& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }
   } else {
-    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, o.runner);
+    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, runner);
   }
   return out->state();
 }
@@ -185,12 +201,13 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
   const int checkpoint_every = std::max(1, task.search.eval_interval);
+  const RolloutRunner runner = o.runner ? o.runner : default_runner(agents);
   const AgentScheduler schedule =
       o.schedule_agents ? o.schedule_agents
                         : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
   schedule(agents, [&](int a) {
     std::unique_ptr<RandomSearchAgent> agent;
-    load_or_start(task, initial, o, env, a, agent);
+    load_or_start(task, initial, o, env, runner, a, agent);
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
