@@ -30,4 +30,4 @@ set_source_files_properties(engine/kernels_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
 # (-Wno-maybe-uninitialized: GCC 12 false positive inside avx512fintrin.h's set1/undefined.)
 set_source_files_properties(engine/kernels_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized")

@@ -23,7 +23,7 @@ bool cpu_supports(Isa isa) {
     case Isa::avx2:
       return avx2;
     case Isa::avx512:
-      return avx2 && __builtin_cpu_supports("avx512f");
+      return avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
   }
   return false;
 #else

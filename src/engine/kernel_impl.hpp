@@ -5,8 +5,9 @@
 //
 // V provides: lanes, set, load, store, +, -, *, /, fma(a, b, c) = a*b + c rounded once,
 // min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even),
-// table_power(kd) = 2^(n >> 4) kExpTable[n & 15] for the integer n held in the low mantissa
-// bits of kd, and inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel
+// fraction(t) = t - round(t) (round to nearest even; exact), table_power(kd) =
+// 2^(n >> 4) kExpTable[n & 15] for the integer n held in the low mantissa bits of kd, and
+// inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel
 // units are compiled with -ffp-contract=off, so no compiler fuses a multiply and an add differently
 // on different ISAs.
 #include "engine/program.hpp"
@@ -44,8 +45,20 @@ inline constexpr double kExpClamp = 60.0;
 inline constexpr double kTableClamp = kExpClamp * kExpTableSize;
 // Adding 1.5 * 2^52 rounds to an integer (round to nearest even) held in the low bits.
 inline constexpr double kRoundShifter = 0x1.8p52;
-// (n << 48) & this = (n >> 4) << 52 (mod 2^64): the power of two to add to the exponent.
-inline constexpr unsigned long long kTableExponentMask = 0xfff0000000000000ULL;
+
+// The table as bit patterns less (i << 48): adding n << 48 (mod 2^64) to entry i = n & 15
+// then adds exactly (n >> 4) << 52, the power of two, to the exponent field, because
+// n << 48 = ((n >> 4) << 52) + (i << 48). One shift and one integer add per lane.
+struct ExpTableBits {
+  alignas(64) unsigned long long bits[kExpTableSize];
+};
+inline constexpr ExpTableBits kExpTableBits = [] {
+  ExpTableBits t{};
+  for (int i = 0; i < kExpTableSize; ++i)
+    t.bits[i] = __builtin_bit_cast(unsigned long long, kExpTable[i]) -
+                (static_cast<unsigned long long>(i) << 48);
+  return t;
+}();
 
 // 2^(x) = scale * poly, from t = 16 x, for every lane.
 template <class V>
@@ -56,7 +69,7 @@ template <class V>
 inline ExpParts<V> exp2_parts(V t) {
   t = V::min(V::max(t, V::set(-kTableClamp)), V::set(kTableClamp));
   const V kd = t + V::set(kRoundShifter);  // n in the low bits
-  const V f = t - V::round(t);             // exact, in [-1/2, 1/2]; round to nearest even
+  const V f = V::fraction(t);              // exact, in [-1/2, 1/2]
   // (c0 + c1 f) + f^2 ((c2 + c3 f) + f^2 (c4 + c5 f)): one operation more than Horner's rule,
   // 12 cycles of latency instead of 20 (the single-rollout kernel waits for them).
   constexpr const double* c = kExpPolynomial;
@@ -247,11 +260,10 @@ struct Scalar {
   static Scalar fma(Scalar a, Scalar b, Scalar c) { return {__builtin_fma(a.x, b.x, c.x)}; }
   static Scalar min(Scalar a, Scalar b) { return {a.x < b.x ? a.x : b.x}; }
   static Scalar max(Scalar a, Scalar b) { return {a.x > b.x ? a.x : b.x}; }
-  static Scalar round(Scalar a) { return {__builtin_roundeven(a.x)}; }
+  static Scalar fraction(Scalar a) { return {a.x - __builtin_roundeven(a.x)}; }
   static Scalar table_power(Scalar kd) {
     const auto n = __builtin_bit_cast(unsigned long long, kd.x);
-    const auto bits = __builtin_bit_cast(unsigned long long, kExpTable[n & 15]) +
-                      ((n << 48) & kTableExponentMask);
+    const auto bits = kExpTableBits.bits[n & 15] + (n << 48);
     return {__builtin_bit_cast(double, bits)};
   }
   static Scalar inverse_power_of_two(Scalar q) {

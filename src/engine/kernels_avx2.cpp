@@ -19,16 +19,16 @@ struct V256 {
   static V256 fma(V256 a, V256 b, V256 c) { return {_mm256_fmadd_pd(a.x, b.x, c.x)}; }
   static V256 min(V256 a, V256 b) { return {_mm256_min_pd(a.x, b.x)}; }
   static V256 max(V256 a, V256 b) { return {_mm256_max_pd(a.x, b.x)}; }
-  static V256 round(V256 a) {
-    return {_mm256_round_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+  static V256 fraction(V256 a) {
+    return {
+        _mm256_sub_pd(a.x, _mm256_round_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC))};
   }
   static V256 table_power(V256 kd) {
     const __m256i n = _mm256_castpd_si256(kd.x);
     const __m256i index = _mm256_and_si256(n, _mm256_set1_epi64x(kExpTableSize - 1));
-    const __m256d table = _mm256_i64gather_pd(kExpTable, index, 8);
-    const __m256i exponent = _mm256_and_si256(
-        _mm256_slli_epi64(n, 48), _mm256_set1_epi64x(static_cast<long long>(kTableExponentMask)));
-    return {_mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(table), exponent))};
+    const __m256i table =
+        _mm256_i64gather_epi64(reinterpret_cast<const long long*>(kExpTableBits.bits), index, 8);
+    return {_mm256_castsi256_pd(_mm256_add_epi64(table, _mm256_slli_epi64(n, 48)))};
   }
   static V256 inverse_power_of_two(V256 q) {
     const __m256i exponent =

@@ -19,17 +19,16 @@ struct V512 {
   static V512 fma(V512 a, V512 b, V512 c) { return {_mm512_fmadd_pd(a.x, b.x, c.x)}; }
   static V512 min(V512 a, V512 b) { return {_mm512_min_pd(a.x, b.x)}; }
   static V512 max(V512 a, V512 b) { return {_mm512_max_pd(a.x, b.x)}; }
-  static V512 round(V512 a) {
-    return {_mm512_roundscale_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+  // vreducepd: t - round(t) in one instruction (AVX-512DQ), the same exact value.
+  static V512 fraction(V512 a) {
+    return {_mm512_reduce_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
   }
   static V512 table_power(V512 kd) {
     const __m512i n = _mm512_castpd_si512(kd.x);
-    // vpermt2pd picks by the low 4 bits of each index: n & 15.
-    const __m512d table =
-        _mm512_permutex2var_pd(_mm512_load_pd(kExpTable), n, _mm512_load_pd(kExpTable + 8));
-    const __m512i exponent = _mm512_and_si512(
-        _mm512_slli_epi64(n, 48), _mm512_set1_epi64(static_cast<long long>(kTableExponentMask)));
-    return {_mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(table), exponent))};
+    // vpermt2q picks by the low 4 bits of each index: n & 15.
+    const __m512i table = _mm512_permutex2var_epi64(_mm512_load_si512(kExpTableBits.bits), n,
+                                                    _mm512_load_si512(kExpTableBits.bits + 8));
+    return {_mm512_castsi512_pd(_mm512_add_epi64(table, _mm512_slli_epi64(n, 48)))};
   }
   static V512 inverse_power_of_two(V512 q) {
     const __m512i exponent =
