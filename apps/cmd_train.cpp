@@ -6,8 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <ctime>
 #include <csignal>
+#include <ctime>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,7 +23,9 @@ namespace {
 
 // The one piece of process-wide state: a signal handler can reach nothing else.
 std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) { g_stop_requested = true; }
+extern "C" void request_stop(int) {
+  g_stop_requested = true;
+}
 
 struct TrainCliOptions {
   TaskOptions task;
@@ -38,14 +40,16 @@ struct TrainCliOptions {
 // Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
 class ProgressDisplay {
  public:
-  ProgressDisplay(int agents, bool terminal)
+  ProgressDisplay(int agents, int iterations, bool terminal)
       : rows_(agents), terminal_(terminal), start_(std::chrono::steady_clock::now()) {
+    for (auto& row : rows_) row.iterations = iterations;
     worker_ = std::thread([this] { loop(); });
   }
   ~ProgressDisplay() { finish(); }
 
   void update(const Progress& p) {
     auto& row = rows_[p.agent];
+    if (row.first < 0) row.first = p.iteration;  // where a resumed agent started this session
     row.iteration = p.iteration;
     row.iterations = p.iterations;
     row.objective = p.objective;
@@ -65,7 +69,7 @@ class ProgressDisplay {
 
  private:
   struct Row {
-    std::atomic<int> iteration{0}, iterations{0};
+    std::atomic<int> first{-1}, iteration{0}, iterations{0};
     std::atomic<double> objective{std::nan("")}, evaluation{std::nan("")};
   };
 
@@ -78,14 +82,19 @@ class ProgressDisplay {
   void draw() {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    long done = 0, total = 0;
+    // Agents that have not started yet count with all their iterations still to do.
+    long done = 0, total = 0, this_session = 0, remaining = 0;
     for (const auto& r : rows_) {
       done += r.iteration;
       total += r.iterations;
+      remaining += r.iterations - r.iteration;
+      if (r.first >= 0) this_session += r.iteration - r.first;
     }
     const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0;
-    const std::string eta =
-        fraction > 0 && fraction < 1 ? format_seconds(elapsed / fraction - elapsed) : "-";
+    const std::string eta = this_session > 0 && remaining > 0
+                                ? format_seconds(elapsed * static_cast<double>(remaining) /
+                                                 static_cast<double>(this_session))
+                                : "-";
     std::string text;
     if (terminal_ && drawn_lines_ > 0) text += fmt::format("\x1b[{}F", drawn_lines_);
     text += fmt::format("{}elapsed {}  ETA {}  ({:.1f}%)\n", terminal_ ? "\x1b[2K" : "",
@@ -93,9 +102,15 @@ class ProgressDisplay {
     if (terminal_ || rows_.size() <= 16) {
       for (std::size_t a = 0; a < rows_.size(); ++a) {
         const auto& r = rows_[a];
-        text += fmt::format("{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}\n",
-                            terminal_ ? "\x1b[2K" : "", a, r.iteration.load(), r.iterations.load(),
-                            r.objective.load(), r.evaluation.load());
+        if (r.first < 0) {
+          text += fmt::format("{}  agent {:>2}  waiting for a free thread\n",
+                              terminal_ ? "\x1b[2K" : "", a);
+          continue;
+        }
+        text += fmt::format(
+            "{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}\n",
+            terminal_ ? "\x1b[2K" : "", a, r.iteration.load(), r.iterations.load(),
+            r.objective.load(), r.evaluation.load());
       }
     }
     drawn_lines_ = 1 + static_cast<int>(rows_.size());
@@ -126,10 +141,11 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
                a.success ? "solved" : "not solved");
   fmt::print("success rate {:.0f}% (threshold {})\n", 100 * r.success_rate, task.success.threshold);
   if (r.success_rate > 0)
-    fmt::print("successful agents: final return {:.2f} +- {:.2f}, average return over training "
-               "{:.2f} +- {:.2f}\n",
-               r.final_return.mean, r.final_return.std, r.average_over_training.mean,
-               r.average_over_training.std);
+    fmt::print(
+        "successful agents: final return {:.2f} +- {:.2f}, average return over training "
+        "{:.2f} +- {:.2f}\n",
+        r.final_return.mean, r.final_return.std, r.average_over_training.mean,
+        r.average_over_training.std);
   if (!out.empty())
     fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
 }
@@ -187,15 +203,18 @@ int train_command(TrainCliOptions& o, const Session* session) {
   }
   const bool leader = !session || session->rank() == 0;  // the one process that reports
   std::optional<ProgressDisplay> display;
-  if (leader) display.emplace(agents, ::isatty(STDOUT_FILENO) != 0);
+  if (leader)
+    display.emplace(agents, o.iterations >= 0 ? o.iterations : task.search.iterations,
+                    ::isatty(STDOUT_FILENO) != 0);
   const auto result = train(task, circuit, options, [&display](const Progress& p) {
     if (display) display->update(p);
   });
   if (!leader) return 0;
   display->finish();
   if (result.interrupted) {
-    fmt::print(stderr, "ncp: interrupted; the checkpoint in {} is consistent: continue with "
-                       "the same command and --resume\n",
+    fmt::print(stderr,
+               "ncp: interrupted; the checkpoint in {} is consistent: continue with "
+               "the same command and --resume\n",
                o.out);
     return 130;
   }
@@ -203,9 +222,10 @@ int train_command(TrainCliOptions& o, const Session* session) {
 #if defined(NCP_WITH_MPI)
   if (cluster) {
     const auto t = cluster->traffic();
-    fmt::print("distributed over {} processes: this one ran {} episodes, {} exchanges, sent {} "
-               "bytes, received {} bytes\n",
-               session->size(), t.episodes_run, t.exchanges, t.bytes_sent, t.bytes_received);
+    fmt::print(
+        "distributed over {} processes: this one ran {} episodes, {} exchanges, sent {} "
+        "bytes, received {} bytes\n",
+        session->size(), t.episodes_run, t.exchanges, t.bytes_sent, t.bytes_received);
   }
 #endif
   return 0;
@@ -223,9 +243,10 @@ int train_command(TrainCliOptions o) {
     throw;
   }
 #else
-  throw Error("ncp train was started by an MPI launcher, but this ncp was built without MPI: "
-              "install libopenmpi-dev openmpi-bin and configure with -DNCP_WITH_MPI=ON "
-              "(docs/distributed.md)");
+  throw Error(
+      "ncp train was started by an MPI launcher, but this ncp was built without MPI: "
+      "install libopenmpi-dev openmpi-bin and configure with -DNCP_WITH_MPI=ON "
+      "(docs/distributed.md)");
 #endif
 }
 
@@ -235,9 +256,13 @@ void add_train_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<TrainCliOptions>();
   auto* command = app.add_subcommand("train", "Train an ensemble of circuits by random search");
   options->task.add_to(*command);
-  command->add_option("--agents", options->agents, "Independently seeded agents (default: the task's, 12)")
+  command
+      ->add_option("--agents", options->agents,
+                   "Independently seeded agents (default: the task's, 12)")
       ->check(CLI::Range(1, 100000));
-  command->add_option("--iterations", options->iterations, "Iterations per agent (default: the task's)")
+  command
+      ->add_option("--iterations", options->iterations,
+                   "Iterations per agent (default: the task's)")
       ->check(CLI::Range(0, 100000000));
   command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 4096));
