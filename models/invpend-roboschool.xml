@@ -5,6 +5,10 @@
   <compiler angle="radian" inertiafromgeom="true"/>
   <!-- One Euler step of 0.0165 s per environment step. -->
   <option gravity="0 0 -9.8" timestep="0.0165" integrator="Euler"/>
+  <!-- MuJoCo 2.2 sizes mjData for 500 constraint rows and a stack of 1e6 numbers (3 MB
+       here), which mj_makeData allocates and clears for every new environment. This model
+       has no contacts (contype 0) and two joint limits: at most 2 constraint rows. -->
+  <size njmax="20" nconmax="10" nstack="4000"/>
   <default>
     <joint damping="0" armature="0"/>
     <!-- No contacts at all: the pendulum never touches anything. -->

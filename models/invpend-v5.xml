@@ -3,6 +3,10 @@
 <mujoco model="invpend-v5">
   <compiler angle="degree" inertiafromgeom="true"/>
   <option gravity="0 0 -9.81" timestep="0.02" integrator="RK4"/>
+  <!-- MuJoCo 2.2 sizes mjData for 500 constraint rows and a stack of 1e6 numbers (3 MB
+       here), which mj_makeData allocates and clears for every new environment. This model
+       has no contacts (contype 0) and two joint limits: at most 2 constraint rows. -->
+  <size njmax="20" nconmax="10" nstack="4000"/>
   <default>
     <joint armature="0" damping="1" limited="true"/>
     <geom contype="0" conaffinity="0" density="1000" friction="1 0.1 0.1"/>

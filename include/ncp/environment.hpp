@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -37,6 +38,23 @@ class Environment {
 
 // Makes fresh, independent instances of one environment (built-in or user-defined).
 using EnvironmentFactory = std::function<std::unique_ptr<Environment>()>;
+
+// Environments of one factory kept for reuse. Making a MuJoCo or Box2D environment allocates
+// (an mjData, a b2World); an episode depends only on its reset seed, so an environment can
+// serve episode after episode (tests check this for every built-in one). Thread-safe.
+class EnvironmentPool {
+ public:
+  explicit EnvironmentPool(EnvironmentFactory factory);
+  // A free environment, or a new one.
+  std::unique_ptr<Environment> acquire();
+  void release(std::unique_ptr<Environment> environment);
+  const EnvironmentFactory& factory() const { return factory_; }
+
+ private:
+  EnvironmentFactory factory_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<Environment>> free_;
+};
 
 struct EnvironmentInfo {
   std::string_view name;

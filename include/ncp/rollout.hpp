@@ -24,7 +24,7 @@ struct EpisodeResult {
 
 // What one environment step of an episode saw; spans valid during the callback only.
 struct StepRecord {
-  int step;  // 1-based
+  int step;                             // 1-based
   std::span<const double> observation;  // that the action was computed from
   std::span<const double> action;
   double reward;  // environment reward of this step
@@ -46,6 +46,9 @@ class Evaluator {
  public:
   // `factory` replaces the task's named environment (e.g. one written in Python).
   Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory = {});
+  // Episodes on environments from `pool` (shared by many evaluators, e.g. the estimates of
+  // one training agent, so that environments are made once, not once per episode).
+  Evaluator(const Task& task, const Circuit& circuit, std::shared_ptr<EnvironmentPool> pool);
 
   EpisodeResult episode(std::uint64_t seed, const StepObserver& observer = {}) const;
   // One episode per seed, spread over the available threads; results in seed order. Runs
@@ -66,8 +69,8 @@ class Evaluator {
   const Circuit& circuit() const { return circuit_; }
 
  private:
-  const Task& task_;
-  EnvironmentFactory factory_;
+  Task task_;  // a copy: an evaluator may outlive the Task it was made from
+  std::shared_ptr<EnvironmentPool> pool_;
   Circuit circuit_;
   Interface interface_;
   std::shared_ptr<const CompiledCircuit> compiled_;  // the circuit for the fast engine

@@ -39,17 +39,17 @@ using CheckpointSource =
     std::function<std::optional<std::string>(int agent, const std::filesystem::path& file)>;
 
 struct TrainOptions {
-  int agents = 0;           // 0: the task's
-  int iterations = -1;      // -1: the task's
+  int agents = 0;       // 0: the task's
+  int iterations = -1;  // -1: the task's
   std::uint64_t seed = 1;
-  std::filesystem::path out_dir;  // empty: keep nothing on disk
-  bool resume = false;      // continue the run in out_dir
-  EnvironmentFactory environment;  // empty: the task's named environment
+  std::filesystem::path out_dir;            // empty: keep nothing on disk
+  bool resume = false;                      // continue the run in out_dir
+  EnvironmentFactory environment;           // empty: the task's named environment
   const std::atomic<bool>* stop = nullptr;  // set to stop soon with a checkpoint
-  RolloutRunner runner;      // empty: run every rollout in this process
-  bool write_outputs = true;  // false on all but one process of a distributed run
-  AgentScheduler schedule_agents;      // empty: a parallel_for over the agents
-  CheckpointSource checkpoint_source;  // empty: read out_dir/agent-NN/checkpoint.json
+  RolloutRunner runner;                     // empty: run every rollout in this process
+  bool write_outputs = true;                // false on all but one process of a distributed run
+  AgentScheduler schedule_agents;           // empty: a parallel_for over the agents
+  CheckpointSource checkpoint_source;       // empty: read out_dir/agent-NN/checkpoint.json
 };
 
 // One row of an agent's learning curve.
@@ -97,10 +97,10 @@ struct MeanStd {
 struct TrainResult {
   std::vector<AgentResult> agents;
   double success_rate = 0;
-  MeanStd final_return;          // over the successful agents (paper Table 2)
+  MeanStd final_return;  // over the successful agents (paper Table 2)
   MeanStd average_over_training;
   int best_agent = 0;
-  bool interrupted = false;      // stopped by TrainOptions::stop before the end
+  bool interrupted = false;  // stopped by TrainOptions::stop before the end
 };
 
 struct Progress {
@@ -136,7 +136,8 @@ class RandomSearchAgent {
 
  private:
   double estimate(std::span<const double> theta);
-  std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds) const;
+  std::vector<EpisodeResult> run(const Evaluator& evaluator,
+                                 std::span<const std::uint64_t> seeds) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);
@@ -144,6 +145,7 @@ class RandomSearchAgent {
   const Task& task_;
   Circuit base_;
   EnvironmentFactory environment_;
+  std::shared_ptr<EnvironmentPool> pool_;  // environments reused by all estimates
   RolloutRunner runner_;
   std::uint64_t seed_;
   std::vector<ParameterInfo> layout_;

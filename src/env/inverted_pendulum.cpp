@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "ncp/error.hpp"
 #include "ncp/random.hpp"
 
 namespace ncp::env {
@@ -29,6 +30,10 @@ bool MujocoCartPole::advance(double control, int substeps) {
   const int unstable_before = instability_warnings();
   data_->ctrl[0] = control;
   for (int i = 0; i < substeps; ++i) mj_step(model_.get(), data_.get());
+  // The models size their constraint buffers tightly (see their <size>); running out would
+  // silently drop constraints and change the physics.
+  if (data_->warning[mjWARN_CNSTRFULL].number > 0 || data_->warning[mjWARN_CONTACTFULL].number > 0)
+    throw Error("MuJoCo: the model's constraint or contact buffer is full (raise njmax/nconmax)");
   const bool finite = std::isfinite(x()) && std::isfinite(theta()) && std::isfinite(x_dot()) &&
                       std::isfinite(theta_dot());
   return finite && instability_warnings() == unstable_before;

@@ -18,9 +18,27 @@
 namespace ncp {
 namespace {
 
-Interface interface_for(const Task& task, const Circuit& circuit, const EnvironmentFactory& make) {
-  return make_interface(task, circuit, *make());
+Interface interface_for(const Task& task, const Circuit& circuit, EnvironmentPool& pool) {
+  auto env = pool.acquire();
+  auto interface = make_interface(task, circuit, *env);
+  pool.release(std::move(env));
+  return interface;
 }
+
+// An environment from the pool for the length of a scope.
+class BorrowedEnvironment {
+ public:
+  explicit BorrowedEnvironment(EnvironmentPool& pool) : pool_(pool), env_(pool.acquire()) {}
+  ~BorrowedEnvironment() { pool_.release(std::move(env_)); }
+  BorrowedEnvironment(const BorrowedEnvironment&) = delete;
+  BorrowedEnvironment& operator=(const BorrowedEnvironment&) = delete;
+  Environment& operator*() const { return *env_; }
+  Environment* operator->() const { return env_.get(); }
+
+ private:
+  EnvironmentPool& pool_;
+  std::unique_ptr<Environment> env_;
+};
 
 double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> obs) {
   if (shaping.kind != ShapingSpec::Kind::centering_bonus || !(reward > 0)) return 0;
@@ -51,10 +69,16 @@ double mean_of_worst(std::span<const double> values, int k) {
 }
 
 Evaluator::Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory)
+    : Evaluator(task, circuit,
+                std::make_shared<EnvironmentPool>(
+                    factory ? std::move(factory) : environment_factory(task.environment))) {}
+
+Evaluator::Evaluator(const Task& task, const Circuit& circuit,
+                     std::shared_ptr<EnvironmentPool> pool)
     : task_(task),
-      factory_(factory ? std::move(factory) : environment_factory(task.environment)),
+      pool_(std::move(pool)),
       circuit_(circuit),
-      interface_(interface_for(task, circuit, factory_)),
+      interface_(interface_for(task, circuit, *pool_)),
       compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
                                                         task.solver)) {}
 
@@ -63,9 +87,9 @@ namespace {
 // The episode loop shared by the reference and the single-rollout fast path. `Stepper` is
 // ncp::Policy or ncp::RealtimePolicy.
 template <class Stepper>
-EpisodeResult run_episode(const Task& task, const EnvironmentFactory& factory, Stepper& policy,
+EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& policy,
                           std::uint64_t seed, const StepObserver& observer) {
-  auto env = factory();
+  const BorrowedEnvironment env(pool);
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
   env->reset(seed, observation);
@@ -98,15 +122,20 @@ EpisodeResult run_episode(const Task& task, const EnvironmentFactory& factory, S
 // its seed, so the split between workers does not matter.
 class BatchWorker {
  public:
-  BatchWorker(const Task& task, const EnvironmentFactory& factory, const Interface& interface,
+  BatchWorker(const Task& task, EnvironmentPool& pool, const Interface& interface,
               const CompiledCircuit& compiled, Isa isa, int lanes)
       : task_(task),
-        factory_(factory),
+        pool_(pool),
         interface_(interface),
         batch_(compiled, lanes, isa),
         lanes_(static_cast<std::size_t>(lanes)),
         clamp_(interface.clamped_neurons().size()),
         potentials_(static_cast<std::size_t>(compiled.size())) {}
+  ~BatchWorker() {
+    for (auto& lane : lanes_) pool_.release(std::move(lane.env));
+  }
+  BatchWorker(const BatchWorker&) = delete;
+  BatchWorker& operator=(const BatchWorker&) = delete;
 
   void run(std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
            std::span<EpisodeResult> results, int quota) {
@@ -157,7 +186,7 @@ class BatchWorker {
         continue;
       }
       Lane& l = lanes_[lane];
-      l.env = factory_();
+      if (!l.env) l.env = pool_.acquire();  // kept for the lane's next episode
       l.index = i;
       l.warming_up = task_.warmup_step;
       l.result = EpisodeResult{};
@@ -191,7 +220,7 @@ class BatchWorker {
   }
 
   const Task& task_;
-  const EnvironmentFactory& factory_;
+  EnvironmentPool& pool_;
   const Interface& interface_;
   BatchSimulator batch_;
   std::vector<Lane> lanes_;
@@ -209,12 +238,12 @@ int available_threads() {
 
 EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
   RealtimePolicy policy(*compiled_, interface_);
-  return run_episode(task_, factory_, policy, seed, observer);
+  return run_episode(task_, *pool_, policy, seed, observer);
 }
 
 EpisodeResult Evaluator::reference_episode(std::uint64_t seed, const StepObserver& observer) const {
   Policy policy(circuit_, interface_, task_.solver);
-  return run_episode(task_, factory_, policy, seed, observer);
+  return run_episode(task_, *pool_, policy, seed, observer);
 }
 
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds) const {
@@ -229,13 +258,14 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   // worker's share is its number of lanes (rounded up to whole SIMD blocks).
   const std::size_t width = static_cast<std::size_t>(block_lanes(isa));
   const std::size_t blocks = (seeds.size() + width - 1) / width;
-  const int threads = max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
+  const int threads =
+      max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
   const std::size_t workers = std::min(blocks, static_cast<std::size_t>(threads));
   const std::size_t quota = (seeds.size() + workers - 1) / workers;
   const int lanes = static_cast<int>((quota + width - 1) / width * width);
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
-    BatchWorker worker(task_, factory_, interface_, *compiled_, isa, lanes);
+    BatchWorker worker(task_, *pool_, interface_, *compiled_, isa, lanes);
     worker.run(seeds, next, results, static_cast<int>(quota));
   };
   if (workers == 1) {

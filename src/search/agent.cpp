@@ -11,7 +11,7 @@
 namespace ncp {
 namespace {
 
-constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;  // "obje"
+constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;    // "obje"
 constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
@@ -26,18 +26,21 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
     : task_(task),
       base_(initial),
       environment_(environment ? std::move(environment) : environment_factory(task.environment)),
+      pool_(std::make_shared<EnvironmentPool>(environment_)),
       runner_(std::move(runner)),
       seed_(agent_seed(seed, state.agent)),
       layout_(initial.parameter_layout()),
       state_(std::move(state)) {
   // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
   // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
-  const auto io = make_interface(task_, base_, *environment_());
+  auto env = pool_->acquire();
+  const auto io = make_interface(task_, base_, *env);
+  pool_->release(std::move(env));
   const auto& clamped = io.clamped_neurons();
   for (std::size_t i = 0; i < layout_.size(); ++i) {
     const auto& p = layout_[i];
-    const bool inert = p.neuron >= 0 &&
-                       std::find(clamped.begin(), clamped.end(), p.neuron) != clamped.end();
+    const bool inert =
+        p.neuron >= 0 && std::find(clamped.begin(), clamped.end(), p.neuron) != clamped.end();
     if (inert && !task_.search.perturb_clamped_neurons) continue;
     indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
   }
@@ -94,7 +97,7 @@ Circuit RandomSearchAgent::circuit() const {
 double RandomSearchAgent::estimate(std::span<const double> theta) {
   Circuit candidate = base_;
   candidate.set_parameters(theta);
-  const Evaluator evaluator(task_, candidate, environment_);
+  const Evaluator evaluator(task_, candidate, pool_);
   const auto seeds = episode_seeds(derive_seed(seed_, {kEstimateStream, state_.estimates++}),
                                    task_.objective.rollouts);
   const auto results = run(evaluator, seeds);
@@ -105,12 +108,13 @@ double RandomSearchAgent::estimate(std::span<const double> theta) {
 }
 
 std::uint64_t RandomSearchAgent::evaluation_seed(std::uint64_t salt) const {
-  return derive_seed(seed_, {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)});
+  return derive_seed(seed_,
+                     {kEvaluationStream, salt, static_cast<std::uint64_t>(state_.iteration)});
 }
 
 double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std_out) const {
   const Circuit c = circuit();
-  const Evaluator evaluator(task_, c, environment_);
+  const Evaluator evaluator(task_, c, pool_);
   const auto seeds = episode_seeds(evaluation_seed(salt), episodes);
   const auto results = run(evaluator, seeds);
   const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
@@ -129,7 +133,8 @@ void RandomSearchAgent::record_curve_point(double evaluation) {
   p.iteration = state_.iteration;
   p.objective = state_.objective;
   p.evaluation = evaluation;
-  p.running_mean = state_.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
+  p.running_mean =
+      state_.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
   p.elapsed_seconds = state_.elapsed_seconds;
   p.environment_steps = state_.environment_steps;
   state_.curve.push_back(p);
@@ -142,7 +147,8 @@ void RandomSearchAgent::iterate() {
   std::vector<double> candidate = state_.theta;
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto& schedule = search.schedule[k];
-    const int count = static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
+    const int count =
+        static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
     const double std = random_.uniform(schedule.std_low, schedule.std_high);
     perturb(candidate, k, count, std);
   }
@@ -164,7 +170,8 @@ void RandomSearchAgent::iterate() {
   state_.random = random_.state();
   state_.elapsed_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (state_.iteration % search.eval_interval == 0) record_curve_point(evaluate(search.eval_episodes, 0));
+  if (state_.iteration % search.eval_interval == 0)
+    record_curve_point(evaluate(search.eval_episodes, 0));
 }
 
 }  // namespace ncp
