@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -82,32 +83,73 @@ class InputTable {
   std::vector<double> values_;
 };
 
-// ns per environment step of one rollout on the reference solver.
-double reference_ns(const Circuit& circuit, const std::vector<int>& clamped,
-                    const SolverOptions& options, const BenchOptions& o) {
-  const Solver solver(circuit, clamped, options);
-  const InputTable table(clamped.size(), 1);
-  std::vector<double> v(static_cast<std::size_t>(circuit.size())), scratch(v.size());
-  const double s = median_seconds(o.repeats, [&] {
-    solver.reset(v);
-    for (int t = 0; t < o.steps; ++t) solver.advance(v, table.at(t, 0), scratch);
-  });
-  return s * 1e9 / o.steps;
+// A timer returns the ns per environment step (and lane) of one short timing.
+using Timer = std::function<double()>;
+
+Timer reference_timer(const Circuit& circuit, const std::vector<int>& clamped,
+                      const SolverOptions& options, const BenchOptions& o) {
+  struct State {
+    Solver solver;
+    InputTable table;
+    std::vector<double> v, scratch;
+  };
+  auto st = std::make_shared<State>(
+      State{Solver(circuit, clamped, options), InputTable(clamped.size(), 1),
+            std::vector<double>(static_cast<std::size_t>(circuit.size())),
+            std::vector<double>(static_cast<std::size_t>(circuit.size()))});
+  return [st, steps = o.steps] {
+    const auto start = Clock::now();
+    st->solver.reset(st->v);
+    for (int t = 0; t < steps; ++t) st->solver.advance(st->v, st->table.at(t, 0), st->scratch);
+    return seconds_since(start) * 1e9 / steps;
+  };
 }
 
-// ns per environment step and lane of a batch of `lanes` rollouts.
-double batched_ns(const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
-  BatchSimulator batch(compiled, lanes, isa);
-  const InputTable table(compiled.clamped().size(), lanes);
+Timer batched_timer(const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
+  auto batch = std::make_shared<BatchSimulator>(compiled, lanes, isa);
+  auto table = std::make_shared<InputTable>(compiled.clamped().size(), lanes);
   const int steps = std::max(1, o.steps / std::max(1, lanes / 4));
-  const double s = median_seconds(o.repeats, [&] {
-    for (int lane = 0; lane < lanes; ++lane) batch.reset(lane);
+  return [batch, table, lanes, steps] {
+    const auto start = Clock::now();
+    for (int lane = 0; lane < lanes; ++lane) batch->reset(lane);
     for (int t = 0; t < steps; ++t) {
-      for (int lane = 0; lane < lanes; ++lane) batch.set_inputs(lane, table.at(t, lane));
-      batch.advance(lanes);
+      for (int lane = 0; lane < lanes; ++lane) batch->set_inputs(lane, table->at(t, lane));
+      batch->advance(lanes);
     }
-  });
-  return s * 1e9 / (static_cast<double>(steps) * lanes);
+    return seconds_since(start) * 1e9 / (static_cast<double>(steps) * lanes);
+  };
+}
+
+Timer single_timer(const CompiledCircuit& compiled, Isa isa, const BenchOptions& o) {
+  auto solver = std::make_shared<RealtimeSolver>(compiled, isa);
+  auto table = std::make_shared<InputTable>(compiled.clamped().size(), 1);
+  return [solver, table, steps = o.steps] {
+    const auto start = Clock::now();
+    solver->reset();
+    for (int t = 0; t < steps; ++t) solver->advance(table->at(t, 0));
+    return seconds_since(start) * 1e9 / steps;
+  };
+}
+
+// The timers run in turn, round after round, so that a ratio compares timings taken moments
+// apart: on a shared host whose speed drifts both sides of a ratio move together.
+struct Interleaved {
+  std::vector<std::vector<double>> ns;  // [timer][round]
+  double median_ns(std::size_t timer) const { return median(ns[timer]); }
+  // Median over rounds of timer a's time over timer b's.
+  double median_ratio(std::size_t a, std::size_t b) const {
+    std::vector<double> ratios;
+    for (std::size_t r = 0; r < ns[a].size(); ++r) ratios.push_back(ns[a][r] / ns[b][r]);
+    return median(ratios);
+  }
+};
+
+Interleaved interleave(int repeats, const std::vector<Timer>& timers) {
+  Interleaved out;
+  out.ns.resize(timers.size());
+  for (int r = 0; r < repeats; ++r)
+    for (std::size_t t = 0; t < timers.size(); ++t) out.ns[t].push_back(timers[t]());
+  return out;
 }
 
 struct SingleStats {
@@ -115,19 +157,13 @@ struct SingleStats {
   bool register_kernel = false;
 };
 
-// The single-rollout solver: the mean from an untimed loop, the distribution from timing
-// every step by itself (which adds one clock reading, reported as clock_ns).
+// The single-rollout solver's distribution from timing every step by itself (which adds one
+// clock reading, reported as clock_ns); its mean comes from single_timer.
 SingleStats single_stats(const CompiledCircuit& compiled, Isa isa, const BenchOptions& o) {
   RealtimeSolver solver(compiled, isa);
   const InputTable table(compiled.clamped().size(), 1);
   SingleStats st;
   st.register_kernel = solver.uses_register_kernel();
-  st.mean_ns = median_seconds(o.repeats,
-                              [&] {
-                                solver.reset();
-                                for (int t = 0; t < o.steps; ++t) solver.advance(table.at(t, 0));
-                              }) *
-               1e9 / o.steps;
   std::vector<double> each(static_cast<std::size_t>(std::max(o.steps, 20'000))), clock(each.size());
   solver.reset();
   for (std::size_t t = 0; t < each.size(); ++t) {
@@ -236,21 +272,28 @@ int bench(BenchOptions o) {
   j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
   j["isa"] = to_string(isa);
   j["unfolds"] = task.solver.unfolds;
-  const double ref = reference_ns(circuit, clamped, task.solver, o);
-  j["reference"] = {{"ns_per_step", ref}};
   {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    const double batched = batched_ns(compiled, isa, lanes, o);
-    j["batched"] = {{"lanes", lanes}, {"ns_per_step", batched}, {"speedup", ref / batched}};
-    for (Isa each : isas)
-      j["batched_by_isa"][std::string(to_string(each))] = batched_ns(compiled, each, lanes, o);
+    // Timer 0: the reference, 1: batched (best kernels), 2: single rollout, then batched per
+    // kernel set.
+    std::vector<Timer> timers{reference_timer(circuit, clamped, task.solver, o),
+                              batched_timer(compiled, isa, lanes, o),
+                              single_timer(compiled, isa, o)};
+    for (Isa each : isas) timers.push_back(batched_timer(compiled, each, lanes, o));
+    const auto t = interleave(o.repeats, timers);
+    j["reference"] = {{"ns_per_step", t.median_ns(0)}};
+    j["batched"] = {
+        {"lanes", lanes}, {"ns_per_step", t.median_ns(1)}, {"speedup", t.median_ratio(0, 1)}};
+    for (std::size_t i = 0; i < isas.size(); ++i)
+      j["batched_by_isa"][std::string(to_string(isas[i]))] = {
+          {"ns_per_step", t.median_ns(3 + i)}, {"speedup", t.median_ratio(0, 3 + i)}};
     const auto single = single_stats(compiled, isa, o);
-    j["single"] = {{"ns_per_step", single.mean_ns},
+    j["single"] = {{"ns_per_step", t.median_ns(2)},
                    {"p50_ns", single.p50_ns},
                    {"p99_ns", single.p99_ns},
                    {"max_ns", single.max_ns},
                    {"clock_ns", single.clock_ns},
-                   {"speedup", ref / single.mean_ns},
+                   {"speedup", t.median_ratio(0, 2)},
                    {"register_kernel", single.register_kernel}};
   }
   const auto one = estimate_stats(task, circuit, isa, 1, o);
@@ -277,16 +320,19 @@ int bench(BenchOptions o) {
   const auto& b = j["batched"];
   const auto& s = j["single"];
   const auto& e = j["estimates"];
-  fmt::print("ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats\n",
-             task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds,
-             o.repeats);
-  fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n", ref);
+  fmt::print(
+      "ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats "
+      "(ratios: median of ratios of timings taken in turn)\n",
+      task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds, o.repeats);
+  fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n",
+             j["reference"]["ns_per_step"].get<double>());
   fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x\n", lanes,
              b["ns_per_step"].get<double>(), b["speedup"].get<double>());
-  for (Isa each : isas)
+  for (Isa each : isas) {
+    const auto& k = j["batched_by_isa"][std::string(to_string(each))];
     fmt::print("    {:<8}                      {:9.1f} ns per step   {:6.1f}x\n", to_string(each),
-               j["batched_by_isa"][std::string(to_string(each))].get<double>(),
-               ref / j["batched_by_isa"][std::string(to_string(each))].get<double>());
+               k["ns_per_step"].get<double>(), k["speedup"].get<double>());
+  }
   fmt::print(
       "  single rollout{}      {:9.1f} ns per step   {:6.1f}x  (timed one by one: p50 {:.0f}, "
       "p99 {:.0f}, max {:.0f} ns, incl. ~{:.0f} ns clock)\n",
