@@ -6,8 +6,9 @@
 #   bench/ensembles.sh OUT_ROOT TASK:ITERATIONS [TASK:ITERATIONS ...]
 # e.g. bench/ensembles.sh /work/runs parking:20000 cartpole-rllab:2000
 set -euo pipefail
-ncp="$(dirname "$0")/../build/ncp"
+ncp="${NCP:-$(dirname "$0")/../build/ncp}"
 root="$1"
+mkdir -p "$root"
 shift
 for spec in "$@"; do
   task="${spec%%:*}"
