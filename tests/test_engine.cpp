@@ -130,7 +130,7 @@ Agreement compare(const Circuit& circuit, const std::vector<int>& clamped,
 TEST(Engine, ExpIsAccurate) {
   const double error = ncp::measure_exp_error(200'000);
   RecordProperty("max_relative_error", fmt::format("{:.3e}", error));
-  EXPECT_LT(error, 3e-14);  // the degree-9 polynomial's 1.4e-14 plus rounding
+  EXPECT_LT(error, 1e-14);  // the table exp: polynomial 4.5e-15, plus table and rounding
   EXPECT_GT(error, 0.0);    // measured, not assumed
 }
 
