@@ -1,5 +1,7 @@
 #include <fmt/format.h>
+
 #include <tbb/global_control.h>
+#include <algorithm>
 
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,19 +15,20 @@ namespace {
 
 struct RunOptions {
   TaskOptions task;
-  int episodes = 100;
+  int episodes = 0;  // 0: the task's success.episodes (100; 1 for the deterministic parking)
   std::uint64_t seed = 1;
   int threads = 0;
   bool json = false;
 };
 
-int run(const RunOptions& o) {
+int run(RunOptions o) {
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   o.threads);
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
+  if (o.episodes == 0) o.episodes = std::max(1, task.success.episodes);
   const Evaluator evaluator(task, circuit);
   const auto results = evaluator.episodes(episode_seeds(o.seed, o.episodes));
   const auto returns = training_returns(results);
@@ -46,8 +49,10 @@ int run(const RunOptions& o) {
     j["min"] = stats.min;
     j["max"] = stats.max;
     j["returns"] = returns;
-    j["environment_return"] = {{"mean", env_stats.mean}, {"std", env_stats.std},
-                               {"min", env_stats.min}, {"max", env_stats.max}};
+    j["environment_return"] = {{"mean", env_stats.mean},
+                               {"std", env_stats.std},
+                               {"min", env_stats.min},
+                               {"max", env_stats.max}};
     j["environment_returns"] = env_returns;
     std::vector<int> steps;
     for (const auto& r : results) steps.push_back(r.steps);
@@ -77,7 +82,9 @@ void add_run_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<RunOptions>();
   auto* command = app.add_subcommand("run", "Evaluate a circuit on a task over fresh episodes");
   options->task.add_to(*command);
-  command->add_option("--episodes", options->episodes, "Number of episodes")
+  command
+      ->add_option("--episodes", options->episodes,
+                   "Number of episodes (default: the task's success.episodes, 100 for most)")
       ->check(CLI::Range(1, 10000000));
   command->add_option("--seed", options->seed, "Seed of the episode seeds");
   command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
