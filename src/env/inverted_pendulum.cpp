@@ -41,8 +41,6 @@ bool MujocoCartPole::advance(double control, int substeps) {
 
 // ---- Roboschool ---------------------------------------------------------------------------
 
-RoboschoolInvertedPendulum::RoboschoolInvertedPendulum() : physics_(embedded_model(kModelPath)) {}
-
 std::vector<Bounds> RoboschoolInvertedPendulum::observation_bounds() const {
   const double inf = HUGE_VAL;
   return {{-1, 1}, {-inf, inf}, {-1, 1}, {-1, 1}, {-inf, inf}};
@@ -76,8 +74,6 @@ StepResult RoboschoolInvertedPendulum::step(std::span<const double> action,
 }
 
 // ---- Gymnasium v5 -------------------------------------------------------------------------
-
-InvertedPendulumV5::InvertedPendulumV5() : physics_(embedded_model(kModelPath)) {}
 
 std::vector<Bounds> InvertedPendulumV5::observation_bounds() const {
   const double inf = HUGE_VAL;

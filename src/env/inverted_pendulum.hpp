@@ -30,50 +30,49 @@ class MujocoCartPole {
   MjDataPtr data_;
 };
 
-// RoboschoolInvertedPendulum-v1: observation [x, x_dot, cos theta, sin theta, theta_dot],
-// reward 1 on every step, done when |theta| > 0.2, limit 1000 steps.
-class RoboschoolInvertedPendulum final : public Environment {
+// What both pendulum environments share: the MuJoCo cart-pole, one action, the 1000-step
+// limit and a step counter.
+class MujocoPendulum : public Environment {
  public:
-  static constexpr const char* kModelPath = "models/invpend-roboschool.xml";
-  RoboschoolInvertedPendulum();
-  std::string_view name() const override { return "RoboschoolInvertedPendulum-v1"; }
-  int observation_size() const override { return 5; }
   int action_size() const override { return 1; }
-  std::vector<Bounds> observation_bounds() const override;
-  std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }
   int time_limit() const override { return 1000; }
-  void reset(std::uint64_t seed, std::span<double> observation) override;
-  StepResult step(std::span<const double> action, std::span<double> observation) override;
   const MujocoCartPole& physics() const { return physics_; }
   MujocoCartPole& physics() { return physics_; }
-  void observe(std::span<double> observation) const;
 
- private:
+ protected:
+  explicit MujocoPendulum(std::string_view model_path) : physics_(embedded_model(model_path)) {}
   MujocoCartPole physics_;
   int steps_ = 0;
 };
 
-// Gymnasium InvertedPendulum-v5: observation [x, theta, x_dot, theta_dot], 2 RK4 steps of
-// 0.02 s per step, reward 1 while alive and 0 on the terminating step, limit 1000 steps.
-class InvertedPendulumV5 final : public Environment {
+// RoboschoolInvertedPendulum-v1: observation [x, x_dot, cos theta, sin theta, theta_dot],
+// reward 1 on every step, done when |theta| > 0.2, limit 1000 steps.
+class RoboschoolInvertedPendulum final : public MujocoPendulum {
  public:
-  static constexpr const char* kModelPath = "models/invpend-v5.xml";
-  InvertedPendulumV5();
-  std::string_view name() const override { return "InvertedPendulum-v5"; }
-  int observation_size() const override { return 4; }
-  int action_size() const override { return 1; }
+  static constexpr const char* kModelPath = "models/invpend-roboschool.xml";
+  RoboschoolInvertedPendulum() : MujocoPendulum(kModelPath) {}
+  std::string_view name() const override { return "RoboschoolInvertedPendulum-v1"; }
+  int observation_size() const override { return 5; }
   std::vector<Bounds> observation_bounds() const override;
-  std::vector<Bounds> action_bounds() const override { return {{-3.0, 3.0}}; }
-  int time_limit() const override { return 1000; }
+  std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }
   void reset(std::uint64_t seed, std::span<double> observation) override;
   StepResult step(std::span<const double> action, std::span<double> observation) override;
-  const MujocoCartPole& physics() const { return physics_; }
-  MujocoCartPole& physics() { return physics_; }
   void observe(std::span<double> observation) const;
+};
 
- private:
-  MujocoCartPole physics_;
-  int steps_ = 0;
+// Gymnasium InvertedPendulum-v5: observation [x, theta, x_dot, theta_dot], 2 RK4 steps of
+// 0.02 s per step, reward 1 while alive and 0 on the terminating step, limit 1000 steps.
+class InvertedPendulumV5 final : public MujocoPendulum {
+ public:
+  static constexpr const char* kModelPath = "models/invpend-v5.xml";
+  InvertedPendulumV5() : MujocoPendulum(kModelPath) {}
+  std::string_view name() const override { return "InvertedPendulum-v5"; }
+  int observation_size() const override { return 4; }
+  std::vector<Bounds> observation_bounds() const override;
+  std::vector<Bounds> action_bounds() const override { return {{-3.0, 3.0}}; }
+  void reset(std::uint64_t seed, std::span<double> observation) override;
+  StepResult step(std::span<const double> action, std::span<double> observation) override;
+  void observe(std::span<double> observation) const;
 };
 
 }  // namespace ncp::env

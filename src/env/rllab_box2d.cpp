@@ -48,10 +48,12 @@ void Box2dWorld::step() {
 
 // ---- Mountain car (rllab) -----------------------------------------------------------------
 
+RllabBox2dEnvironment::RllabBox2dEnvironment() = default;
+RllabBox2dEnvironment::~RllabBox2dEnvironment() = default;
+
 MountainCarRllab::MountainCarRllab() {
   build_world();
 }
-MountainCarRllab::~MountainCarRllab() = default;
 
 double MountainCarRllab::track_height(double x) {
   return 1.0 - std::cos(kPi * x / 2.0);
@@ -125,7 +127,6 @@ StepResult MountainCarRllab::step(std::span<const double> action, std::span<doub
 CartPoleRllab::CartPoleRllab() {
   build_world();
 }
-CartPoleRllab::~CartPoleRllab() = default;
 
 void CartPoleRllab::build_world() {
   world_ = std::make_unique<Box2dWorld>();
