@@ -4,17 +4,12 @@
 // internal linkage, so no code compiled for one ISA can be picked by the linker for another.
 //
 // V provides: lanes, set, load, store, +, -, *, /, fma(a, b, c) = a*b + c rounded once,
-// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, round (to nearest even),
-// fraction(t) = t - round(t) (round to nearest even; exact), table_power(kd) =
-// 2^(n >> 4) kExpTable[n & 15] for the integer n held in the low mantissa bits of kd, and
-// inverse_power_of_two(q) = 2^-floor(log2 q) for a positive normal q. The kernel
-// units are compiled with -ffp-contract=off, so no compiler fuses a multiply and an add differently
-// on different ISAs.
+// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, fraction(t) = t - round(t) (round
+// to nearest even; exact), table_power(kd) = 2^(n >> 4) kExpTable[n & 15] for the integer n
+// held in the low mantissa bits of kd, and inverse_power_of_two(q) = 2^-floor(log2 q) for a
+// positive normal q. The kernel units are compiled with -ffp-contract=off, so no compiler
+// fuses a multiply and an add differently on different ISAs.
 #include "engine/program.hpp"
-
-#ifndef NCP_ENGINE_EXP_DEGREE
-#define NCP_ENGINE_EXP_DEGREE 9
-#endif
 
 namespace ncp::engine {
 namespace {  // NOLINT: deliberately one private copy per kernel translation unit
