@@ -76,6 +76,9 @@ class Evaluator {
   std::shared_ptr<const CompiledCircuit> compiled_;  // the circuit for the fast engine
 };
 
+// Threads the current TBB arena and global limit allow (at least 1): what episodes() spreads over.
+int available_threads();
+
 std::vector<std::uint64_t> episode_seeds(std::uint64_t seed, int count);
 std::vector<double> training_returns(std::span<const EpisodeResult> results);
 std::vector<double> environment_returns(std::span<const EpisodeResult> results);

@@ -228,13 +228,13 @@ class BatchWorker {
   int active_ = 0;
 };
 
+}  // namespace
+
 int available_threads() {
   return std::max(1, std::min<int>(tbb::this_task_arena::max_concurrency(),
                                    static_cast<int>(tbb::global_control::active_value(
                                        tbb::global_control::max_allowed_parallelism))));
 }
-
-}  // namespace
 
 EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
   RealtimePolicy policy(*compiled_, interface_);

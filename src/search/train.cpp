@@ -1,7 +1,5 @@
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -24,23 +22,25 @@ constexpr int kCheckpointVersion = 1;
 json to_json(const AgentState& s) {
   json curve = json::array();
   for (const auto& p : s.curve)
-    curve.push_back({p.iteration, p.objective, std::isnan(p.evaluation) ? json() : json(p.evaluation),
-                     p.running_mean, p.elapsed_seconds, p.environment_steps});
-  return {{"version", kCheckpointVersion},
-          {"agent", s.agent},
-          {"iteration", s.iteration},
-          {"theta", s.theta},
-          {"objective", s.objective},
-          {"counts", s.counts},
-          {"stall", s.stall},
-          {"estimates", s.estimates},
-          {"estimate_sum", s.estimate_sum},
-          {"random", {{"words", s.random.words}, {"spare", s.random.spare},
-                      {"has_spare", s.random.has_spare}}},
-          {"environment_steps", s.environment_steps},
-          {"elapsed_seconds", s.elapsed_seconds},
-          {"finished", s.finished},
-          {"curve", curve}};
+    curve.push_back({p.iteration, p.objective,
+                     std::isnan(p.evaluation) ? json() : json(p.evaluation), p.running_mean,
+                     p.elapsed_seconds, p.environment_steps});
+  return {
+      {"version", kCheckpointVersion},
+      {"agent", s.agent},
+      {"iteration", s.iteration},
+      {"theta", s.theta},
+      {"objective", s.objective},
+      {"counts", s.counts},
+      {"stall", s.stall},
+      {"estimates", s.estimates},
+      {"estimate_sum", s.estimate_sum},
+      {"random",
+       {{"words", s.random.words}, {"spare", s.random.spare}, {"has_spare", s.random.has_spare}}},
+      {"environment_steps", s.environment_steps},
+      {"elapsed_seconds", s.elapsed_seconds},
+      {"finished", s.finished},
+      {"curve", curve}};
 }
 
 AgentState agent_from_json(const json& j) {
@@ -75,7 +75,8 @@ AgentState agent_from_json(const json& j) {
 }
 
 std::string curve_csv(const AgentState& s) {
-  std::string out = "iteration,objective,evaluation,running_mean,elapsed_seconds,environment_steps\n";
+  std::string out =
+      "iteration,objective,evaluation,running_mean,elapsed_seconds,environment_steps\n";
   for (const auto& p : s.curve)
     out += fmt::format("{},{},{},{},{:.3f},{}\n", p.iteration, p.objective,
                        std::isnan(p.evaluation) ? std::string() : fmt::format("{}", p.evaluation),
@@ -83,7 +84,9 @@ std::string curve_csv(const AgentState& s) {
   return out;
 }
 
-fs::path agent_dir(const fs::path& out, int agent) { return out / fmt::format("agent-{:02}", agent); }
+fs::path agent_dir(const fs::path& out, int agent) {
+  return out / fmt::format("agent-{:02}", agent);
+}
 
 // What identifies a run: resuming with anything else would not give the same result.
 json run_identity(const Task& task, const Circuit& initial, const TrainOptions& o, int agents,
@@ -103,9 +106,10 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   const auto run_file = out / "run.json";
   if (fs::exists(run_file, ec)) {
     if (!resume)
-      throw Error(fmt::format("{} holds another run; pass --resume to continue it or choose a new "
-                              "--out directory",
-                              out.string()));
+      throw Error(
+          fmt::format("{} holds another run; pass --resume to continue it or choose a new "
+                      "--out directory",
+                      out.string()));
     json previous;
     try {
       previous = json::parse(read_text_file(run_file));
@@ -114,9 +118,10 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
     }
     for (const auto& [key, value] : identity.items())
       if (previous.value(key, json()) != value)
-        throw Error(fmt::format("--resume: {} was started with a different {} ({} vs {} now)",
-                                out.string(), key, key == "initial_circuit" ? "..." : previous.value(key, json()).dump(),
-                                key == "initial_circuit" ? "..." : value.dump()));
+        throw Error(
+            fmt::format("--resume: {} was started with a different {} ({} vs {} now)", out.string(),
+                        key, key == "initial_circuit" ? "..." : previous.value(key, json()).dump(),
+                        key == "initial_circuit" ? "..." : value.dump()));
     return;
   }
   if (resume) throw Error(fmt::format("--resume: {} holds no run to resume", out.string()));
@@ -141,7 +146,8 @@ MeanStd mean_std(const std::vector<double>& v) {
 
 void validate(const Task& task, int agents, int iterations) {
   if (agents < 1) throw Error(fmt::format("--agents must be at least 1, got {}", agents));
-  if (iterations < 0) throw Error(fmt::format("--iterations must be at least 0, got {}", iterations));
+  if (iterations < 0)
+    throw Error(fmt::format("--iterations must be at least 0, got {}", iterations));
   if (task.objective.filter > task.objective.rollouts || task.objective.filter < 1)
     throw Error(fmt::format("objective filter k = {} must be between 1 and N = {}",
                             task.objective.filter, task.objective.rollouts));
@@ -158,10 +164,7 @@ std::optional<std::string> read_checkpoint(const TrainOptions& o, int agent, con
 // estimate runs as one SIMD batch on its agent's thread (splitting 20 rollouts over two
 // batches would leave lanes empty). With fewer agents the estimates use the idle threads.
 RolloutRunner default_runner(int agents) {
-  const int threads = std::min<int>(tbb::this_task_arena::max_concurrency(),
-                                    static_cast<int>(tbb::global_control::active_value(
-                                        tbb::global_control::max_allowed_parallelism)));
-  if (agents < threads) return {};
+  if (agents < available_threads()) return {};
   return [](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
     return evaluator.episodes(seeds, best_isa(), 1);
   };
@@ -192,10 +195,12 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   const int agents = o.agents > 0 ? o.agents : task.search.agents;
   const int iterations = o.iterations >= 0 ? o.iterations : task.search.iterations;
   validate(task, agents, iterations);
-  const EnvironmentFactory env = o.environment ? o.environment : environment_factory(task.environment);
+  const EnvironmentFactory env =
+      o.environment ? o.environment : environment_factory(task.environment);
   make_interface(task, initial, *env());  // mapping errors before any work
   const bool keep = !o.out_dir.empty() && o.write_outputs;
-  if (keep) prepare_directory(o.out_dir, run_identity(task, initial, o, agents, iterations), o.resume);
+  if (keep)
+    prepare_directory(o.out_dir, run_identity(task, initial, o, agents, iterations), o.resume);
 
   TrainResult result;
   result.agents.resize(agents);
@@ -203,8 +208,9 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   const int checkpoint_every = std::max(1, task.search.eval_interval);
   const RolloutRunner runner = o.runner ? o.runner : default_runner(agents);
   const AgentScheduler schedule =
-      o.schedule_agents ? o.schedule_agents
-                        : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
+      o.schedule_agents ? o.schedule_agents : [](int n, const std::function<void(int)>& body) {
+        tbb::parallel_for(0, n, body);
+      };
   schedule(agents, [&](int a) {
     std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(task, initial, o, env, runner, a, agent);
@@ -236,7 +242,8 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     r.iterations = agent->state().iteration;
     r.environment_steps = agent->state().environment_steps;
     const auto& s = agent->state();
-    r.average_over_training = s.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
+    r.average_over_training =
+        s.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
     if (keep) save_agent(o.out_dir, s, r.circuit);
     if (s.iteration < iterations) return;
     r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
@@ -260,17 +267,18 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   if (keep) {
     json per_agent = json::array();
     for (const auto& r : result.agents)
-      per_agent.push_back({{"agent", r.agent},
-                           {"final_mean", r.final_mean},
-                           {"final_std", r.final_std},
-                           {"final_episodes", task.success.episodes},
-                           {"final_seed", r.final_seed},
-                           {"final_return", task.success.on_environment_return ? "environment" : "training"},
-                           {"average_over_training", r.average_over_training},
-                           {"success", r.success},
-                           {"iterations", r.iterations},
-                           {"environment_steps", r.environment_steps},
-                           {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
+      per_agent.push_back(
+          {{"agent", r.agent},
+           {"final_mean", r.final_mean},
+           {"final_std", r.final_std},
+           {"final_episodes", task.success.episodes},
+           {"final_seed", r.final_seed},
+           {"final_return", task.success.on_environment_return ? "environment" : "training"},
+           {"average_over_training", r.average_over_training},
+           {"success", r.success},
+           {"iterations", r.iterations},
+           {"environment_steps", r.environment_steps},
+           {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
     const json summary{
         {"task", task.name},
         {"seed", o.seed},
