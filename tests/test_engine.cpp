@@ -32,8 +32,10 @@ Circuit reference_circuit(const std::string& file) {
 
 // A random circuit like the original release's control: `neurons` neurons of which the
 // first `sensory` are inputs, `synapses` random synapses of random kind and weight U(0, 2)
-// into non-sensory neurons, and random neuron parameters within the bounds.
-Circuit random_circuit(std::uint64_t seed, int neurons, int sensory, int synapses) {
+// into non-sensory neurons, and random neuron parameters within the bounds; sigma U(0.05,
+// max_sigma).
+Circuit random_circuit(std::uint64_t seed, int neurons, int sensory, int synapses,
+                       double max_sigma = 0.5) {
   ncp::Random random(seed);
   Circuit c;
   for (int i = 0; i < neurons; ++i) {
@@ -59,7 +61,7 @@ Circuit random_circuit(std::uint64_t seed, int neurons, int sensory, int synapse
              : kind == 1 ? ncp::SynapseKind::inhibitory
                          : ncp::SynapseKind::gap_junction;
     s.weight = random.uniform(0.0, 2.0);
-    s.sigma = random.uniform(0.05, 0.5);
+    s.sigma = random.uniform(0.05, max_sigma);
     c.add_synapse(s);
   }
   return c;
@@ -200,6 +202,43 @@ TEST(Engine, ResultsAreBitIdenticalAcrossInstructionSets) {
     std::vector<std::vector<double>> got;
     compare(circuit, kTwSensory, {}, isa, 11, 1'000, &got);
     EXPECT_EQ(got, first) << ncp::to_string(isa);  // exact equality, every lane and neuron
+  }
+}
+
+// Steep sigmoids (sigma up to 40 per mV) put the exp's argument far beyond the clamp at
+// +-60 on both sides; every kernel set must clamp alike.
+TEST(Engine, SteepSynapsesGiveBitIdenticalResultsAcrossInstructionSets) {
+  for (const std::uint64_t seed : {3, 4}) {
+    const Circuit circuit = random_circuit(seed, 11, 4, 28, 40.0);
+    std::vector<std::vector<double>> first;
+    const auto a = compare(circuit, {0, 1, 2, 3}, {}, ncp::Isa::scalar, 9, 300, &first);
+    EXPECT_LE(a.max_difference, 1e-3);
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      std::vector<std::vector<double>> got;
+      compare(circuit, {0, 1, 2, 3}, {}, isa, 9, 300, &got);
+      EXPECT_EQ(got, first) << ncp::to_string(isa);
+    }
+  }
+}
+
+// A NaN input (a broken environment) must not give different numbers on different machines.
+TEST(Engine, NanInputsGiveTheSameResultsOnEveryInstructionSet) {
+  const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
+  const ncp::CompiledCircuit compiled(circuit, kTwSensory);
+  const std::vector<double> in = {-40.0, std::nan(""), -60.0, -20.0};
+  std::vector<std::string> first;
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    ncp::BatchSimulator batch(compiled, 1, isa);
+    batch.reset(0);
+    for (int t = 0; t < 5; ++t) {
+      batch.set_inputs(0, in);
+      batch.advance(1);
+    }
+    std::vector<std::string> got;  // as text: NaN != NaN
+    for (int i = 0; i < circuit.size(); ++i)
+      got.push_back(fmt::format("{}", batch.potential(0, i)));
+    if (first.empty()) first = got;
+    EXPECT_EQ(got, first) << ncp::to_string(isa);
   }
 }
 

@@ -4,7 +4,7 @@
 // internal linkage, so no code compiled for one ISA can be picked by the linker for another.
 //
 // V provides: lanes, set, load, store, +, -, *, /, fma(a, b, c) = a*b + c rounded once,
-// min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b, fraction(t) = t - round(t) (round
+// clamp(t, c) = t limited to [-c, c] (c > 0; NaN gives c), fraction(t) = t - round(t) (round
 // to nearest even; exact), table_power(kd) = 2^(n >> 4) kExpTable[n & 15] for the integer n
 // held in the low mantissa bits of kd, and inverse_power_of_two(q) = 2^-floor(log2 q) for a
 // positive normal q. The kernel units are compiled with -ffp-contract=off, so no compiler
@@ -62,7 +62,7 @@ struct ExpParts {
 };
 template <class V>
 inline ExpParts<V> exp2_parts(V t) {
-  t = V::min(V::max(t, V::set(-kTableClamp)), V::set(kTableClamp));
+  t = V::clamp(t, kTableClamp);
   const V kd = t + V::set(kRoundShifter);  // n in the low bits
   const V f = V::fraction(t);              // exact, in [-1/2, 1/2]
   // (c0 + c1 f) + f^2 ((c2 + c3 f) + f^2 (c4 + c5 f)): one operation more than Horner's rule,
@@ -253,8 +253,10 @@ struct Scalar {
   friend Scalar operator*(Scalar a, Scalar b) { return {a.x * b.x}; }
   friend Scalar operator/(Scalar a, Scalar b) { return {a.x / b.x}; }
   static Scalar fma(Scalar a, Scalar b, Scalar c) { return {__builtin_fma(a.x, b.x, c.x)}; }
-  static Scalar min(Scalar a, Scalar b) { return {a.x < b.x ? a.x : b.x}; }
-  static Scalar max(Scalar a, Scalar b) { return {a.x > b.x ? a.x : b.x}; }
+  static Scalar clamp(Scalar t, double c) {  // minsd, then maxsd; NaN gives c
+    const double upper = t.x < c ? t.x : c;
+    return {upper > -c ? upper : -c};
+  }
   static Scalar fraction(Scalar a) { return {a.x - __builtin_roundeven(a.x)}; }
   static Scalar table_power(Scalar kd) {
     const auto n = __builtin_bit_cast(unsigned long long, kd.x);

@@ -17,8 +17,10 @@ struct V256 {
   friend V256 operator*(V256 a, V256 b) { return {_mm256_mul_pd(a.x, b.x)}; }
   friend V256 operator/(V256 a, V256 b) { return {_mm256_div_pd(a.x, b.x)}; }
   static V256 fma(V256 a, V256 b, V256 c) { return {_mm256_fmadd_pd(a.x, b.x, c.x)}; }
-  static V256 min(V256 a, V256 b) { return {_mm256_min_pd(a.x, b.x)}; }
-  static V256 max(V256 a, V256 b) { return {_mm256_max_pd(a.x, b.x)}; }
+  // min_pd returns its second operand when either is NaN: NaN gives c.
+  static V256 clamp(V256 t, double c) {
+    return {_mm256_max_pd(_mm256_min_pd(t.x, _mm256_set1_pd(c)), _mm256_set1_pd(-c))};
+  }
   static V256 fraction(V256 a) {
     return {
         _mm256_sub_pd(a.x, _mm256_round_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC))};

@@ -17,8 +17,11 @@ struct V512 {
   friend V512 operator*(V512 a, V512 b) { return {_mm512_mul_pd(a.x, b.x)}; }
   friend V512 operator/(V512 a, V512 b) { return {_mm512_div_pd(a.x, b.x)}; }
   static V512 fma(V512 a, V512 b, V512 c) { return {_mm512_fmadd_pd(a.x, b.x, c.x)}; }
-  static V512 min(V512 a, V512 b) { return {_mm512_min_pd(a.x, b.x)}; }
-  static V512 max(V512 a, V512 b) { return {_mm512_max_pd(a.x, b.x)}; }
+  // vrangepd (AVX-512DQ), one instruction: min(|t|, c) with the sign of t; NaN gives c.
+  static V512 clamp(V512 t, double c) {
+    constexpr int kMinAbsoluteSignOfFirst = 0b0010;
+    return {_mm512_range_pd(t.x, _mm512_set1_pd(c), kMinAbsoluteSignOfFirst)};
+  }
   // vreducepd: t - round(t) in one instruction (AVX-512DQ), the same exact value.
   static V512 fraction(V512 a) {
     return {_mm512_reduce_pd(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
