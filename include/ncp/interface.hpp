@@ -42,6 +42,8 @@ class Interface {
   // The neurons clamped by the inputs, in the order encode() writes their values.
   const std::vector<int>& clamped_neurons() const { return clamped_; }
   void encode(std::span<const double> observation, std::span<double> clamp_values) const;
+  // decode() reads the potentials of these neurons only.
+  const std::vector<int>& motor_neurons() const { return motor_neurons_; }
   void decode(std::span<const double> potentials, std::span<double> action) const;
 
   int observation_size() const { return observation_size_; }
@@ -64,6 +66,7 @@ class Interface {
   int observation_size_;
   int action_size_;
   std::vector<int> clamped_;
+  std::vector<int> motor_neurons_;
 };
 
 }  // namespace ncp

@@ -36,6 +36,8 @@ Interface::Interface(std::vector<SensoryChannel> sensory, std::vector<MotorChann
                               action_size_));
     if (!(options_.motor_v_hi > options_.motor_v_lo))
       throw Error("motor potential range must satisfy v_lo < v_hi");
+    for (int neuron : {m.positive, m.negative})
+      if (neuron >= 0) motor_neurons_.push_back(neuron);
   }
 }
 

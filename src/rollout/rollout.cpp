@@ -201,7 +201,8 @@ class BatchWorker {
   // Reads the lane's action and steps its environment; true when its episode has ended.
   bool finish_step(int lane) {
     Lane& l = lanes_[lane];
-    batch_.potentials(lane, potentials_);
+    for (const int neuron : interface_.motor_neurons())  // all that decode() reads
+      potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
     interface_.decode(potentials_, l.action);
     if (l.warming_up) {  // the discarded policy step on the first observation
       l.warming_up = false;
