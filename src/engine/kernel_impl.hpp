@@ -55,31 +55,42 @@ inline constexpr ExpTableBits kExpTableBits = [] {
   return t;
 }();
 
-// 2^(x) = scale * poly, from t = 16 x, for every lane.
-template <class V>
-struct ExpParts {
-  V scale, poly;
-};
-template <class V>
-inline ExpParts<V> exp2_parts(V t) {
-  t = V::clamp(t, kTableClamp);
-  const V kd = t + V::set(kRoundShifter);  // n in the low bits
-  const V f = V::fraction(t);              // exact, in [-1/2, 1/2]
+// 2^(x) = scale * poly, from t = 16 x, for every lane of N vectors at once. Stage by stage:
+// the N chains are independent, and interleaving them in program order lets the core overlap
+// them (measured: about 2% faster for the batched kernels than one chain after another).
+template <class V, int N>
+inline void exp2_parts(V (&t)[N], V (&scale)[N], V (&poly)[N]) {
   // (c0 + c1 f) + f^2 ((c2 + c3 f) + f^2 (c4 + c5 f)): one operation more than Horner's rule,
   // 12 cycles of latency instead of 20 (the single-rollout kernel waits for them).
   constexpr const double* c = kExpPolynomial;
-  const V f2 = f * f;
-  const V p01 = V::fma(V::set(c[1]), f, V::set(c[0]));
-  const V p23 = V::fma(V::set(c[3]), f, V::set(c[2]));
-  const V p45 = V::fma(V::set(c[5]), f, V::set(c[4]));
-  return {V::table_power(kd), V::fma(V::fma(p45, f2, p23), f2, p01)};
+  V kd[N], f[N], f2[N], p01[N], p23[N];
+  for (int i = 0; i < N; ++i) t[i] = V::clamp(t[i], kTableClamp);
+  for (int i = 0; i < N; ++i) f[i] = V::fraction(t[i]);              // exact, in [-1/2, 1/2]
+  for (int i = 0; i < N; ++i) kd[i] = t[i] + V::set(kRoundShifter);  // n in the low bits
+  for (int i = 0; i < N; ++i) f2[i] = f[i] * f[i];
+  for (int i = 0; i < N; ++i) poly[i] = V::fma(V::set(c[5]), f[i], V::set(c[4]));
+  for (int i = 0; i < N; ++i) p23[i] = V::fma(V::set(c[3]), f[i], V::set(c[2]));
+  for (int i = 0; i < N; ++i) p01[i] = V::fma(V::set(c[1]), f[i], V::set(c[0]));
+  for (int i = 0; i < N; ++i) poly[i] = V::fma(poly[i], f2[i], p23[i]);
+  for (int i = 0; i < N; ++i) poly[i] = V::fma(poly[i], f2[i], p01[i]);
+  for (int i = 0; i < N; ++i) scale[i] = V::table_power(kd[i]);
 }
 
 // 2^x for every lane (docs and tests; the kernels fuse the last step into q, below).
 template <class V>
 inline V exp2(V x) {
-  const ExpParts<V> e = exp2_parts(x * V::set(kExpTableSize));
-  return e.scale * e.poly;
+  V t[1] = {x * V::set(kExpTableSize)}, scale[1], poly[1];
+  exp2_parts<V, 1>(t, scale, poly);
+  return scale[0] * poly[0];
+}
+
+// q = 1 + 2^x for every lane of N vectors, from t = a v + b = 16 x (a and b are scaled by 16);
+// on return t holds q.
+template <class V, int N>
+inline void denominators(V (&t)[N]) {
+  V scale[N], poly[N];
+  exp2_parts<V, N>(t, scale, poly);
+  for (int i = 0; i < N; ++i) t[i] = V::fma(scale[i], poly[i], V::set(1.0));
 }
 
 // The update of one neuron without a division per synapse. With a common denominator Q the
@@ -111,11 +122,11 @@ inline void rescale(NeuronSums<V>& s) {
 
 inline constexpr int kRescaleEvery = 8;
 
-// q = 1 + 2^x for every lane, with a and b scaled by 16 so that a v + b = 16 x.
 template <class V>
 inline V synapse_denominator(V a, V v, V b) {
-  const ExpParts<V> e = exp2_parts(V::fma(a, v, b));
-  return V::fma(e.scale, e.poly, V::set(1.0));
+  V t[1] = {V::fma(a, v, b)};
+  denominators<V, 1>(t);
+  return t[0];
 }
 
 // Where the kernels keep things in `scratch`, for a group of B blocks of L lanes. Plain
@@ -145,8 +156,10 @@ inline void store_denominators(const Program& p, const double* state,
   for (int k = begin; k < end; ++k) {
     const double* source = state + static_cast<long>(p.chem_src[k]) * V::lanes;
     const V a = V::set(p.chem_a[k]), bias = V::set(p.chem_b[k]);
-    for (int b = 0; b < B; ++b)
-      V::store(at.q(k, b), synapse_denominator(a, V::load(source + b * block), bias));
+    V t[B];
+    for (int b = 0; b < B; ++b) t[b] = V::fma(a, V::load(source + b * block), bias);
+    denominators<V, B>(t);
+    for (int b = 0; b < B; ++b) V::store(at.q(k, b), t[b]);
   }
 }
 
