@@ -183,69 +183,64 @@ SingleStats single_stats(const CompiledCircuit& compiled, Isa isa, const BenchOp
   return st;
 }
 
-struct EstimateStats {
-  double steps_per_second = 0;  // environment steps, all rollouts
-  double mean_return = 0;
-};
-
-// Full objective estimates (circuit + environment), one after another, on `threads` threads.
-EstimateStats estimate_stats(const Task& task, const Circuit& circuit, Isa isa, int threads,
-                             const BenchOptions& o) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const Evaluator evaluator(task, circuit);
-  long steps = 0;
-  double total = 0;
-  const double s = median_seconds(o.repeats, [&] {
-    steps = 0;
-    total = 0;
-    for (int e = 0; e < o.estimates; ++e) {
+// Timers of full objective estimates (circuit + environment): ns per environment step, all
+// rollouts counted. `threads` limits the process for the timing's duration.
+Timer estimates_timer(const Task& task, const Circuit& circuit, Isa isa, int threads,
+                      const BenchOptions& o, double* mean_return = nullptr) {
+  auto evaluator = std::make_shared<Evaluator>(task, circuit);
+  return [evaluator, &task, isa, threads, estimates = o.estimates, mean_return] {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    long steps = 0;
+    double total = 0;
+    const auto start = Clock::now();
+    for (int e = 0; e < estimates; ++e) {
       const auto seeds = episode_seeds(static_cast<std::uint64_t>(e), task.objective.rollouts);
-      for (const auto& r : evaluator.episodes(seeds, isa)) {
+      for (const auto& r : evaluator->episodes(seeds, isa)) {
         steps += r.steps;
         total += r.training_return;
       }
     }
-  });
-  return {static_cast<double>(steps) / s,
-          total / (static_cast<double>(o.estimates) * task.objective.rollouts)};
+    const double ns = seconds_since(start) * 1e9 / static_cast<double>(steps);
+    if (mean_return)
+      *mean_return = total / (static_cast<double>(estimates) * task.objective.rollouts);
+    return ns;
+  };
 }
 
-// The trainer's load: `agents` independent streams of estimates in parallel on `threads`, each
-// estimate one SIMD batch on its agent's thread, as train() runs them.
-double agents_steps_per_second(const Task& task, const Circuit& circuit, Isa isa, int threads,
-                               const BenchOptions& o) {
-  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+// The trainer's load: 4 agents' independent streams of estimates in parallel on `threads`,
+// each estimate one SIMD batch on its agent's thread, as train() runs them.
+Timer agents_timer(const Task& task, const Circuit& circuit, Isa isa, int threads,
+                   const BenchOptions& o) {
   constexpr int agents = 4;
-  std::vector<long> steps(agents);
-  const double s = median_seconds(o.repeats, [&] {
+  auto evaluator = std::make_shared<Evaluator>(task, circuit);
+  return [evaluator, &task, isa, threads, estimates = std::max(1, o.estimates / 2)] {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    std::vector<long> steps(agents);
+    const auto start = Clock::now();
     tbb::parallel_for(0, agents, [&](int a) {
-      const Evaluator evaluator(task, circuit);
-      steps[a] = 0;
-      for (int e = 0; e < std::max(1, o.estimates / 2); ++e)
+      for (int e = 0; e < estimates; ++e)
         for (const auto& r :
-             evaluator.episodes(episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
-                                              task.objective.rollouts),
-                                isa, 1))
-          steps[a] += r.steps;
+             evaluator->episodes(episode_seeds(derive_seed(5, {std::uint64_t(a), std::uint64_t(e)}),
+                                               task.objective.rollouts),
+                                 isa, 1))
+          steps[static_cast<std::size_t>(a)] += r.steps;
     });
-  });
-  long total = 0;
-  for (long n : steps) total += n;
-  return static_cast<double>(total) / s;
+    long total = 0;
+    for (long n : steps) total += n;
+    return seconds_since(start) * 1e9 / static_cast<double>(total);
+  };
 }
 
-// Reference estimates: the same episodes on ncp::Solver, one thread.
-double reference_steps_per_second(const Task& task, const Circuit& circuit, const BenchOptions& o) {
-  const Evaluator evaluator(task, circuit);
-  long steps = 0;
-  const int estimates = 1;
-  const double s = median_seconds(std::max(1, o.repeats / 2), [&] {
-    steps = 0;
-    for (int e = 0; e < estimates; ++e)
-      for (auto seed : episode_seeds(static_cast<std::uint64_t>(e), task.objective.rollouts))
-        steps += evaluator.reference_episode(seed).steps;
-  });
-  return static_cast<double>(steps) / s;
+// Reference estimates: one estimate's episodes on ncp::Solver, one thread.
+Timer reference_estimates_timer(const Task& task, const Circuit& circuit) {
+  auto evaluator = std::make_shared<Evaluator>(task, circuit);
+  return [evaluator, &task] {
+    long steps = 0;
+    const auto start = Clock::now();
+    for (auto seed : episode_seeds(0, task.objective.rollouts))
+      steps += evaluator->reference_episode(seed).steps;
+    return seconds_since(start) * 1e9 / static_cast<double>(steps);
+  };
 }
 
 int bench(BenchOptions o) {
@@ -296,22 +291,30 @@ int bench(BenchOptions o) {
                    {"speedup", t.median_ratio(0, 2)},
                    {"register_kernel", single.register_kernel}};
   }
-  const auto one = estimate_stats(task, circuit, isa, 1, o);
-  const auto two = estimate_stats(task, circuit, isa, threads, o);
-  const double ref_sps = reference_steps_per_second(task, circuit, o);
-  const double agents1 = agents_steps_per_second(task, circuit, isa, 1, o);
-  const double agents2 = agents_steps_per_second(task, circuit, isa, threads, o);
-  j["estimates"] = {{"rollouts", task.objective.rollouts},
-                    {"mean_return", one.mean_return},
-                    {"steps_per_second", one.steps_per_second},
-                    {"reference_steps_per_second", ref_sps},
-                    {"speedup", one.steps_per_second / ref_sps},
-                    {"threads", threads},
-                    {"threads_steps_per_second", two.steps_per_second},
-                    {"thread_scaling", two.steps_per_second / one.steps_per_second},
-                    {"agents_steps_per_second_1", agents1},
-                    {"agents_steps_per_second_n", agents2},
-                    {"agents_thread_scaling", agents2 / agents1}};
+  {
+    // Timer 0: the reference, 1: engine on 1 thread, 2: on all, 3 and 4: 4 agents likewise.
+    double mean_return = 0;
+    const std::vector<Timer> timers{reference_estimates_timer(task, circuit),
+                                    estimates_timer(task, circuit, isa, 1, o, &mean_return),
+                                    estimates_timer(task, circuit, isa, threads, o),
+                                    agents_timer(task, circuit, isa, 1, o),
+                                    agents_timer(task, circuit, isa, threads, o)};
+    const int rounds = (o.repeats + 1) / 2;  // each round times a reference estimate
+    const auto t = interleave(rounds, timers);
+    const auto rate = [&t](std::size_t timer) { return 1e9 / t.median_ns(timer); };
+    j["estimates"] = {{"rollouts", task.objective.rollouts},
+                      {"mean_return", mean_return},
+                      {"steps_per_second", rate(1)},
+                      {"reference_steps_per_second", rate(0)},
+                      {"speedup", t.median_ratio(0, 1)},
+                      {"threads", threads},
+                      {"threads_steps_per_second", rate(2)},
+                      {"thread_scaling", t.median_ratio(1, 2)},
+                      {"agents_steps_per_second_1", rate(3)},
+                      {"agents_steps_per_second_n", rate(4)},
+                      {"agents_thread_scaling", t.median_ratio(3, 4)},
+                      {"rounds", rounds}};
+  }
   j["repeats"] = o.repeats;
   if (o.json) {
     fmt::print("{}\n", j.dump());
@@ -339,8 +342,8 @@ int bench(BenchOptions o) {
       s["register_kernel"].get<bool>() ? " (registers)" : " (one lane) ",
       s["ns_per_step"].get<double>(), s["speedup"].get<double>(), s["p50_ns"].get<double>(),
       s["p99_ns"].get<double>(), s["max_ns"].get<double>(), s["clock_ns"].get<double>());
-  fmt::print("  objective estimates (N = {}), environment steps per second:\n",
-             e["rollouts"].get<int>());
+  fmt::print("  objective estimates (N = {}), environment steps per second ({} rounds):\n",
+             e["rollouts"].get<int>(), e["rounds"].get<int>());
   fmt::print("    reference, 1 thread           {:9.3g}\n",
              e["reference_steps_per_second"].get<double>());
   fmt::print("    engine, 1 thread              {:9.3g}   {:6.1f}x\n",

@@ -362,6 +362,8 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
   EXPECT_GT(j.at("batched").at("ns_per_step").get<double>(), 0.0);
   EXPECT_GT(j.at("single").at("p99_ns").get<double>(), 0.0);
   EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
+  EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
+  EXPECT_EQ(j.at("estimates").at("rounds").get<int>(), 1);
 }
 
 TEST(EngineCli, BenchRejectsUnknownIsa) {
