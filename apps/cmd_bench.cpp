@@ -213,7 +213,8 @@ Timer agents_timer(const Task& task, const Circuit& circuit, Isa isa, int thread
                    const BenchOptions& o) {
   constexpr int agents = 4;
   auto evaluator = std::make_shared<Evaluator>(task, circuit);
-  return [evaluator, &task, isa, threads, estimates = std::max(1, o.estimates / 2)] {
+  // Several estimates per agent: with one each, the slowest agent leaves a thread idle.
+  return [evaluator, &task, isa, threads, estimates = 2 * o.estimates] {
     const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     std::vector<long> steps(agents);
     const auto start = Clock::now();
