@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -16,9 +17,13 @@ namespace {
 
 // A small budget on the real mountain car: short episodes, few rollouts.
 Task small_task() {
-  const std::vector<std::string> set{"horizon=150", "objective.rollouts=6", "objective.filter=3",
-                                     "search.eval_interval=10", "search.eval_episodes=4",
-                                     "search.stall_limit=5", "success.episodes=8",
+  const std::vector<std::string> set{"horizon=150",
+                                     "objective.rollouts=6",
+                                     "objective.filter=3",
+                                     "search.eval_interval=10",
+                                     "search.eval_episodes=4",
+                                     "search.stall_limit=5",
+                                     "success.episodes=8",
                                      "sensory[1].bound=0.05"};
   return load_task("mountaincar-gym", set);
 }
@@ -58,8 +63,23 @@ TEST(RandomSearchAgent, FollowsTheCountRules) {
   EXPECT_GT(accepted, 0);
   EXPECT_GT(reevaluated, 0);
   const auto layout = load_circuit("tw").parameter_layout();
-  for (std::size_t i = 0; i < layout.size(); ++i) EXPECT_TRUE(layout[i].bounds.contains(s.theta[i]));
+  for (std::size_t i = 0; i < layout.size(); ++i)
+    EXPECT_TRUE(layout[i].bounds.contains(s.theta[i]));
   EXPECT_EQ(s.iteration, 40);
+}
+
+// An agent keeps its own copy of the task (it used to keep a reference: a dangling one when
+// built from a temporary; ASan reports the use after free).
+TEST(RandomSearchAgent, OutlivesTheTaskItWasMadeFrom) {
+  RandomSearchAgent agent(small_task(), load_circuit("tw"), {}, 7, 0);
+  RandomSearchAgent twin(small_task(), load_circuit("tw"), {}, 7, 0);
+  for (int i = 0; i < 5; ++i) {
+    agent.iterate();
+    twin.iterate();
+  }
+  EXPECT_EQ(agent.state().theta, twin.state().theta);
+  EXPECT_EQ(agent.state().iteration, 5);
+  EXPECT_TRUE(std::isfinite(agent.evaluate(2, 1)));
 }
 
 TEST(Train, ImprovesTheObjectiveOnAShortRun) {
@@ -161,7 +181,8 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   const std::string common =
       "train mountaincar-gym --set horizon=100 --set objective.rollouts=4 --set objective.filter=2 "
       "--set search.eval_interval=5 --set search.eval_episodes=3 --set success.episodes=5 ";
-  const auto r = test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
+  const auto r =
+      test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"run.json", "summary.json", "best.ncp", "agent-00/curve.csv",
                         "agent-01/circuit.ncp", "agent-01/checkpoint.json"})
@@ -169,14 +190,16 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   // `ncp run` with the recorded seed repeats an agent's final evaluation exactly.
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
   const auto& agent = summary["per_agent"][1];
-  const auto rerun = test::run_cli(
-      common.substr(std::string("train").size()).insert(0, "run") + "--circuit " +
-      (dir / "run" / "agent-01" / "circuit.ncp").string() + " --episodes " +
-      std::to_string(agent["final_episodes"].get<int>()) + " --seed " +
-      std::to_string(agent["final_seed"].get<std::uint64_t>()) + " --json");
+  const auto rerun =
+      test::run_cli(common.substr(std::string("train").size()).insert(0, "run") + "--circuit " +
+                    (dir / "run" / "agent-01" / "circuit.ncp").string() + " --episodes " +
+                    std::to_string(agent["final_episodes"].get<int>()) + " --seed " +
+                    std::to_string(agent["final_seed"].get<std::uint64_t>()) + " --json");
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
-  EXPECT_EQ(nlohmann::json::parse(rerun.out)["mean"].get<double>(), agent["final_mean"].get<double>());
-  const auto again = test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
+  EXPECT_EQ(nlohmann::json::parse(rerun.out)["mean"].get<double>(),
+            agent["final_mean"].get<double>());
+  const auto again =
+      test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
   EXPECT_NE(again.exit_code, 0);
   EXPECT_NE(again.err.find("holds another run"), std::string::npos) << again.err;
   const auto zero = test::run_cli(common + "--agents 0");

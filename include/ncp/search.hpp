@@ -142,7 +142,7 @@ class RandomSearchAgent {
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);
 
-  const Task& task_;
+  Task task_;  // a copy: an agent may outlive the Task it was made from
   Circuit base_;
   EnvironmentFactory environment_;
   std::shared_ptr<EnvironmentPool> pool_;  // environments reused by all estimates

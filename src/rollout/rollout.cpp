@@ -18,13 +18,6 @@
 namespace ncp {
 namespace {
 
-Interface interface_for(const Task& task, const Circuit& circuit, EnvironmentPool& pool) {
-  auto env = pool.acquire();
-  auto interface = make_interface(task, circuit, *env);
-  pool.release(std::move(env));
-  return interface;
-}
-
 // An environment from the pool for the length of a scope.
 class BorrowedEnvironment {
  public:
@@ -78,7 +71,7 @@ Evaluator::Evaluator(const Task& task, const Circuit& circuit,
     : task_(task),
       pool_(std::move(pool)),
       circuit_(circuit),
-      interface_(interface_for(task, circuit, *pool_)),
+      interface_(make_interface(task, circuit, *pool_)),
       compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
                                                         task.solver)) {}
 
@@ -230,6 +223,11 @@ class BatchWorker {
 };
 
 }  // namespace
+
+Interface make_interface(const Task& task, const Circuit& circuit, EnvironmentPool& pool) {
+  const BorrowedEnvironment env(pool);
+  return make_interface(task, circuit, *env);
+}
 
 int available_threads() {
   return std::max(1, std::min<int>(tbb::this_task_arena::max_concurrency(),
