@@ -133,6 +133,7 @@ TEST(Train, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
   std::atomic<bool> stop{true};  // stops every agent before its first iteration
   const auto first = run(task, 2, dir.path(), false, &stop);
   EXPECT_TRUE(first.interrupted);
+  EXPECT_FALSE(std::filesystem::exists(dir / "agent-00" / "checkpoint.json"));  // not started
   // Resume, interrupt again part way, then finish.
   struct Stopper {
     std::atomic<bool> flag{false};

@@ -212,6 +212,11 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
         tbb::parallel_for(0, n, body);
       };
   schedule(agents, [&](int a) {
+    result.agents[a].agent = a;
+    if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
+      interrupted = true;
+      return;
+    }
     std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(task, initial, o, env, runner, a, agent);
     const auto report = [&] {
