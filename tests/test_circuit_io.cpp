@@ -1,6 +1,7 @@
 // Circuit files: the ncp format and the original .bnn, round trips and every parser error.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 
 #include "ncp/circuit_io.hpp"
@@ -19,7 +20,8 @@ TEST(BuiltinCircuit, TwMatchesTheSpec) {
   int gaps = 0;
   for (const auto& s : tw.synapses()) gaps += !s.is_chemical();
   EXPECT_EQ(gaps, 2);
-  const char* names[] = {"PVD", "PLM", "AVA", "AVD", "PVC", "AVB", "AVM", "ALM", "DVA", "FWD", "REV"};
+  const char* names[] = {"PVD", "PLM", "AVA", "AVD", "PVC", "AVB",
+                         "AVM", "ALM", "DVA", "FWD", "REV"};
   for (int i = 0; i < 11; ++i) EXPECT_EQ(tw.neurons()[i].name, names[i]);
   EXPECT_EQ(tw.neurons_with_role(Role::sensory), (std::vector<int>{0, 1, 6, 7}));
   EXPECT_EQ(tw.neurons_with_role(Role::motor), (std::vector<int>{9, 10}));
@@ -50,7 +52,7 @@ TEST(NcpFormat, RoundTripIsBitIdentical) {
   params[0] = 0.1 + 0.2;  // a value with no short decimal form
   params[5] = 1.0 / 3.0;
   c.set_parameters(params);
-  c.neuron(8).held_potential = -12.345678901234567;
+  c.set_held_potential(8, -12.345678901234567);
   const Circuit back = parse_ncp(format_ncp(c), "roundtrip");
   EXPECT_EQ(back.parameters(), c.parameters());
   EXPECT_EQ(back.neurons()[8].held_potential, c.neurons()[8].held_potential);
@@ -159,6 +161,32 @@ TEST(Circuit, ParameterVectorLayoutAndBounds) {
   copy.set_parameters(values);
   EXPECT_EQ(copy.synapses()[0].weight, 2.5);
   EXPECT_THROW(copy.set_parameters(std::vector<double>(3)), Error);
+}
+
+TEST(Circuit, EditsKeepItValid) {
+  Circuit c = load_circuit("tw");
+  c.set_neuron_value(2, &Neuron::cm, 0.25);
+  c.set_synapse_value(3, &Synapse::sigma, 0.3);
+  c.set_held_potential(8, -33.0);
+  c.rename_neuron(2, "AVA2");
+  EXPECT_EQ(c.neurons()[2].cm, 0.25);
+  EXPECT_EQ(c.synapses()[3].sigma, 0.3);
+  EXPECT_EQ(c.neurons()[8].held_potential, -33.0);
+  EXPECT_EQ(c.find("AVA2"), 2);
+  c.rename_neuron(2, "AVA2");  // its own name again
+  EXPECT_NE(error_of([&] { c.rename_neuron(2, "PVD"); }).find("duplicate neuron name 'PVD'"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.rename_neuron(2, ""); }).find("needs a name"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set_neuron_value(11, &Neuron::cm, 1); }).find("no neuron 11"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { c.set_synapse_value(-1, &Synapse::weight, 1); }).find("no synapse -1"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              c.set_neuron_value(0, &Neuron::gleak, std::nan(""));
+            }).find("not a finite number"),
+            std::string::npos);
+  c.set_held_potential(8, std::nullopt);
+  EXPECT_FALSE(c.neurons()[8].held_potential);
 }
 
 }  // namespace

@@ -185,7 +185,7 @@ TEST(Engine, LargeCircuitsUseTheOneLaneKernelAndAgree) {
 
 TEST(Engine, HeldNeuronsStayHeld) {
   Circuit circuit = reference_circuit("tw_pure.bnn");
-  circuit.neuron(8).held_potential = -33.0;  // DVA
+  circuit.set_held_potential(8, -33.0);  // DVA
   for (const ncp::Isa isa : ncp::supported_isas()) {
     std::vector<std::vector<double>> final;
     const auto a = compare(circuit, kTwSensory, {}, isa, 2, 500, &final);

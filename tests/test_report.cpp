@@ -179,7 +179,7 @@ TEST(Report, TraceRoundTripAndErrors) {
   test::write_file(dir / "other.csv", "iteration,objective\n1,2\n");
   EXPECT_THROW(report::read_trace(dir / "other.csv"), Error);
   Circuit other = two_neurons();
-  other.neuron(0).name = "C";
+  other.rename_neuron(0, "C");
   EXPECT_THROW(report::normalised_potentials(t, other), Error);
 }
 

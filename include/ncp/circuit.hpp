@@ -74,8 +74,12 @@ class Circuit {
 
   const std::vector<Neuron>& neurons() const { return neurons_; }
   const std::vector<Synapse>& synapses() const { return synapses_; }
-  Neuron& neuron(int index) { return neurons_.at(index); }
-  Synapse& synapse(int index) { return synapses_.at(index); }
+  // Edits that keep the circuit valid (the wiring, roles and kinds are fixed once added). All
+  // throw ncp::Error on an unknown index, a non-finite value or a duplicate or empty name.
+  void set_neuron_value(int neuron, double Neuron::*field, double value);     // cm, gleak, vleak
+  void set_synapse_value(int synapse, double Synapse::*field, double value);  // weight, sigma
+  void set_held_potential(int neuron, std::optional<double> potential);
+  void rename_neuron(int neuron, std::string new_name);
   int size() const { return static_cast<int>(neurons_.size()); }
   std::optional<int> find(std::string_view name) const;
   int find_or_throw(std::string_view name) const;

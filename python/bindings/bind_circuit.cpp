@@ -61,9 +61,9 @@ void def_array(py::class_<Circuit>& c, const char* name, Field field, const char
         const auto values = to_vector(value, count, fmt::format("Circuit.{}", name));
         for (int i = 0; i < count; ++i) {
           if constexpr (per_synapse)
-            circuit.synapse(i).*field = values[i];
+            circuit.set_synapse_value(i, field, values[i]);
           else
-            circuit.neuron(i).*field = values[i];
+            circuit.set_neuron_value(i, field, values[i]);
         }
       },
       doc);

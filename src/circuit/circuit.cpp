@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 #include "ncp/error.hpp"
 
@@ -11,11 +12,16 @@ namespace ncp {
 
 Bounds ParameterBounds::of(ParameterKind kind) const {
   switch (kind) {
-    case ParameterKind::weight: return weight;
-    case ParameterKind::sigma: return sigma;
-    case ParameterKind::vleak: return vleak;
-    case ParameterKind::gleak: return gleak;
-    case ParameterKind::cm: return cm;
+    case ParameterKind::weight:
+      return weight;
+    case ParameterKind::sigma:
+      return sigma;
+    case ParameterKind::vleak:
+      return vleak;
+    case ParameterKind::gleak:
+      return gleak;
+    case ParameterKind::cm:
+      return cm;
   }
   return weight;
 }
@@ -30,8 +36,8 @@ int Circuit::add_neuron(Neuron neuron) {
 int Circuit::add_synapse(Synapse synapse) {
   const auto valid = [&](int i) { return i >= 0 && i < size(); };
   if (!valid(synapse.source) || !valid(synapse.target))
-    throw Error(fmt::format("synapse {} -> {}: no such neuron (the circuit has {})",
-                            synapse.source, synapse.target, size()));
+    throw Error(fmt::format("synapse {} -> {}: no such neuron (the circuit has {})", synapse.source,
+                            synapse.target, size()));
   const auto& target = neurons_[synapse.target];
   const auto& source = neurons_[synapse.source];
   if (target.role == Role::sensory)
@@ -43,8 +49,8 @@ int Circuit::add_synapse(Synapse synapse) {
   for (const auto& s : synapses_) {
     const bool same_pair = s.source == synapse.source && s.target == synapse.target;
     const bool same_class = s.is_chemical() == synapse.is_chemical();
-    const bool mirrored_gap = gap && !s.is_chemical() && s.source == synapse.target &&
-                              s.target == synapse.source;
+    const bool mirrored_gap =
+        gap && !s.is_chemical() && s.source == synapse.target && s.target == synapse.source;
     if ((same_pair && same_class) || mirrored_gap)
       throw Error(fmt::format("duplicate {} between {} and {}", gap ? "gap junction" : "synapse",
                               source.name, target.name));
@@ -106,6 +112,44 @@ std::vector<double> Circuit::parameters() const {
   return values;
 }
 
+namespace {
+
+template <class Item>
+Item& item_at(std::vector<Item>& items, int index, const char* what) {
+  if (index < 0 || index >= static_cast<int>(items.size()))
+    throw Error(fmt::format("no {} {} (the circuit has {})", what, index, items.size()));
+  return items[static_cast<std::size_t>(index)];
+}
+
+void require_finite(double value, const char* what) {
+  if (!std::isfinite(value)) throw Error(fmt::format("{}: {} is not a finite number", what, value));
+}
+
+}  // namespace
+
+void Circuit::set_neuron_value(int neuron, double Neuron::*field, double value) {
+  require_finite(value, "neuron parameter");
+  item_at(neurons_, neuron, "neuron").*field = value;
+}
+
+void Circuit::set_synapse_value(int synapse, double Synapse::*field, double value) {
+  require_finite(value, "synapse parameter");
+  item_at(synapses_, synapse, "synapse").*field = value;
+}
+
+void Circuit::set_held_potential(int neuron, std::optional<double> potential) {
+  if (potential) require_finite(*potential, "held potential");
+  item_at(neurons_, neuron, "neuron").held_potential = potential;
+}
+
+void Circuit::rename_neuron(int neuron, std::string new_name) {
+  Neuron& n = item_at(neurons_, neuron, "neuron");
+  if (new_name.empty()) throw Error("a neuron needs a name");
+  const auto other = find(new_name);
+  if (other && *other != neuron) throw Error(fmt::format("duplicate neuron name '{}'", new_name));
+  n.name = std::move(new_name);
+}
+
 void Circuit::set_parameters(std::span<const double> values) {
   if (values.size() != parameter_count())
     throw Error(fmt::format("parameter vector has {} entries, the circuit needs {}", values.size(),
@@ -142,13 +186,18 @@ namespace {
 constexpr std::array<std::string_view, 4> kRoleNames{"sensory", "inter", "command", "motor"};
 }
 
-std::string_view to_string(Role role) { return kRoleNames[static_cast<int>(role)]; }
+std::string_view to_string(Role role) {
+  return kRoleNames[static_cast<int>(role)];
+}
 
 std::string_view to_string(SynapseKind kind) {
   switch (kind) {
-    case SynapseKind::excitatory: return "excitatory";
-    case SynapseKind::inhibitory: return "inhibitory";
-    case SynapseKind::gap_junction: return "gap_junction";
+    case SynapseKind::excitatory:
+      return "excitatory";
+    case SynapseKind::inhibitory:
+      return "inhibitory";
+    case SynapseKind::gap_junction:
+      return "gap_junction";
   }
   return "";
 }
