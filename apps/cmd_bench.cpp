@@ -10,9 +10,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -82,6 +86,24 @@ class InputTable {
   int lanes_, steps_;
   std::vector<double> values_;
 };
+
+// Which machine: the first CPU's model name, family and model (from /proc/cpuinfo where there
+// is one) and the number of hardware threads, recorded with every benchmark.
+nlohmann::json machine() {
+  std::map<std::string, std::string> first_cpu;
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  for (std::string line; std::getline(cpuinfo, line) && !line.empty();) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    const auto key = line.substr(0, line.find_last_not_of(" \t", colon - 1) + 1);
+    const auto value_at = line.find_first_not_of(' ', colon + 1);
+    first_cpu[key] = value_at == std::string::npos ? "" : line.substr(value_at);
+  }
+  std::string cpu = first_cpu.count("model name") ? first_cpu["model name"] : "unknown";
+  if (first_cpu.count("cpu family") && first_cpu.count("model"))
+    cpu += fmt::format(" (family {}, model {})", first_cpu["cpu family"], first_cpu["model"]);
+  return {{"cpu", cpu}, {"hardware_threads", std::thread::hardware_concurrency()}};
+}
 
 // A timer returns the ns per environment step (and lane) of one short timing.
 using Timer = std::function<double()>;
@@ -268,6 +290,7 @@ int bench(BenchOptions o) {
   j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
   j["isa"] = to_string(isa);
   j["unfolds"] = task.solver.unfolds;
+  j["machine"] = machine();
   {
     const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
     // Timer 0: the reference, 1: batched (best kernels), 2: single rollout, then batched per
@@ -328,6 +351,8 @@ int bench(BenchOptions o) {
       "ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats "
       "(ratios: median of ratios of timings taken in turn)\n",
       task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds, o.repeats);
+  fmt::print("  machine: {}, {} hardware threads\n", j["machine"]["cpu"].get<std::string>(),
+             j["machine"]["hardware_threads"].get<unsigned>());
   fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n",
              j["reference"]["ns_per_step"].get<double>());
   fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x\n", lanes,

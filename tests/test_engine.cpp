@@ -364,6 +364,8 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
   EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
   EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
   EXPECT_EQ(j.at("estimates").at("rounds").get<int>(), 1);
+  EXPECT_FALSE(j.at("machine").at("cpu").get<std::string>().empty());
+  EXPECT_GE(j.at("machine").at("hardware_threads").get<unsigned>(), 1u);
 }
 
 TEST(EngineCli, BenchRejectsUnknownIsa) {
