@@ -242,7 +242,6 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       report();
     }
     auto& r = result.agents[a];
-    r.agent = a;
     r.circuit = agent->circuit();
     r.iterations = agent->state().iteration;
     r.environment_steps = agent->state().environment_steps;
