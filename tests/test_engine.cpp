@@ -364,7 +364,9 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
   EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
   EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
   EXPECT_EQ(j.at("estimates").at("rounds").get<int>(), 1);
-  EXPECT_FALSE(j.at("machine").at("cpu").get<std::string>().empty());
+#if defined(__linux__) && defined(__x86_64__)  // named from /proc/cpuinfo, not the fallback
+  EXPECT_NE(j.at("machine").at("cpu").get<std::string>().find("model"), std::string::npos);
+#endif
   EXPECT_GE(j.at("machine").at("hardware_threads").get<unsigned>(), 1u);
 }
 
