@@ -16,6 +16,7 @@ struct ReproduceCliOptions {
   std::string out = "reproduce";
   std::uint64_t seed = 1;
   int threads = 0;
+  std::string reference = "../shared/reference";
 };
 
 int reproduce_command(const ReproduceCliOptions& o) {
@@ -32,6 +33,7 @@ int reproduce_command(const ReproduceCliOptions& o) {
   options.out_dir = o.out;
   options.seed = o.seed;
   options.filter_study = !o.no_filter_study;
+  options.reference_dir = o.reference;
   const auto report = report::reproduce(options, [](const std::string& line) {
     fmt::print("{}\n", line);
     std::fflush(stdout);
@@ -72,6 +74,10 @@ void add_reproduce_command(CLI::App& app, Action& action) {
   command->add_option("--seed", o->seed, "Seed of every training run");
   command->add_option("--threads", o->threads, "Worker threads (0: all cores)")
       ->check(CLI::Range(0, 4096));
+  command->add_option("--reference", o->reference,
+                      "Directory of the original release's circuits: parking starts from its "
+                      "parking_tw_13neurons.bnn as in the paper when it is there (default: "
+                      "../shared/reference)");
   command->add_flag("--no-filter-study", o->no_filter_study,
                     "Skip the filter-size study (Fig. 5F)");
   command->callback([o, &action] { action = [o] { return reproduce_command(*o); }; });

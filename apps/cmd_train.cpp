@@ -35,6 +35,7 @@ struct TrainCliOptions {
   std::uint64_t seed = 1;
   std::string out;
   bool resume = false;
+  std::string method;  // empty: the task's (search.method; default "restarts")
 };
 
 // Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
@@ -134,18 +135,24 @@ class ProgressDisplay {
 };
 
 void print_summary(const Task& task, const TrainResult& r, const std::string& out) {
-  fmt::print("\n{}: {} agents\n", task.name, r.agents.size());
-  for (const auto& a : r.agents)
-    fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}\n",
+  fmt::print("\n{}: {} agents, method {}\n", task.name, r.agents.size(),
+             to_string(task.search.method));
+  for (const auto& a : r.agents) {
+    const std::string restarts =
+        a.restarts > 0 ? fmt::format("  {} restart{}", a.restarts, a.restarts == 1 ? "" : "s")
+                       : std::string();
+    fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}{}\n",
                a.agent, a.final_mean, a.final_std, a.average_over_training,
-               a.success ? "solved" : "not solved");
+               a.success ? "solved" : "not solved", restarts);
+    if (a.trap) fmt::print("            stuck in {}\n", a.trap->meaning);
+  }
   fmt::print("success rate {:.0f}% (threshold {})\n", 100 * r.success_rate, task.success.threshold);
-  if (r.success_rate > 0)
+  if (r.final_return && r.average_over_training)
     fmt::print(
         "successful agents: final return {:.2f} +- {:.2f}, average return over training "
         "{:.2f} +- {:.2f}\n",
-        r.final_return.mean, r.final_return.std, r.average_over_training.mean,
-        r.average_over_training.std);
+        r.final_return->mean, r.final_return->std, r.average_over_training->mean,
+        r.average_over_training->std);
   if (!out.empty())
     fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
 }
@@ -175,6 +182,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
   if (o.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   o.threads);
+  if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   if (o.out.empty()) {
@@ -271,6 +279,12 @@ void add_train_command(CLI::App& app, Action& action) {
                       "Directory for circuits, curves, checkpoints, summary (default: "
                       "runs/TASK-DATE-TIME)");
   command->add_flag("--resume", options->resume, "Continue the run in --out");
+  command
+      ->add_option("--method", options->method,
+                   "Search method: restarts (the default: neutral moves, restarts of stalled "
+                   "runs, the best evaluated circuit kept) or paper (Algorithm 1 exactly as the "
+                   "original code; what ncp reproduce uses)")
+      ->check(CLI::IsMember({"restarts", "paper"}));
   command->footer(
 #if defined(NCP_WITH_MPI)
       "Distributed: mpirun -n R ncp train ... spreads the rollouts over R processes (machines) "

@@ -31,10 +31,12 @@ const std::string kMpiexec;
 
 // A small run whose rollouts split unevenly over 2 or 3 processes (6 per estimate, 7 per final
 // evaluation), with a checkpoint every 5 iterations. Long enough (a few seconds) to kill a
-// process in the middle.
+// process in the middle. Method "restarts" with a short patience and a threshold out of reach,
+// so that its runs restart (restarts depend on evaluations, which every process must agree on).
 const std::string kRun =
     "train mountaincar-gym --set horizon=200 --set objective.rollouts=6 --set objective.filter=3 "
     "--set search.eval_interval=5 --set search.eval_episodes=3 --set success.episodes=7 "
+    "--method restarts --set search.restart_patience=10 --set success.threshold=1e9 "
     "--agents 3 --iterations 60 --threads 1 --seed 7 ";
 
 std::string slurp(const fs::path& path) {
@@ -118,6 +120,10 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("distributed over 2 processes"), std::string::npos) << r.out;
   expect_same_results(reference(), run);
+  int restarts = 0;
+  for (const auto& agent : nlohmann::json::parse(slurp(run / "summary.json"))["per_agent"])
+    restarts += agent["restarts"].get<int>();
+  EXPECT_GT(restarts, 0);  // the restarts were exercised across processes
 }
 
 TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {

@@ -1,7 +1,9 @@
 // The trainer: Algorithm 1's rules, thread-count invariance, resume equivalence.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,17 +17,28 @@
 namespace ncp {
 namespace {
 
-// A small budget on the real mountain car: short episodes, few rollouts.
-Task small_task() {
-  const std::vector<std::string> set{"horizon=150",
-                                     "objective.rollouts=6",
-                                     "objective.filter=3",
-                                     "search.eval_interval=10",
-                                     "search.eval_episodes=4",
-                                     "search.stall_limit=5",
-                                     "success.episodes=8",
-                                     "sensory[1].bound=0.05"};
+// A small budget on the real mountain car: short episodes, few rollouts; Algorithm 1 exactly.
+Task small_task(std::vector<std::string> extra = {}) {
+  std::vector<std::string> set{"horizon=150",
+                               "objective.rollouts=6",
+                               "objective.filter=3",
+                               "search.eval_interval=10",
+                               "search.eval_episodes=4",
+                               "search.stall_limit=5",
+                               "success.episodes=8",
+                               "sensory[1].bound=0.05",
+                               "search.method=paper"};
+  set.insert(set.end(), extra.begin(), extra.end());
   return load_task("mountaincar-gym", set);
+}
+
+// The same with method "restarts" and a patience so short that its runs restart often (the
+// threshold is out of reach, so no run counts as solved).
+Task restarting_task(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> set{"search.method=restarts", "search.restart_patience=5",
+                               "search.eval_interval=5", "success.threshold=1e9"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  return small_task(set);
 }
 
 TEST(ObjectiveEstimate, MeanOfTheWorstK) {
@@ -36,14 +49,15 @@ TEST(ObjectiveEstimate, MeanOfTheWorstK) {
   EXPECT_DOUBLE_EQ(mean_of_worst(returns, 3), 2.0 / 3);
 }
 
-TEST(RandomSearchAgent, FollowsTheCountRules) {
-  const Task task = small_task();
+// Runs `iterations` iterations of Algorithm 1 and checks every count change against
+// search.md's rules; returns how often a stall took a count past its cap to `over_cap`.
+int check_count_rules(const Task& task, int iterations) {
   RandomSearchAgent agent(task, load_circuit("tw"), {}, 7, 0);
   const auto& s = agent.state();
   for (int k = 0; k < kParameterKinds; ++k) EXPECT_EQ(s.counts[k], task.search.schedule[k].start);
   EXPECT_NE(s.theta, load_circuit("tw").parameters());  // symmetry broken
-  int accepted = 0, reevaluated = 0;
-  for (int i = 0; i < 40; ++i) {
+  int accepted = 0, reevaluated = 0, wrapped = 0;
+  for (int i = 0; i < iterations; ++i) {
     const auto theta = s.theta;
     const auto counts = s.counts;
     agent.iterate();
@@ -53,10 +67,15 @@ TEST(RandomSearchAgent, FollowsTheCountRules) {
     reevaluated += reevaluate;
     for (int k = 0; k < kParameterKinds; ++k) {
       const auto& sched = task.search.schedule[k];
+      const bool past_cap = counts[k] + 1 > sched.cap;
+      const int raised = !past_cap             ? counts[k] + 1
+                         : sched.over_cap >= 0 ? sched.over_cap
+                                               : sched.cap;
       const int expected = accept       ? std::max(counts[k] - 1, sched.floor)
-                           : reevaluate ? std::min(counts[k] + 1, sched.cap)
+                           : reevaluate ? raised
                                         : counts[k];
       EXPECT_EQ(s.counts[k], expected) << "iteration " << i << " kind " << k;
+      wrapped += reevaluate && past_cap && sched.over_cap >= 0;
     }
     EXPECT_LE(s.stall, task.search.stall_limit);
   }
@@ -65,7 +84,58 @@ TEST(RandomSearchAgent, FollowsTheCountRules) {
   const auto layout = load_circuit("tw").parameter_layout();
   for (std::size_t i = 0; i < layout.size(); ++i)
     EXPECT_TRUE(layout[i].bounds.contains(s.theta[i]));
-  EXPECT_EQ(s.iteration, 40);
+  EXPECT_EQ(s.iteration, iterations);
+  return wrapped;
+}
+
+TEST(RandomSearchAgent, FollowsTheCountRules) {
+  check_count_rules(small_task(), 40);
+}
+
+// The mountain-car script sets the weight count back to 12 when it would pass 16.
+TEST(RandomSearchAgent, AWeightCountPastItsCapGoesBackToTwelveOnMountainCar) {
+  const Task task = small_task({"search.stall_limit=1", "search.w.start=15"});
+  EXPECT_GT(check_count_rules(task, 60), 0);
+}
+
+// An environment that pays nothing whatever the circuit does: a pure plateau.
+class FlatEnvironment : public Environment {
+ public:
+  std::string_view name() const override { return "flat"; }
+  int observation_size() const override { return 2; }
+  int action_size() const override { return 1; }
+  std::vector<Bounds> observation_bounds() const override { return {{-1, 1}, {-1, 1}}; }
+  std::vector<Bounds> action_bounds() const override { return {{-1, 1}}; }
+  int time_limit() const override { return 0; }
+  void reset(std::uint64_t, std::span<double> observation) override {
+    std::fill(observation.begin(), observation.end(), 0.5);
+  }
+  StepResult step(std::span<const double>, std::span<double>) override { return {0, false, false}; }
+};
+
+// On a plateau (mountain car's do-nothing optimum) "paper" rejects every move; "restarts"
+// takes the neutral ones, without touching the counts, so the search can drift off it.
+TEST(RandomSearchAgent, RestartsTakesNeutralMovesThePaperRejects) {
+  const EnvironmentFactory flat = [] { return std::make_unique<FlatEnvironment>(); };
+  for (const auto method : {SearchMethod::paper, SearchMethod::restarts}) {
+    const Task task = small_task({"horizon=5", fmt::format("search.method={}", to_string(method)),
+                                  "search.stall_limit=1000"});
+    RandomSearchAgent agent(task, load_circuit("tw"), flat, 3, 0);
+    int moved = 0;
+    for (int i = 0; i < 20; ++i) {
+      const auto theta = agent.state().theta;
+      const auto counts = agent.state().counts;
+      agent.iterate();
+      EXPECT_EQ(agent.state().objective, 0);
+      EXPECT_EQ(agent.state().counts, counts);
+      moved += agent.state().theta != theta;
+    }
+    if (method == SearchMethod::paper) {
+      EXPECT_EQ(moved, 0);
+    } else {
+      EXPECT_GT(moved, 15);  // all but the draws that perturb nothing
+    }
+  }
 }
 
 // An agent keeps its own copy of the task (it used to keep a reference: a dangling one when
@@ -114,20 +184,43 @@ void expect_same(const TrainResult& a, const TrainResult& b) {
     EXPECT_EQ(a.agents[i].final_mean, b.agents[i].final_mean) << i;
     EXPECT_EQ(a.agents[i].average_over_training, b.agents[i].average_over_training) << i;
     EXPECT_EQ(a.agents[i].environment_steps, b.agents[i].environment_steps) << i;
+    EXPECT_EQ(a.agents[i].restarts, b.agents[i].restarts) << i;
   }
 }
 
-TEST(Train, SameSeedSameResultWhateverTheThreads) {
-  const Task task = small_task();
+int total_restarts(const TrainResult& r) {
+  int n = 0;
+  for (const auto& a : r.agents) n += a.restarts;
+  return n;
+}
+
+// Every search method keeps the trainer's guarantees.
+class TrainMethod : public testing::TestWithParam<SearchMethod> {
+ protected:
+  static Task task() {
+    return GetParam() == SearchMethod::paper ? small_task() : restarting_task();
+  }
+};
+INSTANTIATE_TEST_SUITE_P(Each, TrainMethod,
+                         testing::Values(SearchMethod::paper, SearchMethod::restarts),
+                         [](const auto& param_info) {
+                           return std::string(to_string(param_info.param));
+                         });
+
+TEST_P(TrainMethod, SameSeedSameResultWhateverTheThreads) {
+  const Task task = this->task();
   const auto one = run(task, 1);
   const auto two = run(task, 2);
   const auto four = run(task, 4);
   expect_same(one, two);
   expect_same(one, four);
+  if (GetParam() == SearchMethod::restarts) {
+    EXPECT_GT(total_restarts(one), 0);  // exercised
+  }
 }
 
-TEST(Train, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
-  const Task task = small_task();
+TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
+  const Task task = this->task();
   test::TempDir dir;
   const auto reference = run(task, 2);
   std::atomic<bool> stop{true};  // stops every agent before its first iteration
@@ -159,6 +252,92 @@ TEST(Train, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
   EXPECT_EQ(saved.parameters(), finished.agents[1].circuit.parameters());
 }
 
+// Table 2's "average return over training" is, in the original, the running mean over every
+// objective estimate of the plain mean of its N returns (search.md), not of the worst-k mean.
+TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {
+  const Task task = small_task();              // N = 6, k = 3; evaluations of 4 and 8 episodes
+  std::vector<std::vector<double>> estimates;  // the returns of every objective estimate
+  TrainOptions o;
+  o.agents = 1;
+  o.iterations = 12;
+  o.seed = 3;
+  o.runner = [&](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
+    auto results = evaluator.episodes(seeds);
+    if (seeds.size() == 6) estimates.push_back(training_returns(results));
+    return results;
+  };
+  test::TempDir dir;
+  o.out_dir = dir.path();
+  const auto result = train(task, load_circuit("tw"), o);
+  ASSERT_GE(estimates.size(), 13u);  // the start, one per iteration, re-estimates
+  double plain = 0, worst = 0;
+  for (const auto& returns : estimates) {
+    double sum = 0;
+    for (double r : returns) sum += r;
+    plain += sum / static_cast<double>(returns.size());
+    auto sorted = returns;
+    std::sort(sorted.begin(), sorted.end());
+    worst += (sorted[0] + sorted[1] + sorted[2]) / 3;
+  }
+  plain /= static_cast<double>(estimates.size());
+  worst /= static_cast<double>(estimates.size());
+  EXPECT_NEAR(result.agents[0].average_over_training, plain, 1e-12);
+  EXPECT_NEAR(result.agents[0].average_objective_over_training, worst, 1e-12);
+  EXPECT_GT(plain - worst, 1e-6);  // the two are different quantities here
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(summary["per_agent"][0]["average_over_training"].get<double>(),
+            result.agents[0].average_over_training);
+}
+
+TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
+  const Task task = restarting_task();
+  test::TempDir dir;
+  TrainOptions o;
+  o.agents = 1;
+  o.iterations = 60;
+  o.seed = 4;
+  o.out_dir = dir.path();
+  const auto result = train(task, load_circuit("tw"), o);
+  const int restarts = result.agents[0].restarts;
+  EXPECT_GT(restarts, 0);
+  std::ifstream curve(dir / "agent-00" / "curve.csv");
+  std::string line;
+  std::getline(curve, line);
+  EXPECT_TRUE(line.ends_with(",running_mean_return,restarts")) << line;
+  int previous = 0, last = 0;
+  while (std::getline(curve, line)) {
+    last = std::stoi(line.substr(line.rfind(',') + 1));
+    EXPECT_GE(last, previous);
+    previous = last;
+  }
+  EXPECT_EQ(last, restarts);
+  // The result is the best evaluated circuit of all the runs, not the last run's.
+  const auto checkpoint =
+      nlohmann::json::parse(std::ifstream(dir / "agent-00" / "checkpoint.json"));
+  EXPECT_EQ(result.agents[0].circuit.parameters(),
+            checkpoint["elite_theta"].get<std::vector<double>>());
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(summary["method"], "restarts");
+  EXPECT_EQ(summary["per_agent"][0]["restarts"], restarts);
+  // No agent succeeded: the successful agents' statistics are null, not 0 +- 0.
+  EXPECT_EQ(summary["successful_agents"], 0);
+  EXPECT_TRUE(summary["final_return"].is_null());
+  EXPECT_TRUE(summary["average_return_over_training"].is_null());
+  EXPECT_FALSE(result.final_return.has_value());
+}
+
+TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
+  const Task task = restarting_task({"success.threshold=-1e9"});
+  TrainOptions o;
+  o.agents = 1;
+  o.iterations = 40;
+  const auto result = train(task, load_circuit("tw"), o);
+  EXPECT_EQ(result.agents[0].restarts, 0);
+  EXPECT_EQ(result.agents[0].first_success_iteration, 0);
+  ASSERT_TRUE(result.final_return.has_value());
+  EXPECT_EQ(result.final_return->mean, result.agents[0].final_mean);
+}
+
 TEST(Train, RefusesBadSettingsBeforeWork) {
   const Task task = small_task();
   test::TempDir dir;
@@ -171,6 +350,10 @@ TEST(Train, RefusesBadSettingsBeforeWork) {
   o.resume = true;
   o.seed = 99;
   EXPECT_THROW(train(task, load_circuit("tw"), o), Error);  // different seed
+  o.seed = 1;
+  const Task other_method = small_task({"search.method=restarts"});
+  EXPECT_NE(test::error_of([&] { train(other_method, load_circuit("tw"), o); }).find("method"),
+            std::string::npos);
   TrainOptions fresh;
   fresh.out_dir = dir / "none";
   fresh.resume = true;

@@ -30,14 +30,64 @@ TEST(Task, MountainCarPresetHasThePapersSettings) {
   EXPECT_EQ(t.success.threshold, 90);
 }
 
+// search.md: the mountain-car script's own schedule (start, floor, cap, std range per kind;
+// the weight count goes back to 12 past 16), not the pendulum's.
+TEST(Task, MountainCarHasItsScriptsPerturbationSchedule) {
+  const Task t = load_task("mountaincar-gym");
+  struct Expected {
+    ParameterKind kind;
+    double std_low, std_high;
+    int start, floor, cap, over_cap;
+  } expected[] = {{ParameterKind::weight, 0.01, 0.8, 6, 6, 16, 12},
+                  {ParameterKind::sigma, 0.01, 0.08, 5, 5, 12, -1},
+                  {ParameterKind::vleak, 0.1, 3.0, 5, 4, 8, -1},
+                  {ParameterKind::gleak, 0.05, 0.8, 4, 4, 8, -1},
+                  {ParameterKind::cm, 0.01, 0.3, 4, 4, 7, -1}};
+  for (const auto& e : expected) {
+    const auto& s = t.search.schedule[static_cast<int>(e.kind)];
+    SCOPED_TRACE(std::string(to_string(e.kind)));
+    EXPECT_EQ(s.std_low, e.std_low);
+    EXPECT_EQ(s.std_high, e.std_high);
+    EXPECT_EQ(s.start, e.start);
+    EXPECT_EQ(s.floor, e.floor);
+    EXPECT_EQ(s.cap, e.cap);
+    EXPECT_EQ(s.over_cap, e.over_cap);
+  }
+  // Every other task keeps the pendulum's schedule (search.md).
+  const Task pendulum = load_task("invpend-roboschool");
+  const SearchSettings defaults;
+  for (int k = 0; k < kParameterKinds; ++k) {
+    EXPECT_EQ(pendulum.search.schedule[k].start, defaults.schedule[k].start) << k;
+    EXPECT_EQ(pendulum.search.schedule[k].cap, defaults.schedule[k].cap) << k;
+    EXPECT_EQ(pendulum.search.schedule[k].std_high, defaults.schedule[k].std_high) << k;
+  }
+  ASSERT_EQ(t.success.traps.size(), 1u);
+  EXPECT_NE(find_trap(t.success, -0.0004), nullptr);
+  EXPECT_EQ(find_trap(t.success, 97.0), nullptr);
+}
+
+TEST(Task, SearchMethodIsReadAndChecked) {
+  EXPECT_EQ(load_task("parking").search.method, SearchMethod::restarts);  // the default
+  const std::vector<std::string> paper{"search.method=paper"};
+  EXPECT_EQ(load_task("parking", paper).search.method, SearchMethod::paper);
+  EXPECT_FALSE(load_task("parking").search.reevaluate);  // deterministic: the original skips it
+  EXPECT_TRUE(load_task("mountaincar-gym").search.reevaluate);
+  const std::vector<std::string> bad{"search.method=annealing"};
+  EXPECT_NE(error_of([&] { load_task("parking", bad); }).find("search.method' must be"),
+            std::string::npos);
+  const std::vector<std::string> over{"search.w.over_cap=20"};
+  EXPECT_NE(error_of([&] { load_task("mountaincar-gym", over); }).find("[search.w]"),
+            std::string::npos);
+}
+
 TEST(Task, OverridesChangeKeysBeforeValidation) {
   const std::vector<std::string> set{"model.sensory_saturation=true", "sensory[1].bound=0.3",
-                                     "objective.filter=5", "search.w.start=4"};
+                                     "objective.filter=5", "search.w.start=8"};
   const Task t = load_task("mountaincar-gym", set);
   EXPECT_TRUE(t.mapping.saturate);
   EXPECT_EQ(t.sensory[1].upper, 0.3);
   EXPECT_EQ(t.objective.filter, 5);
-  EXPECT_EQ(t.search.schedule[0].start, 4);
+  EXPECT_EQ(t.search.schedule[0].start, 8);
   const std::vector<std::string> bad{"objective.filter=50"};
   EXPECT_NE(error_of([&] { load_task("mountaincar-gym", bad); }).find("cannot exceed"),
             std::string::npos);
@@ -54,10 +104,11 @@ TEST(Task, ErrorsNameTheFileAndKey) {
     std::string expected;
   } cases[] = {
       {"bogus = 1\n" + good, "t.toml:1: unknown key 'bogus'"},
-      {good + "\nbogus = 1\n", "unknown key 'success.bogus'"},
+      {good + "\nbogus = 1\n", "unknown key 'success.trap[0].bogus'"},
       {good + "\n[objective.extra]\nx = 1\n", "unknown key 'objective.extra'"},
       {"name = 'x'\n", "missing key 'environment'"},
-      {good.substr(0, good.find("[objective]")) + "[objective]\nrollouts = 20\n[success]\nthreshold=1\n",
+      {good.substr(0, good.find("[objective]")) +
+           "[objective]\nrollouts = 20\n[success]\nthreshold=1\n",
        "missing key 'objective.filter'"},
       {"name = 'x'\nenvironment = [\n", "t.toml:2:"},
   };
@@ -67,7 +118,8 @@ TEST(Task, ErrorsNameTheFileAndKey) {
   }
   const auto unknown = error_of([] { load_task("no-such-task"); });
   EXPECT_NE(unknown.find("no-such-task: no such task file or built-in task (built-ins: "),
-            std::string::npos) << unknown;
+            std::string::npos)
+      << unknown;
   EXPECT_NE(unknown.find("mountaincar-gym"), std::string::npos) << unknown;
 }
 

@@ -125,6 +125,9 @@ struct ReproduceOptions {
   fs::path out_dir = "reproduce";
   std::uint64_t seed = 1;
   bool filter_study = true;
+  // Where the original release's circuits are (parking_tw_13neurons.bnn: parking's start
+  // circuit in the paper's protocol); empty or missing: the built-in circuits.
+  fs::path reference_dir;
 };
 
 // Runs the experiments, writes OUT/report.html and the data; returns the report's path.

@@ -57,9 +57,13 @@ struct CurvePoint {
   int iteration = 0;
   double objective = 0;  // f(theta) of the current parameters
   double evaluation = std::numeric_limits<double>::quiet_NaN();  // mean over eval_episodes
-  double running_mean = 0;  // mean of every objective estimate so far
+  double running_mean = 0;  // mean of every objective estimate (worst-k mean) so far
   double elapsed_seconds = 0;
   std::int64_t environment_steps = 0;
+  // Mean, over every objective estimate so far, of the plain mean of its N returns: the
+  // original's "average return over training" (paper Table 2).
+  double running_mean_return = 0;
+  int restarts = 0;  // restarts of the search so far (method "restarts")
 };
 
 // Everything an agent needs to continue exactly where it stopped.
@@ -71,23 +75,39 @@ struct AgentState {
   std::array<int, kParameterKinds> counts{};  // n_kind
   int stall = 0;
   std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
-  double estimate_sum = 0;
+  double estimate_sum = 0;      // of the worst-k means
+  double return_sum = 0;        // of the plain means of the N returns
   RandomState random{};
   std::int64_t environment_steps = 0;
   double elapsed_seconds = 0;
   std::vector<CurvePoint> curve;
   bool finished = false;
+  // Method "restarts": the best evaluated parameters over every run (the agent's result), the
+  // best evaluation of the current run and when it was reached, and the restarts so far.
+  std::vector<double> elite_theta;
+  double elite_evaluation = -std::numeric_limits<double>::infinity();
+  double run_best_evaluation = -std::numeric_limits<double>::infinity();
+  int run_best_iteration = 0;
+  int restarts = 0;
+  // The first evaluation that reached the success threshold (-1: none yet).
+  int first_success_iteration = -1;
+  std::int64_t first_success_steps = -1;
 };
 
 struct AgentResult {
   int agent = 0;
   Circuit circuit;
-  double final_mean = 0, final_std = 0;  // over the task's success.episodes fresh episodes
-  std::uint64_t final_seed = 0;          // `ncp run --seed` repeating that evaluation
-  double average_over_training = 0;      // running mean of all objective estimates
+  double final_mean = 0, final_std = 0;        // over the task's success.episodes fresh episodes
+  std::uint64_t final_seed = 0;                // `ncp run --seed` repeating that evaluation
+  double average_over_training = 0;            // paper Table 2: running mean of the plain means
+  double average_objective_over_training = 0;  // running mean of the worst-k objective
   bool success = false;
   int iterations = 0;
+  int restarts = 0;
   std::int64_t environment_steps = 0;
+  int first_success_iteration = -1;  // first evaluation at the threshold; -1: never
+  std::int64_t first_success_steps = -1;
+  const TrapSpec* trap = nullptr;  // the known local optimum it ended in, if any
 };
 
 struct MeanStd {
@@ -97,8 +117,10 @@ struct MeanStd {
 struct TrainResult {
   std::vector<AgentResult> agents;
   double success_rate = 0;
-  MeanStd final_return;  // over the successful agents (paper Table 2)
-  MeanStd average_over_training;
+  // Over the successful agents (paper Table 2); nullopt when none succeeded.
+  std::optional<MeanStd> final_return;
+  std::optional<MeanStd> average_over_training;
+  std::optional<MeanStd> average_objective_over_training;
   int best_agent = 0;
   bool interrupted = false;  // stopped by TrainOptions::stop before the end
 };
@@ -109,6 +131,7 @@ struct Progress {
   int iterations;
   double objective;
   double last_evaluation;  // NaN before the first
+  int restarts = 0;
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 
@@ -126,9 +149,12 @@ class RandomSearchAgent {
   RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
                     std::uint64_t seed, AgentState state, RolloutRunner runner = {});
 
-  void iterate();  // one iteration of Algorithm 1
+  void iterate();  // one iteration of the task's search method
   const AgentState& state() const { return state_; }
   Circuit circuit() const;  // with the current theta
+  // The agent's answer: the current theta (method "paper") or the best evaluated one
+  // ("restarts"). Makes it the current theta, so that circuit() and evaluate() use it.
+  void settle_on_result();
   double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
   // The seed whose episode_seeds() evaluate(.., salt) uses now: `ncp run --seed` with it
   // repeats that evaluation exactly.
@@ -136,6 +162,9 @@ class RandomSearchAgent {
 
  private:
   double estimate(std::span<const double> theta);
+  void start_run();  // symmetry breaking and the first estimate
+  void perturbation_step();
+  void after_evaluation(double evaluation);
   std::vector<EpisodeResult> run(const Evaluator& evaluator,
                                  std::span<const std::uint64_t> seeds) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);

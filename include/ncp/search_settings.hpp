@@ -2,6 +2,8 @@
 // Settings of the search-based trainer (search.md): plain data, read from a task's [search].
 #include <array>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "ncp/circuit.hpp"
 
@@ -9,11 +11,14 @@ namespace ncp {
 
 // How the perturbation of one parameter kind evolves (search.md table).
 struct KindSchedule {
-  double std_low;   // per-iteration std ~ U(std_low, std_high)
+  double std_low;  // per-iteration std ~ U(std_low, std_high)
   double std_high;
-  int start;        // n_kind at the start
-  int floor;        // lower limit after accepted steps
-  int cap;          // upper limit after stalls
+  int start;  // n_kind at the start
+  int floor;  // lower limit after accepted steps
+  int cap;    // upper limit after stalls
+  // The value n_kind takes when a stall would raise it past `cap`; -1: it stays at `cap`.
+  // The mountain-car script sets the weight count back to 12 instead of holding it at 16.
+  int over_cap = -1;
 };
 
 struct SymmetryBreaking {
@@ -21,12 +26,28 @@ struct SymmetryBreaking {
   double std;
 };
 
+// The search an agent runs (docs/training.md "Methods").
+enum class SearchMethod {
+  // Algorithm 1 exactly as the original code runs it: strict improvement, one run per agent.
+  paper,
+  // Algorithm 1 plus neutral moves (ties accepted), restarts of a run that has stopped
+  // improving before it solved the task, and the best evaluated parameters kept as the result.
+  restarts,
+};
+std::string_view to_string(SearchMethod method);
+std::optional<SearchMethod> search_method_from_string(std::string_view name);
+
 struct SearchSettings {
+  SearchMethod method = SearchMethod::restarts;
   int iterations = 50000;
   int agents = 12;
-  int stall_limit = 50;      // M: re-evaluate after this many iterations without improvement
-  int eval_interval = 250;   // log a fresh evaluation of the current theta this often
+  int stall_limit = 50;     // M: re-evaluate after this many iterations without improvement
+  bool reevaluate = true;   // re-estimate theta after a stall (pointless on deterministic tasks)
+  int eval_interval = 250;  // log a fresh evaluation of the current theta this often
   int eval_episodes = 50;
+  // restarts: a run whose best evaluation has not risen for this many iterations, while no
+  // evaluation has reached the success threshold, starts again from fresh symmetry breaking.
+  int restart_patience = 2500;
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
   std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},

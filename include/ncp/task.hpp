@@ -39,11 +39,23 @@ struct ObjectiveSpec {
   int filter = 20;    // k: mean of the worst k of N returns
 };
 
+// A known local optimum of a task: an agent whose final mean return is within `tolerance`
+// of `mean` is said to be stuck there, in the words of `meaning`.
+struct TrapSpec {
+  double mean = 0;
+  double tolerance = 0;
+  std::string meaning;
+};
+
 struct SuccessSpec {
   bool on_environment_return = false;  // else on the training (shaped) return
   double threshold = 0;                // mean return over `episodes` fresh episodes
   int episodes = 100;
+  std::vector<TrapSpec> traps;
 };
+
+// The trap a final mean return falls in, or nullptr.
+const TrapSpec* find_trap(const SuccessSpec& success, double final_mean);
 
 struct Task {
   std::string name;

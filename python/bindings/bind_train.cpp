@@ -95,6 +95,7 @@ void bind_results(py::module_& m) {
       .def_readonly("iterations", &Progress::iterations)
       .def_readonly("objective", &Progress::objective)
       .def_readonly("last_evaluation", &Progress::last_evaluation, "NaN before the first")
+      .def_readonly("restarts", &Progress::restarts, "Restarts of the search so far")
       .def("__repr__", [](const Progress& p) {
         return "Progress(agent=" + std::to_string(p.agent) +
                ", iteration=" + std::to_string(p.iteration) + "/" + std::to_string(p.iterations) +
@@ -111,15 +112,38 @@ void bind_results(py::module_& m) {
       .def_readonly("circuit", &AgentResult::circuit)
       .def_readonly("final_mean", &AgentResult::final_mean)
       .def_readonly("final_std", &AgentResult::final_std)
-      .def_readonly("average_over_training", &AgentResult::average_over_training)
+      .def_readonly("average_over_training", &AgentResult::average_over_training,
+                    "Running mean of the plain mean of the N returns of every estimate (Table 2)")
+      .def_readonly("average_objective_over_training",
+                    &AgentResult::average_objective_over_training,
+                    "Running mean of the worst-k objective of every estimate")
       .def_readonly("success", &AgentResult::success)
+      .def_property_readonly(
+          "trap",
+          [](const AgentResult& r) -> std::optional<std::string> {
+            if (!r.trap) return std::nullopt;
+            return r.trap->meaning;
+          },
+          "The task's known local optimum the agent ended in, or None")
       .def_readonly("iterations", &AgentResult::iterations)
+      .def_readonly("restarts", &AgentResult::restarts)
+      .def_property_readonly(
+          "first_success_iteration",
+          [](const AgentResult& r) -> std::optional<int> {
+            if (r.first_success_iteration < 0) return std::nullopt;
+            return r.first_success_iteration;
+          },
+          "Iteration of the first evaluation at the success threshold, or None")
       .def_readonly("environment_steps", &AgentResult::environment_steps);
   py::class_<TrainResult>(m, "TrainResult")
       .def_readonly("agents", &TrainResult::agents)
       .def_readonly("success_rate", &TrainResult::success_rate)
-      .def_readonly("final_return", &TrainResult::final_return, "Over the successful agents")
-      .def_readonly("average_over_training", &TrainResult::average_over_training)
+      .def_readonly("final_return", &TrainResult::final_return,
+                    "Over the successful agents; None when none succeeded")
+      .def_readonly("average_over_training", &TrainResult::average_over_training,
+                    "Over the successful agents (Table 2); None when none succeeded")
+      .def_readonly("average_objective_over_training",
+                    &TrainResult::average_objective_over_training)
       .def_readonly("best_agent", &TrainResult::best_agent)
       .def_readonly("interrupted", &TrainResult::interrupted)
       .def_property_readonly("best_circuit",

@@ -82,19 +82,17 @@ std::string table2(const ReportData& data) {
     }
     const auto all = summarize(finals);
     const auto all_average = summarize(averages);
-    const bool any = t.result.success_rate > 0;
+    const auto& final_return = t.result.final_return;
+    const auto& average = t.result.average_over_training;
     const int decimals = t.task.name == "parking" ? 2 : 1;
     out += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0f}% "
         "({} of {})</td><td>{}</td><td>{} &times; {}, N = {}, k = {}</td></tr>\n",
         escape(t.paper ? std::string(t.paper->label) : t.task.name),
         t.paper ? mean_std(t.paper->final_mean, t.paper->final_std, decimals) : "-",
-        any ? mean_std(t.result.final_return.mean, t.result.final_return.std, decimals)
-            : "none solved",
+        final_return ? mean_std(final_return->mean, final_return->std, decimals) : "none solved",
         t.paper ? mean_std(t.paper->average_mean, t.paper->average_std, decimals) : "-",
-        any ? mean_std(t.result.average_over_training.mean, t.result.average_over_training.std,
-                       decimals)
-            : "-",
+        average ? mean_std(average->mean, average->std, decimals) : "-",
         t.paper ? fmt::format("{:.0f}%", 100 * t.paper->success_rate) : "-",
         100 * t.result.success_rate, std::lround(t.result.success_rate * t.settings.agents),
         t.settings.agents,

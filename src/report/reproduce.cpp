@@ -92,7 +92,27 @@ Task with_settings(Task task, const RunSettings& s) {
   task.search.eval_interval = s.eval_interval;
   task.search.eval_episodes = s.eval_episodes;
   task.success.episodes = s.success_episodes;
+  task.search.method = SearchMethod::paper;  // the paper's protocol, whatever the default
   return task;
+}
+
+// The circuit the original script started this task from (search.md): parking's pre-shaped
+// 13-neuron circuit of the release, when that file is at hand (it is GPL data, not shipped);
+// otherwise, and for every other task, the task's own.
+Circuit start_circuit(const Task& task, const fs::path& reference_dir, std::string& note) {
+  if (task.name == "parking" && !reference_dir.empty()) {
+    const auto file = reference_dir / "parking_tw_13neurons.bnn";
+    std::error_code ec;
+    if (fs::is_regular_file(file, ec)) {
+      note = fmt::format("started from the original's parking circuit {}", file.string());
+      return load_circuit(file.string());
+    }
+    note = fmt::format(
+        "{} not found: started from the untrained built-in parking circuit, not the "
+        "original's pre-shaped one (docs/training.md)",
+        file.string());
+  }
+  return load_task_circuit(task);
 }
 
 // Reports each agent's progress at most every 20 s.
@@ -119,8 +139,9 @@ class ProgressLog {
   std::mutex mutex_;
 };
 
-TrainResult run_training(const Task& task, const RunSettings& s, std::uint64_t seed,
-                         const fs::path& dir, const std::function<void(const std::string&)>& log) {
+TrainResult run_training(const Task& task, const Circuit& initial, const RunSettings& s,
+                         std::uint64_t seed, const fs::path& dir,
+                         const std::function<void(const std::string&)>& log) {
   TrainOptions options;
   options.agents = s.agents;
   options.iterations = s.iterations;
@@ -129,8 +150,7 @@ TrainResult run_training(const Task& task, const RunSettings& s, std::uint64_t s
   std::error_code ec;
   options.resume = fs::exists(dir / "run.json", ec);  // continue an interrupted reproduce
   ProgressLog progress(task.name, s.agents, log);
-  return train(task, load_task_circuit(task), options,
-               [&progress](const Progress& p) { progress(p); });
+  return train(task, initial, options, [&progress](const Progress& p) { progress(p); });
 }
 
 TaskReport run_task(const Tools& tools, const Task& base, const ReproduceOptions& o,
@@ -144,7 +164,13 @@ TaskReport run_task(const Tools& tools, const Task& base, const ReproduceOptions
                   r.settings.agents, r.settings.iterations, r.settings.rollouts,
                   r.settings.filter));
   const auto start = Clock::now();
-  r.result = run_training(r.task, r.settings, o.seed, dir / "run", log);
+  std::string note;
+  const Circuit initial = start_circuit(base, o.reference_dir, note);
+  if (!note.empty()) {
+    log(fmt::format("{}: {}", base.name, note));
+    r.notes.push_back(note);
+  }
+  r.result = run_training(r.task, initial, r.settings, o.seed, dir / "run", log);
   r.train_seconds = seconds_since(start);
   log(fmt::format("{}: trained in {:.0f} s; success rate {:.0f}%", base.name, r.train_seconds,
                   100 * r.result.success_rate));
@@ -205,7 +231,7 @@ FilterStudy run_filter_study(const Tools& tools, const Task& base, const Reprodu
     log(fmt::format("filter study {}: k = {} of N = {}, {} runs x {} iterations", base.name,
                     s.filter, s.rollouts, s.agents, s.iterations));
     const auto result =
-        run_training(with_settings(base, s), s, o.seed,
+        run_training(with_settings(base, s), load_task_circuit(base), s, o.seed,
                      o.out_dir / "filter-study" / base.name / fmt::format("k{:02}", k), log);
     for (const auto& a : result.agents) study.points.push_back({s.filter, a.agent, a.final_mean});
     study.rollouts = s.rollouts;
@@ -223,6 +249,10 @@ FilterStudy run_filter_study(const Tools& tools, const Task& base, const Reprodu
   return study;
 }
 
+json mean_std_json(const std::optional<MeanStd>& v) {
+  return v ? json{{"mean", v->mean}, {"std", v->std}} : json();
+}
+
 json table_json(const std::vector<TaskReport>& tasks) {
   json rows = json::array();
   for (const auto& t : tasks) {
@@ -236,11 +266,11 @@ json table_json(const std::vector<TaskReport>& tasks) {
              {"filter", t.settings.filter},
              {"success_threshold", t.task.success.threshold},
              {"success_rate", t.result.success_rate},
-             {"final_return_successful",
-              {{"mean", t.result.final_return.mean}, {"std", t.result.final_return.std}}},
-             {"average_over_training_successful",
-              {{"mean", t.result.average_over_training.mean},
-               {"std", t.result.average_over_training.std}}},
+             {"method", to_string(t.task.search.method)},
+             {"final_return_successful", mean_std_json(t.result.final_return)},
+             {"average_over_training_successful", mean_std_json(t.result.average_over_training)},
+             {"average_objective_over_training_successful",
+              mean_std_json(t.result.average_objective_over_training)},
              {"final_return_all_agents", {{"mean", all.mean}, {"std", all.std}}},
              {"train_seconds", t.train_seconds}};
     if (t.paper)
@@ -263,13 +293,15 @@ std::string table_csv(const std::vector<TaskReport>& tasks) {
     std::vector<double> finals;
     for (const auto& a : t.result.agents) finals.push_back(a.final_mean);
     const auto all = summarize(finals);
-    const bool any = t.result.success_rate > 0;
     const auto num = [](bool ok, double v) { return ok ? fmt::format("{}", v) : std::string(); };
+    const auto& final_return = t.result.final_return;
+    const auto& average = t.result.average_over_training;
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t.task.name,
                        t.settings.agents, t.settings.iterations, t.result.success_rate,
-                       num(any, t.result.final_return.mean), num(any, t.result.final_return.std),
-                       num(any, t.result.average_over_training.mean),
-                       num(any, t.result.average_over_training.std), all.mean, all.std,
+                       num(final_return.has_value(), final_return ? final_return->mean : 0),
+                       num(final_return.has_value(), final_return ? final_return->std : 0),
+                       num(average.has_value(), average ? average->mean : 0),
+                       num(average.has_value(), average ? average->std : 0), all.mean, all.std,
                        num(t.paper != nullptr, t.paper ? t.paper->final_mean : 0),
                        num(t.paper != nullptr, t.paper ? t.paper->final_std : 0),
                        num(t.paper != nullptr, t.paper ? t.paper->average_mean : 0),

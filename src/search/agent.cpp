@@ -42,7 +42,7 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
     if (inert && !task_.search.perturb_clamped_neurons) continue;
     indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
   }
-  if (state_.theta.size() != layout_.size())
+  if (!state_.theta.empty() && state_.theta.size() != layout_.size())
     throw Error(fmt::format("agent {}: checkpoint has {} parameters, the circuit has {}",
                             state_.agent, state_.theta.size(), layout_.size()));
 }
@@ -55,20 +55,29 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
           [&] {
             AgentState s;
             s.agent = agent;
-            s.theta = initial.parameters();
             return s;
           }(),
           std::move(runner)) {
   random_.reseed(seed_);
-  // Break the symmetry of the untrained circuit once (search.md).
+  start_run();
+  state_.random = random_.state();
+  const double evaluation = evaluate(task_.search.eval_episodes, 0);
+  record_curve_point(evaluation);
+  after_evaluation(evaluation);
+}
+
+void RandomSearchAgent::start_run() {
+  // Break the symmetry of the untrained circuit once per run (search.md).
+  state_.theta = base_.parameters();
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto& b = task_.search.symmetry_breaking[k];
     perturb(state_.theta, k, b.count, b.std);
     state_.counts[k] = task_.search.schedule[k].start;
   }
+  state_.stall = 0;
   state_.objective = estimate(state_.theta);
-  state_.random = random_.state();
-  record_curve_point(evaluate(task_.search.eval_episodes, 0));
+  state_.run_best_evaluation = -std::numeric_limits<double>::infinity();
+  state_.run_best_iteration = state_.iteration;
 }
 
 void RandomSearchAgent::perturb(std::vector<double>& theta, int kind, int count, double std) {
@@ -100,8 +109,10 @@ double RandomSearchAgent::estimate(std::span<const double> theta) {
                                    task_.objective.rollouts);
   const auto results = run(evaluator, seeds);
   for (const auto& r : results) state_.environment_steps += r.steps;
-  const double f = mean_of_worst(training_returns(results), task_.objective.filter);
+  const auto returns = training_returns(results);
+  const double f = mean_of_worst(returns, task_.objective.filter);
   state_.estimate_sum += f;
+  state_.return_sum += summarize(returns).mean;
   return f;
 }
 
@@ -131,16 +142,15 @@ void RandomSearchAgent::record_curve_point(double evaluation) {
   p.iteration = state_.iteration;
   p.objective = state_.objective;
   p.evaluation = evaluation;
-  p.running_mean =
-      state_.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
+  const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
+  p.running_mean = state_.estimate_sum / estimates;
+  p.running_mean_return = state_.return_sum / estimates;
   p.elapsed_seconds = state_.elapsed_seconds;
   p.environment_steps = state_.environment_steps;
   state_.curve.push_back(p);
 }
 
-void RandomSearchAgent::iterate() {
-  const auto start = std::chrono::steady_clock::now();
-  random_.restore(state_.random);
+void RandomSearchAgent::perturbation_step() {
   const auto& search = task_.search;
   std::vector<double> candidate = state_.theta;
   for (int k = 0; k < kParameterKinds; ++k) {
@@ -157,19 +167,68 @@ void RandomSearchAgent::iterate() {
     state_.stall = 0;
     for (int k = 0; k < kParameterKinds; ++k)
       state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
-  } else if (++state_.stall > search.stall_limit) {
+    return;
+  }
+  if (f == state_.objective && search.method == SearchMethod::restarts) {
+    // A neutral move: on a plateau (mountain car's do-nothing optimum scores exactly 0) a
+    // strict > rejects everything, so the search could never drift off it.
+    state_.theta = std::move(candidate);
+  }
+  if (++state_.stall > search.stall_limit) {
     // A lucky estimate must not block progress forever: measure theta again.
     state_.stall = 0;
-    state_.objective = estimate(state_.theta);
-    for (int k = 0; k < kParameterKinds; ++k)
-      state_.counts[k] = std::min(state_.counts[k] + 1, search.schedule[k].cap);
+    if (search.reevaluate) state_.objective = estimate(state_.theta);
+    for (int k = 0; k < kParameterKinds; ++k) {
+      const auto& schedule = search.schedule[k];
+      const int raised = state_.counts[k] + 1;
+      state_.counts[k] = raised <= schedule.cap   ? raised
+                         : schedule.over_cap >= 0 ? schedule.over_cap
+                                                  : schedule.cap;
+    }
   }
+}
+
+void RandomSearchAgent::after_evaluation(double evaluation) {
+  const bool reached = evaluation >= task_.success.threshold;
+  if (reached && state_.first_success_iteration < 0) {
+    state_.first_success_iteration = state_.iteration;
+    state_.first_success_steps = state_.environment_steps;
+  }
+  if (task_.search.method != SearchMethod::restarts) return;
+  if (evaluation > state_.elite_evaluation || state_.elite_theta.empty()) {
+    state_.elite_evaluation = evaluation;
+    state_.elite_theta = state_.theta;
+  }
+  if (evaluation > state_.run_best_evaluation) {
+    state_.run_best_evaluation = evaluation;
+    state_.run_best_iteration = state_.iteration;
+  }
+  const bool solved = state_.elite_evaluation >= task_.success.threshold;
+  if (!solved && state_.iteration - state_.run_best_iteration >= task_.search.restart_patience) {
+    ++state_.restarts;
+    start_run();
+  }
+}
+
+void RandomSearchAgent::settle_on_result() {
+  if (task_.search.method == SearchMethod::restarts && !state_.elite_theta.empty())
+    state_.theta = state_.elite_theta;
+}
+
+void RandomSearchAgent::iterate() {
+  const auto start = std::chrono::steady_clock::now();
+  random_.restore(state_.random);
+  perturbation_step();
   ++state_.iteration;
-  state_.random = random_.state();
   state_.elapsed_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (state_.iteration % search.eval_interval == 0)
-    record_curve_point(evaluate(search.eval_episodes, 0));
+  if (state_.iteration % task_.search.eval_interval == 0) {
+    const double evaluation = evaluate(task_.search.eval_episodes, 0);
+    record_curve_point(evaluation);
+    after_evaluation(evaluation);                    // may restart the run, drawing from random_
+    state_.curve.back().restarts = state_.restarts;  // with the one this evaluation caused
+  }
+  state_.random = random_.state();
 }
 
 }  // namespace ncp

@@ -17,14 +17,22 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr int kCheckpointVersion = 1;
+constexpr int kCheckpointVersion = 2;
+
+json finite_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json();
+}
+
+double double_or(const json& j, double fallback) {
+  return j.is_null() ? fallback : j.get<double>();
+}
 
 json to_json(const AgentState& s) {
   json curve = json::array();
   for (const auto& p : s.curve)
     curve.push_back({p.iteration, p.objective,
                      std::isnan(p.evaluation) ? json() : json(p.evaluation), p.running_mean,
-                     p.elapsed_seconds, p.environment_steps});
+                     p.elapsed_seconds, p.environment_steps, p.running_mean_return, p.restarts});
   return {
       {"version", kCheckpointVersion},
       {"agent", s.agent},
@@ -35,16 +43,31 @@ json to_json(const AgentState& s) {
       {"stall", s.stall},
       {"estimates", s.estimates},
       {"estimate_sum", s.estimate_sum},
+      {"return_sum", s.return_sum},
       {"random",
        {{"words", s.random.words}, {"spare", s.random.spare}, {"has_spare", s.random.has_spare}}},
       {"environment_steps", s.environment_steps},
       {"elapsed_seconds", s.elapsed_seconds},
       {"finished", s.finished},
+      {"elite_theta", s.elite_theta},
+      {"elite_evaluation", finite_or_null(s.elite_evaluation)},
+      {"run_best_evaluation", finite_or_null(s.run_best_evaluation)},
+      {"run_best_iteration", s.run_best_iteration},
+      {"restarts", s.restarts},
+      {"first_success_iteration", s.first_success_iteration},
+      {"first_success_steps", s.first_success_steps},
       {"curve", curve}};
 }
 
 AgentState agent_from_json(const json& j) {
+  const int version = j.at("version");
+  if (version != kCheckpointVersion)
+    throw Error(
+        fmt::format("checkpoint version {} was written by another version of ncp (this "
+                    "one reads version {}); start a new run",
+                    version, kCheckpointVersion));
   AgentState s;
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
   s.agent = j.at("agent");
   s.iteration = j.at("iteration");
   s.theta = j.at("theta").get<std::vector<double>>();
@@ -53,6 +76,7 @@ AgentState agent_from_json(const json& j) {
   s.stall = j.at("stall");
   s.estimates = j.at("estimates");
   s.estimate_sum = j.at("estimate_sum");
+  s.return_sum = j.at("return_sum");
   const auto& r = j.at("random");
   const auto words = r.at("words").get<std::array<std::uint64_t, 4>>();
   for (int i = 0; i < 4; ++i) s.random.words[i] = words[i];
@@ -61,6 +85,13 @@ AgentState agent_from_json(const json& j) {
   s.environment_steps = j.at("environment_steps");
   s.elapsed_seconds = j.at("elapsed_seconds");
   s.finished = j.at("finished");
+  s.elite_theta = j.at("elite_theta").get<std::vector<double>>();
+  s.elite_evaluation = double_or(j.at("elite_evaluation"), kNone);
+  s.run_best_evaluation = double_or(j.at("run_best_evaluation"), kNone);
+  s.run_best_iteration = j.at("run_best_iteration");
+  s.restarts = j.at("restarts");
+  s.first_success_iteration = j.at("first_success_iteration");
+  s.first_success_steps = j.at("first_success_steps");
   for (const auto& p : j.at("curve")) {
     CurvePoint c;
     c.iteration = p[0];
@@ -69,6 +100,8 @@ AgentState agent_from_json(const json& j) {
     c.running_mean = p[3];
     c.elapsed_seconds = p[4];
     c.environment_steps = p[5];
+    c.running_mean_return = p[6];
+    c.restarts = p[7];
     s.curve.push_back(c);
   }
   return s;
@@ -76,11 +109,13 @@ AgentState agent_from_json(const json& j) {
 
 std::string curve_csv(const AgentState& s) {
   std::string out =
-      "iteration,objective,evaluation,running_mean,elapsed_seconds,environment_steps\n";
+      "iteration,objective,evaluation,running_mean,elapsed_seconds,environment_steps,"
+      "running_mean_return,restarts\n";
   for (const auto& p : s.curve)
-    out += fmt::format("{},{},{},{},{:.3f},{}\n", p.iteration, p.objective,
+    out += fmt::format("{},{},{},{},{:.3f},{},{},{}\n", p.iteration, p.objective,
                        std::isnan(p.evaluation) ? std::string() : fmt::format("{}", p.evaluation),
-                       p.running_mean, p.elapsed_seconds, p.environment_steps);
+                       p.running_mean, p.elapsed_seconds, p.environment_steps,
+                       p.running_mean_return, p.restarts);
   return out;
 }
 
@@ -98,6 +133,7 @@ json run_identity(const Task& task, const Circuit& initial, const TrainOptions& 
           {"iterations", iterations},
           {"rollouts", task.objective.rollouts},
           {"filter", task.objective.filter},
+          {"method", to_string(task.search.method)},
           {"initial_circuit", format_ncp(initial)}};
 }
 
@@ -137,11 +173,6 @@ void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit
   write_text_file_atomically(dir / "checkpoint.json", to_json(s).dump() + "\n");
   write_text_file_atomically(dir / "curve.csv", curve_csv(s));
   save_circuit(circuit, dir / "circuit.ncp");
-}
-
-MeanStd mean_std(const std::vector<double>& v) {
-  const auto s = summarize(v);
-  return {s.mean, s.std};
 }
 
 void validate(const Task& task, int agents, int iterations) {
@@ -188,6 +219,76 @@ AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOp
   return out->state();
 }
 
+std::optional<MeanStd> mean_std_or_none(const std::vector<double>& v) {
+  if (v.empty()) return std::nullopt;
+  const auto s = summarize(v);
+  return MeanStd{s.mean, s.std};
+}
+
+// Success rate, the best agent and Table 2's statistics over the successful agents.
+void summarize_ensemble(TrainResult& result) {
+  std::vector<double> finals, averages, objectives;
+  for (const auto& r : result.agents) {
+    if (r.success) {
+      finals.push_back(r.final_mean);
+      averages.push_back(r.average_over_training);
+      objectives.push_back(r.average_objective_over_training);
+    }
+    if (r.final_mean > result.agents[result.best_agent].final_mean) result.best_agent = r.agent;
+  }
+  result.success_rate =
+      static_cast<double>(finals.size()) / static_cast<double>(result.agents.size());
+  result.final_return = mean_std_or_none(finals);
+  result.average_over_training = mean_std_or_none(averages);
+  result.average_objective_over_training = mean_std_or_none(objectives);
+}
+
+json to_json(const std::optional<MeanStd>& v) {
+  return v ? json{{"mean", v->mean}, {"std", v->std}} : json();
+}
+
+json index_or_null(std::int64_t v) {
+  return v >= 0 ? json(v) : json();
+}
+
+json summary_json(const Task& task, const TrainOptions& o, int iterations,
+                  const TrainResult& result) {
+  json per_agent = json::array();
+  for (const auto& r : result.agents)
+    per_agent.push_back(
+        {{"agent", r.agent},
+         {"final_mean", r.final_mean},
+         {"final_std", r.final_std},
+         {"final_episodes", task.success.episodes},
+         {"final_seed", r.final_seed},
+         {"final_return", task.success.on_environment_return ? "environment" : "training"},
+         {"average_over_training", r.average_over_training},
+         {"average_objective_over_training", r.average_objective_over_training},
+         {"success", r.success},
+         {"trap", r.trap ? json(r.trap->meaning) : json()},
+         {"iterations", r.iterations},
+         {"restarts", r.restarts},
+         {"environment_steps", r.environment_steps},
+         {"first_success_iteration", index_or_null(r.first_success_iteration)},
+         {"first_success_environment_steps", index_or_null(r.first_success_steps)},
+         {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
+  const auto successful = std::count_if(result.agents.begin(), result.agents.end(),
+                                        [](const AgentResult& r) { return r.success; });
+  return {{"task", task.name},
+          {"method", to_string(task.search.method)},
+          {"seed", o.seed},
+          {"agents", result.agents.size()},
+          {"iterations", iterations},
+          {"success_threshold", task.success.threshold},
+          {"success_rate", result.success_rate},
+          {"successful_agents", successful},
+          {"final_return", to_json(result.final_return)},
+          {"average_return_over_training", to_json(result.average_over_training)},
+          {"average_objective_over_training", to_json(result.average_objective_over_training)},
+          {"best_agent", result.best_agent},
+          {"per_agent", per_agent}};
+}
+
 }  // namespace
 
 TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& o,
@@ -228,7 +329,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
           last = it->evaluation;
           break;
         }
-      progress({a, s.iteration, iterations, s.objective, last});
+      progress({a, s.iteration, iterations, s.objective, last, s.restarts});
     };
     report();
     while (agent->state().iteration < iterations) {
@@ -241,62 +342,32 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
         save_agent(o.out_dir, agent->state(), agent->circuit());
       report();
     }
+    if (agent->state().iteration >= iterations) agent->settle_on_result();
     auto& r = result.agents[a];
     r.circuit = agent->circuit();
-    r.iterations = agent->state().iteration;
-    r.environment_steps = agent->state().environment_steps;
     const auto& s = agent->state();
-    r.average_over_training =
-        s.estimate_sum / static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
+    r.iterations = s.iteration;
+    r.environment_steps = s.environment_steps;
+    r.restarts = s.restarts;
+    r.first_success_iteration = s.first_success_iteration;
+    r.first_success_steps = s.first_success_steps;
+    const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
+    r.average_over_training = s.return_sum / estimates;
+    r.average_objective_over_training = s.estimate_sum / estimates;
     if (keep) save_agent(o.out_dir, s, r.circuit);
     if (s.iteration < iterations) return;
     r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
     r.final_seed = agent->evaluation_seed(1);
     r.success = r.final_mean >= task.success.threshold;
+    if (!r.success) r.trap = find_trap(task.success, r.final_mean);
   });
   result.interrupted = interrupted;
   if (result.interrupted) return result;
 
-  std::vector<double> finals, averages;
-  for (const auto& r : result.agents) {
-    if (r.success) {
-      finals.push_back(r.final_mean);
-      averages.push_back(r.average_over_training);
-    }
-    if (r.final_mean > result.agents[result.best_agent].final_mean) result.best_agent = r.agent;
-  }
-  result.success_rate = static_cast<double>(finals.size()) / agents;
-  result.final_return = mean_std(finals);
-  result.average_over_training = mean_std(averages);
+  summarize_ensemble(result);
   if (keep) {
-    json per_agent = json::array();
-    for (const auto& r : result.agents)
-      per_agent.push_back(
-          {{"agent", r.agent},
-           {"final_mean", r.final_mean},
-           {"final_std", r.final_std},
-           {"final_episodes", task.success.episodes},
-           {"final_seed", r.final_seed},
-           {"final_return", task.success.on_environment_return ? "environment" : "training"},
-           {"average_over_training", r.average_over_training},
-           {"success", r.success},
-           {"iterations", r.iterations},
-           {"environment_steps", r.environment_steps},
-           {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
-    const json summary{
-        {"task", task.name},
-        {"seed", o.seed},
-        {"agents", agents},
-        {"iterations", iterations},
-        {"success_threshold", task.success.threshold},
-        {"success_rate", result.success_rate},
-        {"successful_agents", finals.size()},
-        {"final_return", {{"mean", result.final_return.mean}, {"std", result.final_return.std}}},
-        {"average_return_over_training",
-         {{"mean", result.average_over_training.mean}, {"std", result.average_over_training.std}}},
-        {"best_agent", result.best_agent},
-        {"per_agent", per_agent}};
-    write_text_file_atomically(o.out_dir / "summary.json", summary.dump(2) + "\n");
+    write_text_file_atomically(o.out_dir / "summary.json",
+                               summary_json(task, o, iterations, result).dump(2) + "\n");
     save_circuit(result.agents[result.best_agent].circuit, o.out_dir / "best.ncp");
   }
   return result;

@@ -2,8 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <set>
 #include <toml++/toml.h>
+#include <cmath>
+#include <set>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/embedded.hpp"
@@ -50,7 +51,8 @@ class TableReader {
   int get_at_least(std::string_view key, std::optional<int> fallback, int minimum) {
     const int v = fallback ? get_or(key, *fallback) : get<int>(key);
     if (v < minimum)
-      fail(node_or_table(key), fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
+      fail(node_or_table(key),
+           fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
     return v;
   }
   const toml::node& node_or_table(std::string_view key) const {
@@ -115,14 +117,15 @@ class TableReader {
 std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
   if (r.has("bound")) {
     const double b = r.get<double>("bound");
-    if (!(b > 0)) throw Error(fmt::format("{}: '{}' must be positive", r.source(), r.path("bound")));
+    if (!(b > 0))
+      throw Error(fmt::format("{}: '{}' must be positive", r.source(), r.path("bound")));
     return {-b, b};
   }
   const double upper = r.get<double>("upper");
   const double lower = one_sided ? -upper : r.get<double>("lower");
   if (!(lower < 0 && upper > 0))
-    throw Error(fmt::format("{}: {}: bounds must satisfy lower < 0 < upper", r.source(),
-                            r.path("upper")));
+    throw Error(
+        fmt::format("{}: {}: bounds must satisfy lower < 0 < upper", r.source(), r.path("upper")));
   return {lower, upper};
 }
 
@@ -130,11 +133,14 @@ void read_model(TableReader& r, Task& task) {
   task.solver.dt = r.get_positive("dt", task.solver.dt);
   task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1);
   const auto gap = r.get<std::string>("gap_junctions");
-  if (gap == "bidirectional") task.solver.gap_junctions = GapJunctionMode::bidirectional;
-  else if (gap == "one-sided") task.solver.gap_junctions = GapJunctionMode::one_sided;
+  if (gap == "bidirectional")
+    task.solver.gap_junctions = GapJunctionMode::bidirectional;
+  else if (gap == "one-sided")
+    task.solver.gap_junctions = GapJunctionMode::one_sided;
   else
-    throw Error(fmt::format("{}: model.gap_junctions must be \"bidirectional\" or \"one-sided\", got \"{}\"",
-                            r.source(), gap));
+    throw Error(fmt::format(
+        "{}: model.gap_junctions must be \"bidirectional\" or \"one-sided\", got \"{}\"",
+        r.source(), gap));
   task.mapping.saturate = r.get<bool>("sensory_saturation");
   task.mapping.motor_v_lo = r.get<double>("motor_v_lo");
   task.mapping.motor_v_hi = r.get_or("motor_v_hi", task.mapping.motor_v_hi);
@@ -145,6 +151,17 @@ void read_model(TableReader& r, Task& task) {
 
 void read_search(TableReader& r, Task& task) {
   auto& s = task.search;
+  if (r.has("method")) {
+    const auto name = r.get<std::string>("method");
+    const auto method = search_method_from_string(name);
+    if (!method)
+      r.fail(r.node_or_table("method"),
+             fmt::format("'{}' must be \"paper\" or \"restarts\", got \"{}\"", r.path("method"),
+                         name));
+    s.method = *method;
+  }
+  s.reevaluate = r.get_or("reevaluate", s.reevaluate);
+  s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
   s.agents = r.get_at_least("agents", s.agents, 1);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);
@@ -161,14 +178,17 @@ void read_search(TableReader& r, Task& task) {
     sched.start = kr.get_at_least("start", sched.start, 0);
     sched.floor = kr.get_at_least("floor", sched.floor, 0);
     sched.cap = kr.get_at_least("cap", sched.cap, 0);
+    sched.over_cap = kr.get_at_least("over_cap", sched.over_cap, -1);
     auto& sb = s.symmetry_breaking[k];
     sb.count = kr.get_at_least("symmetry_count", sb.count, 0);
     sb.std = kr.get_or("symmetry_std", sb.std);
     if (!(sched.std_low >= 0 && sched.std_low <= sched.std_high) || sched.floor > sched.cap ||
-        sched.start < sched.floor || sched.start > sched.cap || sb.std < 0)
-      throw Error(fmt::format("{}: [{}]: need 0 <= std_low <= std_high, floor <= start <= cap, "
-                              "symmetry_std >= 0",
-                              r.source(), kr.path("")));
+        sched.start < sched.floor || sched.start > sched.cap || sb.std < 0 ||
+        (sched.over_cap != -1 && (sched.over_cap < sched.floor || sched.over_cap > sched.cap)))
+      throw Error(
+          fmt::format("{}: [{}]: need 0 <= std_low <= std_high, floor <= start <= cap, "
+                      "floor <= over_cap <= cap (or -1), symmetry_std >= 0",
+                      r.source(), r.path(kind)));
   }
 }
 
@@ -181,7 +201,8 @@ void read_sensory(const toml::array& entries, const std::string& source, Task& t
     spec.negative = r.get_or<std::string>("negative", "");
     std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
     const auto transform = r.get_or<std::string>("transform", "identity");
-    if (transform == "arcsin") spec.transform = InputTransform::arcsin;
+    if (transform == "arcsin")
+      spec.transform = InputTransform::arcsin;
     else if (transform != "identity")
       throw Error(fmt::format("{}: {}: unknown transform \"{}\" (identity, arcsin)", source,
                               r.path("transform"), transform));
@@ -201,6 +222,20 @@ void read_motor(const toml::array& entries, const std::string& source, Task& tas
   }
 }
 
+void read_traps(const toml::array& entries, const std::string& source, Task& task) {
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    TableReader r(*entries[i].as_table(), source, fmt::format("success.trap[{}]", i));
+    TrapSpec trap;
+    trap.mean = r.get<double>("mean");
+    trap.tolerance = r.get_or("tolerance", trap.tolerance);
+    if (!(trap.tolerance >= 0))
+      r.fail(r.node_or_table("tolerance"),
+             fmt::format("'{}' must be at least 0", r.path("tolerance")));
+    trap.meaning = r.get<std::string>("meaning");
+    task.success.traps.push_back(trap);
+  }
+}
+
 void read_task(const toml::table& root, const std::string& source, Task& task) {
   TableReader r(root, source, "");
   task.name = r.get<std::string>("name");
@@ -217,7 +252,8 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
   if (r.has("shaping")) {
     TableReader s(r.table("shaping"), source, "shaping");
     const auto kind = s.get<std::string>("kind");
-    if (kind == "centering_bonus") task.shaping.kind = ShapingSpec::Kind::centering_bonus;
+    if (kind == "centering_bonus")
+      task.shaping.kind = ShapingSpec::Kind::centering_bonus;
     else if (kind != "none")
       throw Error(fmt::format("{}: shaping.kind must be \"none\" or \"centering_bonus\"", source));
     task.shaping.observation = s.get_at_least("observation", 0, 0);
@@ -228,8 +264,9 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
     task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1);
     task.objective.filter = o.get_at_least("filter", std::nullopt, 1);
     if (task.objective.filter > task.objective.rollouts)
-      throw Error(fmt::format("{}: objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
-                              source, task.objective.filter, task.objective.rollouts));
+      throw Error(
+          fmt::format("{}: objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
+                      source, task.objective.filter, task.objective.rollouts));
   }
   if (r.has("search")) {
     TableReader s(r.table("search"), source, "search");
@@ -240,9 +277,12 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
     task.success.threshold = s.get<double>("threshold");
     task.success.episodes = s.get_at_least("episodes", task.success.episodes, 1);
     const auto which = s.get_or<std::string>("return", "training");
-    if (which == "environment") task.success.on_environment_return = true;
+    if (which == "environment")
+      task.success.on_environment_return = true;
     else if (which != "training")
-      throw Error(fmt::format("{}: success.return must be \"training\" or \"environment\"", source));
+      throw Error(
+          fmt::format("{}: success.return must be \"training\" or \"environment\"", source));
+    if (s.has("trap")) read_traps(s.array_of_tables("trap"), source, task);
   }
 }
 
@@ -281,9 +321,12 @@ void apply_override(toml::table& root, const std::string& assignment) {
     if (index) {
       auto* array = node ? node->as_array() : nullptr;
       if (!array || *index >= array->size() || !(*array)[*index].is_table())
-        throw Error(fmt::format("--set '{}': the task has no table '{}[{}]'", assignment, part, *index));
+        throw Error(
+            fmt::format("--set '{}': the task has no table '{}[{}]'", assignment, part, *index));
       table = (*array)[*index].as_table();
-      if (last) throw Error(fmt::format("--set '{}': a key must follow '{}[{}]'", assignment, part, *index));
+      if (last)
+        throw Error(
+            fmt::format("--set '{}': a key must follow '{}[{}]'", assignment, part, *index));
       continue;
     }
     if (!node) node = table->insert_or_assign(part, toml::table{}).first->second.as_table();
@@ -334,14 +377,16 @@ Task load_task(std::string_view path_or_name, std::span<const std::string> overr
     return parse_task({file->data, file->size}, file->path, overrides);
   std::string known;
   for (const auto& n : builtin_task_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error(fmt::format("{}: no such task file or built-in task (built-ins: {})", path_or_name, known));
+  throw Error(
+      fmt::format("{}: no such task file or built-in task (built-ins: {})", path_or_name, known));
 }
 
 std::vector<std::string> builtin_task_names() {
   std::vector<std::string> names;
   for (const auto& file : detail::embedded_files()) {
     const std::string_view p = file.path;
-    if (p.starts_with("tasks/") && p.ends_with(".toml")) names.emplace_back(p.substr(6, p.size() - 11));
+    if (p.starts_with("tasks/") && p.ends_with(".toml"))
+      names.emplace_back(p.substr(6, p.size() - 11));
   }
   return names;
 }
@@ -356,8 +401,8 @@ Interface make_interface(const Task& task, const Circuit& circuit, const Environ
     if (auto i = circuit.find(name)) return *i;
     std::string names;
     for (const auto& n : circuit.neurons()) names += (names.empty() ? "" : ", ") + n.name;
-    throw Error(fmt::format("task {}: the circuit has no neuron '{}' (it has {})", task.name, name,
-                            names));
+    throw Error(
+        fmt::format("task {}: the circuit has no neuron '{}' (it has {})", task.name, name, names));
   };
   std::vector<SensoryChannel> sensory;
   for (const auto& s : task.sensory) {
@@ -384,6 +429,30 @@ Interface make_interface(const Task& task, const Circuit& circuit, const Environ
   }
 }
 
-Circuit load_task_circuit(const Task& task) { return load_circuit(task.circuit); }
+Circuit load_task_circuit(const Task& task) {
+  return load_circuit(task.circuit);
+}
+
+const TrapSpec* find_trap(const SuccessSpec& success, double final_mean) {
+  for (const auto& trap : success.traps)
+    if (std::abs(final_mean - trap.mean) <= trap.tolerance) return &trap;
+  return nullptr;
+}
+
+std::string_view to_string(SearchMethod method) {
+  switch (method) {
+    case SearchMethod::paper:
+      return "paper";
+    case SearchMethod::restarts:
+      return "restarts";
+  }
+  return "?";
+}
+
+std::optional<SearchMethod> search_method_from_string(std::string_view name) {
+  for (const auto m : {SearchMethod::paper, SearchMethod::restarts})
+    if (to_string(m) == name) return m;
+  return std::nullopt;
+}
 
 }  // namespace ncp
