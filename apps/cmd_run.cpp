@@ -60,6 +60,10 @@ int run(RunOptions o) {
     j["terminated"] = terminated;
     j["success_threshold"] = task.success.threshold;
     j["success"] = success;
+    j["criterion_return"] = criterion;
+    j["description"] = task.description;
+    const auto* trap = success ? nullptr : find_trap(task.success, criterion);
+    j["trap"] = trap ? nlohmann::json(trap->meaning) : nlohmann::json();
     fmt::print("{}\n", j.dump());
     return 0;
   }
@@ -73,6 +77,8 @@ int run(RunOptions o) {
   fmt::print("  success      {} (mean {} return {:.4f} vs threshold {})\n", success ? "yes" : "no",
              task.success.on_environment_return ? "environment" : "training", criterion,
              task.success.threshold);
+  if (const auto* trap = success ? nullptr : find_trap(task.success, criterion))
+    fmt::print("  stuck in     {}\n", trap->meaning);
   return 0;
 }
 

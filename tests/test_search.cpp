@@ -354,6 +354,13 @@ TEST(Train, RefusesBadSettingsBeforeWork) {
   const Task other_method = small_task({"search.method=restarts"});
   EXPECT_NE(test::error_of([&] { train(other_method, load_circuit("tw"), o); }).find("method"),
             std::string::npos);
+  // Any resolved setting counts, not only the few that run.json used to record; each differing
+  // key is named (issue: a resume with another horizon and dt ran on silently).
+  const Task changed = small_task({"horizon=100", "model.dt=0.02"});
+  const auto message = test::error_of([&] { train(changed, load_circuit("tw"), o); });
+  EXPECT_NE(message.find("horizon (150 then, 100 now)"), std::string::npos) << message;
+  EXPECT_NE(message.find("model.dt (0.01 then, 0.02 now)"), std::string::npos) << message;
+  EXPECT_NO_THROW(train(task, load_circuit("tw"), o));  // the same settings resume
   TrainOptions fresh;
   fresh.out_dir = dir / "none";
   fresh.resume = true;

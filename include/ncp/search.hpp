@@ -83,11 +83,13 @@ struct AgentState {
   std::vector<CurvePoint> curve;
   bool finished = false;
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
-  // best evaluation of the current run and when it was reached, and the restarts so far.
+  // best evaluation of the current run, the start of its progress window with the run's best
+  // evaluation then (-inf: at the run's first evaluation), and the restarts so far.
   std::vector<double> elite_theta;
   double elite_evaluation = -std::numeric_limits<double>::infinity();
   double run_best_evaluation = -std::numeric_limits<double>::infinity();
-  int run_best_iteration = 0;
+  int window_iteration = 0;
+  double window_evaluation = -std::numeric_limits<double>::infinity();
   int restarts = 0;
   // The first evaluation that reached the success threshold (-1: none yet).
   int first_success_iteration = -1;

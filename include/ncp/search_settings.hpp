@@ -45,9 +45,11 @@ struct SearchSettings {
   bool reevaluate = true;   // re-estimate theta after a stall (pointless on deterministic tasks)
   int eval_interval = 250;  // log a fresh evaluation of the current theta this often
   int eval_episodes = 50;
-  // restarts: a run whose best evaluation has not risen for this many iterations, while no
-  // evaluation has reached the success threshold, starts again from fresh symmetry breaking.
+  // restarts: while no evaluation has reached the success threshold, a run whose best
+  // evaluation rose by less than restart_min_gain times its distance to the threshold over
+  // the last restart_patience iterations starts again from fresh symmetry breaking.
   int restart_patience = 2500;
+  double restart_min_gain = 0.1;
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
   std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},

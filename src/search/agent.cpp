@@ -77,7 +77,7 @@ void RandomSearchAgent::start_run() {
   state_.stall = 0;
   state_.objective = estimate(state_.theta);
   state_.run_best_evaluation = -std::numeric_limits<double>::infinity();
-  state_.run_best_iteration = state_.iteration;
+  state_.window_evaluation = -std::numeric_limits<double>::infinity();
 }
 
 void RandomSearchAgent::perturb(std::vector<double>& theta, int kind, int count, double std) {
@@ -199,15 +199,25 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
     state_.elite_evaluation = evaluation;
     state_.elite_theta = state_.theta;
   }
-  if (evaluation > state_.run_best_evaluation) {
-    state_.run_best_evaluation = evaluation;
-    state_.run_best_iteration = state_.iteration;
+  state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
+  const auto& search = task_.search;
+  if (state_.elite_evaluation >= task_.success.threshold) return;  // solved: refine, no restart
+  if (std::isinf(state_.window_evaluation)) {  // the run's first evaluation opens its window
+    state_.window_iteration = state_.iteration;
+    state_.window_evaluation = state_.run_best_evaluation;
+    return;
   }
-  const bool solved = state_.elite_evaluation >= task_.success.threshold;
-  if (!solved && state_.iteration - state_.run_best_iteration >= task_.search.restart_patience) {
+  if (state_.iteration - state_.window_iteration < search.restart_patience) return;
+  const double gain = state_.run_best_evaluation - state_.window_evaluation;
+  const double needed =
+      search.restart_min_gain * (task_.success.threshold - state_.window_evaluation);
+  if (gain < needed) {
     ++state_.restarts;
     start_run();
+    return;
   }
+  state_.window_iteration = state_.iteration;
+  state_.window_evaluation = state_.run_best_evaluation;
 }
 
 void RandomSearchAgent::settle_on_result() {

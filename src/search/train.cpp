@@ -10,6 +10,7 @@
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
+#include "search/run_identity.hpp"
 
 namespace ncp {
 namespace {
@@ -52,7 +53,8 @@ json to_json(const AgentState& s) {
       {"elite_theta", s.elite_theta},
       {"elite_evaluation", finite_or_null(s.elite_evaluation)},
       {"run_best_evaluation", finite_or_null(s.run_best_evaluation)},
-      {"run_best_iteration", s.run_best_iteration},
+      {"window_iteration", s.window_iteration},
+      {"window_evaluation", finite_or_null(s.window_evaluation)},
       {"restarts", s.restarts},
       {"first_success_iteration", s.first_success_iteration},
       {"first_success_steps", s.first_success_steps},
@@ -88,7 +90,8 @@ AgentState agent_from_json(const json& j) {
   s.elite_theta = j.at("elite_theta").get<std::vector<double>>();
   s.elite_evaluation = double_or(j.at("elite_evaluation"), kNone);
   s.run_best_evaluation = double_or(j.at("run_best_evaluation"), kNone);
-  s.run_best_iteration = j.at("run_best_iteration");
+  s.window_iteration = j.at("window_iteration");
+  s.window_evaluation = double_or(j.at("window_evaluation"), kNone);
   s.restarts = j.at("restarts");
   s.first_success_iteration = j.at("first_success_iteration");
   s.first_success_steps = j.at("first_success_steps");
@@ -123,20 +126,6 @@ fs::path agent_dir(const fs::path& out, int agent) {
   return out / fmt::format("agent-{:02}", agent);
 }
 
-// What identifies a run: resuming with anything else would not give the same result.
-json run_identity(const Task& task, const Circuit& initial, const TrainOptions& o, int agents,
-                  int iterations) {
-  return {{"task", task.name},
-          {"task_source", task.source},
-          {"seed", o.seed},
-          {"agents", agents},
-          {"iterations", iterations},
-          {"rollouts", task.objective.rollouts},
-          {"filter", task.objective.filter},
-          {"method", to_string(task.search.method)},
-          {"initial_circuit", format_ncp(initial)}};
-}
-
 void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   std::error_code ec;
   const auto run_file = out / "run.json";
@@ -152,12 +141,20 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
     } catch (const json::exception& e) {
       throw Error(fmt::format("{}: not a valid run file: {}", run_file.string(), e.what()));
     }
-    for (const auto& [key, value] : identity.items())
-      if (previous.value(key, json()) != value)
-        throw Error(
-            fmt::format("--resume: {} was started with a different {} ({} vs {} now)", out.string(),
-                        key, key == "initial_circuit" ? "..." : previous.value(key, json()).dump(),
-                        key == "initial_circuit" ? "..." : value.dump()));
+    const auto keys = detail::differing_keys(previous, identity);
+    if (!keys.empty()) {
+      const auto value_of = [](const json& j, const std::string& key) {
+        if (key == "initial_circuit") return std::string("...");
+        const auto& settings = j.value("settings", json::object());
+        return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
+      };
+      std::string list;
+      for (const auto& key : keys)
+        list += fmt::format("{}{} ({} then, {} now)", list.empty() ? "" : ", ", key,
+                            value_of(previous, key), value_of(identity, key));
+      throw Error(
+          fmt::format("--resume: {} was started with different settings: {}", out.string(), list));
+    }
     return;
   }
   if (resume) throw Error(fmt::format("--resume: {} holds no run to resume", out.string()));
@@ -301,7 +298,8 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   make_interface(task, initial, *env());  // mapping errors before any work
   const bool keep = !o.out_dir.empty() && o.write_outputs;
   if (keep)
-    prepare_directory(o.out_dir, run_identity(task, initial, o, agents, iterations), o.resume);
+    prepare_directory(o.out_dir, detail::run_identity(task, initial, o, agents, iterations),
+                      o.resume);
 
   TrainResult result;
   result.agents.resize(agents);

@@ -162,6 +162,10 @@ void read_search(TableReader& r, Task& task) {
   }
   s.reevaluate = r.get_or("reevaluate", s.reevaluate);
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
+  s.restart_min_gain = r.get_or("restart_min_gain", s.restart_min_gain);
+  if (!(s.restart_min_gain >= 0 && s.restart_min_gain <= 1))
+    r.fail(r.node_or_table("restart_min_gain"),
+           fmt::format("'{}' must be between 0 and 1", r.path("restart_min_gain")));
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
   s.agents = r.get_at_least("agents", s.agents, 1);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);

@@ -1,0 +1,114 @@
+#include "search/run_identity.hpp"
+
+#include "ncp/circuit_io.hpp"
+
+namespace ncp::detail {
+namespace {
+
+using nlohmann::json;
+
+void add_search(json& j, const SearchSettings& s) {
+  j["search.method"] = to_string(s.method);
+  j["search.stall_limit"] = s.stall_limit;
+  j["search.reevaluate"] = s.reevaluate;
+  j["search.eval_interval"] = s.eval_interval;
+  j["search.eval_episodes"] = s.eval_episodes;
+  j["search.restart_patience"] = s.restart_patience;
+  j["search.restart_min_gain"] = s.restart_min_gain;
+  j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;
+  for (int k = 0; k < kParameterKinds; ++k) {
+    const auto prefix = "search." + std::string(to_string(static_cast<ParameterKind>(k))) + ".";
+    const auto& sched = s.schedule[k];
+    const auto& sb = s.symmetry_breaking[k];
+    j[prefix + "std_low"] = sched.std_low;
+    j[prefix + "std_high"] = sched.std_high;
+    j[prefix + "start"] = sched.start;
+    j[prefix + "floor"] = sched.floor;
+    j[prefix + "cap"] = sched.cap;
+    j[prefix + "over_cap"] = sched.over_cap;
+    j[prefix + "symmetry_count"] = sb.count;
+    j[prefix + "symmetry_std"] = sb.std;
+  }
+}
+
+void add_mapping(json& j, const Task& t) {
+  for (std::size_t i = 0; i < t.sensory.size(); ++i) {
+    const auto& s = t.sensory[i];
+    const auto prefix = "sensory[" + std::to_string(i) + "].";
+    j[prefix + "observation"] = s.observation;
+    j[prefix + "transform"] = s.transform == InputTransform::arcsin ? "arcsin" : "identity";
+    j[prefix + "positive"] = s.positive;
+    j[prefix + "negative"] = s.negative;
+    j[prefix + "lower"] = s.lower;
+    j[prefix + "upper"] = s.upper;
+  }
+  for (std::size_t i = 0; i < t.motor.size(); ++i) {
+    const auto& m = t.motor[i];
+    const auto prefix = "motor[" + std::to_string(i) + "].";
+    j[prefix + "action"] = m.action;
+    j[prefix + "positive"] = m.positive;
+    j[prefix + "negative"] = m.negative;
+    j[prefix + "lower"] = m.lower;
+    j[prefix + "upper"] = m.upper;
+  }
+}
+
+}  // namespace
+
+json resolved_task(const Task& t) {
+  json j{{"name", t.name},
+         {"environment", t.environment},
+         {"horizon", t.horizon},
+         {"model.warmup_step", t.warmup_step},
+         {"model.dt", t.solver.dt},
+         {"model.unfolds", t.solver.unfolds},
+         {"model.gap_junctions",
+          t.solver.gap_junctions == GapJunctionMode::one_sided ? "one-sided" : "bidirectional"},
+         {"model.sensory_saturation", t.mapping.saturate},
+         {"model.motor_v_lo", t.mapping.motor_v_lo},
+         {"model.motor_v_hi", t.mapping.motor_v_hi},
+         {"shaping.kind",
+          t.shaping.kind == ShapingSpec::Kind::centering_bonus ? "centering_bonus" : "none"},
+         {"shaping.observation", t.shaping.observation},
+         {"shaping.scale", t.shaping.scale},
+         {"objective.rollouts", t.objective.rollouts},
+         {"objective.filter", t.objective.filter},
+         {"success.threshold", t.success.threshold},
+         {"success.episodes", t.success.episodes},
+         {"success.return", t.success.on_environment_return ? "environment" : "training"}};
+  add_mapping(j, t);
+  add_search(j, t.search);
+  return j;
+}
+
+json run_identity(const Task& task, const Circuit& initial, const TrainOptions& o, int agents,
+                  int iterations) {
+  return {{"task", task.name},
+          {"task_source", task.source},
+          {"seed", o.seed},
+          {"agents", agents},
+          {"iterations", iterations},
+          {"rollouts", task.objective.rollouts},
+          {"filter", task.objective.filter},
+          {"method", to_string(task.search.method)},
+          {"settings", resolved_task(task)},
+          {"initial_circuit", format_ncp(initial)}};
+}
+
+std::vector<std::string> differing_keys(const json& recorded, const json& current) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : current.items()) {
+    if (key == "settings" && value.is_object()) {
+      const json before = recorded.value(key, json::object());
+      for (const auto& [setting, v] : value.items())
+        if (before.value(setting, json()) != v) keys.push_back(setting);
+      for (const auto& [setting, v] : before.items())
+        if (!value.contains(setting)) keys.push_back(setting);
+    } else if (recorded.value(key, json()) != value) {
+      keys.push_back(key);
+    }
+  }
+  return keys;
+}
+
+}  // namespace ncp::detail

@@ -1,0 +1,25 @@
+#pragma once
+// What identifies a training run: resuming with anything else would not give its result.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "ncp/circuit.hpp"
+#include "ncp/search.hpp"
+#include "ncp/task.hpp"
+
+namespace ncp::detail {
+
+// Every setting of the task that training depends on, after `--set` and the method, as one
+// flat object of dotted keys (so that a difference can be named key by key).
+nlohmann::json resolved_task(const Task& task);
+
+nlohmann::json run_identity(const Task& task, const Circuit& initial, const TrainOptions& options,
+                            int agents, int iterations);
+
+// The keys whose values differ between a recorded identity and the current one (a key missing
+// on one side counts as different).
+std::vector<std::string> differing_keys(const nlohmann::json& recorded,
+                                        const nlohmann::json& current);
+
+}  // namespace ncp::detail
