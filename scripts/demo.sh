@@ -7,8 +7,8 @@ set -euo pipefail
 ncp=${1:-build/ncp}
 out=${2:-runs/quickstart}
 task=${NCP_DEMO_TASK:-parking}
-agents=${NCP_DEMO_AGENTS:-6}
-iterations=${NCP_DEMO_ITERATIONS:-8000}
+agents=${NCP_DEMO_AGENTS:-8}
+iterations=${NCP_DEMO_ITERATIONS:-10000}
 
 if [ -e "$out/run.json" ]; then
   echo "== $out holds an earlier demo run: continuing it (--resume) =="
