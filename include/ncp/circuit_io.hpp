@@ -22,7 +22,11 @@ Circuit load_circuit(std::string_view path_or_name);
 void save_circuit(const Circuit& circuit, const std::filesystem::path& path);
 
 std::string read_text_file(const std::filesystem::path& path);
-// Writes via a temporary file and rename, so readers never see a half-written file.
+// Writes via a uniquely named temporary file beside the target and a rename, so readers never
+// see a half-written file and concurrent writers never collide. A symlinked target is written
+// through (the link stays); an existing target that is not a regular file (device, FIFO,
+// directory) is refused; on any failure the temporary file is removed and the target is left
+// as it was (docs/guarantees.md).
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text);
 
 }  // namespace ncp

@@ -3,9 +3,15 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <atomic>
+#include <cerrno>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <system_error>
+
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "ncp/embedded.hpp"
@@ -71,7 +77,7 @@ std::vector<Neuron> bnn_neurons(int size, const std::vector<BnnSynapse>& synapse
         has_input |= s.synapse.target == i;
         has_output |= s.synapse.source == i;
       }
-      neurons[i].role = !has_input && has_output ? Role::sensory
+      neurons[i].role = !has_input && has_output   ? Role::sensory
                         : has_input && !has_output ? Role::motor
                                                    : Role::inter;
     }
@@ -164,10 +170,10 @@ class BnnParser {
 
   void expect_words(const std::vector<std::string_view>& w, std::size_t min, std::size_t max) {
     if (w.size() < min || w.size() > max)
-      context_.fail(fmt::format("'{}' takes {} values, got {}", w[0],
-                                min == max ? fmt::format("{}", min - 1)
-                                           : fmt::format("{} to {}", min - 1, max - 1),
-                                w.size() - 1));
+      context_.fail(fmt::format(
+          "'{}' takes {} values, got {}", w[0],
+          min == max ? fmt::format("{}", min - 1) : fmt::format("{} to {}", min - 1, max - 1),
+          w.size() - 1));
   }
 
   double number(std::string_view word) {
@@ -179,8 +185,8 @@ class BnnParser {
   int neuron_index(std::string_view word) {
     const double v = number(word);
     if (v != static_cast<int>(v) || v < 0 || v >= size_)
-      context_.fail(fmt::format("unknown neuron '{}' (the circuit has neurons 0..{})", word,
-                                size_ - 1));
+      context_.fail(
+          fmt::format("unknown neuron '{}' (the circuit has neurons 0..{})", word, size_ - 1));
     return static_cast<int>(v);
   }
 
@@ -256,11 +262,16 @@ class NcpParser {
     const ParameterBounds b;
     for (std::size_t i = 3; i < w.size(); ++i) {
       const auto [key, value] = key_value(w[i]);
-      if (key == "cm") n.cm = bounded(value, b.cm, key);
-      else if (key == "gleak") n.gleak = bounded(value, b.gleak, key);
-      else if (key == "vleak") n.vleak = bounded(value, b.vleak, key);
-      else if (key == "hold") n.held_potential = value;
-      else context_.fail(fmt::format("unknown neuron attribute '{}' (cm, gleak, vleak, hold)", key));
+      if (key == "cm")
+        n.cm = bounded(value, b.cm, key);
+      else if (key == "gleak")
+        n.gleak = bounded(value, b.gleak, key);
+      else if (key == "vleak")
+        n.vleak = bounded(value, b.vleak, key);
+      else if (key == "hold")
+        n.held_potential = value;
+      else
+        context_.fail(fmt::format("unknown neuron attribute '{}' (cm, gleak, vleak, hold)", key));
     }
     circuit_.add_neuron(std::move(n));
   }
@@ -268,7 +279,8 @@ class NcpParser {
   void synapse(const Words& w) {
     const bool gap = w[0] == "gap_junction";
     if (w.size() < 4)
-      context_.fail(fmt::format("expected '{} SOURCE TARGET w=V{}'", w[0], gap ? "" : " [sigma=V]"));
+      context_.fail(
+          fmt::format("expected '{} SOURCE TARGET w=V{}'", w[0], gap ? "" : " [sigma=V]"));
     Synapse s;
     s.kind = gap ? SynapseKind::gap_junction
                  : (w[0] == "excitatory" ? SynapseKind::excitatory : SynapseKind::inhibitory);
@@ -334,7 +346,8 @@ std::string format_ncp(const Circuit& circuit) {
     const auto& from = circuit.neurons()[s.source].name;
     const auto& to = circuit.neurons()[s.target].name;
     if (s.is_chemical())
-      out += fmt::format("{} {} {} w={} sigma={}\n", to_string(s.kind), from, to, s.weight, s.sigma);
+      out +=
+          fmt::format("{} {} {} w={} sigma={}\n", to_string(s.kind), from, to, s.weight, s.sigma);
     else
       out += fmt::format("gap_junction {} {} w={}\n", from, to, s.weight);
   }
@@ -343,7 +356,8 @@ std::string format_ncp(const Circuit& circuit) {
 
 std::string format_bnn(const Circuit& circuit) {
   std::string out = "# written by ncp; neurons:";
-  for (int i = 0; i < circuit.size(); ++i) out += fmt::format(" {}={}", i, circuit.neurons()[i].name);
+  for (int i = 0; i < circuit.size(); ++i)
+    out += fmt::format(" {}={}", i, circuit.neurons()[i].name);
   out += fmt::format("\nsize {}\n", circuit.size());
   for (int i = 0; i < circuit.size(); ++i) {
     const auto& n = circuit.neurons()[i];
@@ -366,7 +380,8 @@ CircuitFormat format_from_path(const std::filesystem::path& path) {
 
 std::string read_text_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(fmt::format("{}: is a directory", path.string()));
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(fmt::format("{}: is a directory", path.string()));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open file", path.string()));
   std::ostringstream buffer;
@@ -374,22 +389,80 @@ std::string read_text_file(const std::filesystem::path& path) {
   return buffer.str();
 }
 
+namespace {
+
+std::string error_text(int error) {
+  return std::error_code(error, std::generic_category()).message();
+}
+
+// The file a write to `path` must replace: `path` itself, or the end of its chain of symbolic
+// links (which may not exist yet), so that the links keep pointing at the new content.
+std::filesystem::path resolve_symlinks(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  constexpr int kMaxLinks = 40;  // as the kernel's ELOOP limit
+  fs::path current = path;
+  for (int hops = 0;; ++hops) {
+    struct stat st {};
+    if (::lstat(current.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return current;
+    if (hops == kMaxLinks)
+      throw Error(
+          fmt::format("{}: cannot write file (too many levels of symbolic links)", path.string()));
+    std::error_code ec;
+    const fs::path target = fs::read_symlink(current, ec);
+    if (ec) throw Error(fmt::format("{}: cannot write file ({})", path.string(), ec.message()));
+    current = target.is_absolute() ? target : current.parent_path() / target;
+  }
+}
+
+// Creates a temporary file beside `target` with a name no other writer (thread or process)
+// uses at the same time: O_EXCL guarantees it; the pid and a counter make retries rare.
+int create_temporary(const std::filesystem::path& target, const std::filesystem::path& shown,
+                     std::filesystem::path& temporary) {
+  static std::atomic<unsigned long> counter{0};
+  for (int attempt = 0;; ++attempt) {
+    temporary = target;
+    temporary += fmt::format(".tmp.{}.{}", ::getpid(), counter.fetch_add(1));
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) return fd;
+    if (errno != EEXIST || attempt == 100)
+      throw Error(fmt::format("{}: cannot write file ({})", shown.string(), error_text(errno)));
+  }
+}
+
+// 0, or the errno of the failed write.
+int write_all(int fd, std::string_view text) {
+  while (!text.empty()) {
+    const auto written = ::write(fd, text.data(), text.size());
+    if (written < 0 && errno == EINTR) continue;
+    if (written < 0) return errno;
+    if (written == 0) return EIO;
+    text.remove_prefix(static_cast<std::size_t>(written));
+  }
+  return 0;
+}
+
+}  // namespace
+
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text) {
-  auto temporary = path;
-  temporary += fmt::format(".tmp{}", ::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(fmt::format("{}: cannot write file", path.string()));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.flush();
-    if (!out) throw Error(fmt::format("{}: write failed", path.string()));
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    throw Error(fmt::format("{}: cannot write file", path.string()));
-  }
+  const auto target = resolve_symlinks(path);
+  struct stat existing {};
+  const bool exists = ::stat(target.c_str(), &existing) == 0;
+  if (exists && !S_ISREG(existing.st_mode))
+    throw Error(
+        fmt::format("{}: not a regular file (ncp only replaces regular files)", path.string()));
+  std::filesystem::path temporary;
+  const int fd = create_temporary(target, path, temporary);
+  // From here on every failure removes the temporary file; the target is left as it was.
+  const auto fail = [&](int error, std::string_view what) {
+    ::unlink(temporary.c_str());
+    throw Error(fmt::format("{}: {} ({})", path.string(), what, error_text(error)));
+  };
+  int error = write_all(fd, text);
+  // A replaced file keeps its permission bits (a new one gets 0666 less the umask).
+  if (error == 0 && exists && ::fchmod(fd, existing.st_mode & 07777) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  if (error != 0) fail(error, "write failed");
+  if (::rename(temporary.c_str(), target.c_str()) != 0) fail(errno, "cannot write file");
 }
 
 Circuit load_circuit(std::string_view path_or_name) {
