@@ -93,7 +93,7 @@ struct BadInput {
 TEST(BnnFormat, ErrorsNameFileAndLine) {
   const BadInput cases[] = {
       {"size 3\nfoo 1 2\n", "x.bnn:2: unknown statement 'foo'"},
-      {"size 3\nex 0 5 1\n", "x.bnn:2: unknown neuron '5'"},
+      {"size 3\nex 0 5 1\n", "x.bnn:2: neuron index '5' must be an integer in 0..2"},
       {"size 3\nex 0 2 1\nex 0 2 2\n", "x.bnn:3: duplicate synapse"},
       {"size 3\ngj 0 2 1\ngj 2 0 2\n", "x.bnn:3: duplicate gap junction"},
       {"size 3\nex 0 2 4\n", "x.bnn:2: weight 4 is outside [0, 3]"},

@@ -5,6 +5,7 @@
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -184,9 +185,9 @@ class BnnParser {
 
   int neuron_index(std::string_view word) {
     const double v = number(word);
-    if (v != static_cast<int>(v) || v < 0 || v >= size_)
-      context_.fail(
-          fmt::format("unknown neuron '{}' (the circuit has neurons 0..{})", word, size_ - 1));
+    // Checked as a double: a value outside int's range must never reach the conversion.
+    if (!(v >= 0 && v < size_ && v == std::floor(v)))
+      context_.fail(fmt::format("neuron index '{}' must be an integer in 0..{}", word, size_ - 1));
     return static_cast<int>(v);
   }
 

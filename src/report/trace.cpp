@@ -1,6 +1,9 @@
 // Recording, writing and reading episode traces (the CSV format of `ncp trace`).
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
+
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "ncp/report.hpp"
@@ -108,6 +111,11 @@ Trace read_trace(const fs::path& path) {
     const auto obs = row.begin() + 1;
     const auto act = obs + trace.observation_size;
     const auto rew = act + trace.action_size;
+    // Checked as a double: a value outside int's range must never reach the conversion.
+    constexpr int kMaxStep = std::numeric_limits<int>::max();
+    if (!(row[0] >= 0 && row[0] <= kMaxStep && row[0] == std::floor(row[0])))
+      throw Error(fmt::format("{}:{}: step '{}' must be an integer in 0..{}", where, line_number,
+                              detail::trim(fields[0]), kMaxStep));
     trace.steps.push_back(static_cast<int>(row[0]));
     trace.observations.emplace_back(obs, act);
     trace.actions.emplace_back(act, rew);
