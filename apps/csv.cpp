@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <string_view>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
@@ -10,29 +13,59 @@
 
 namespace ncp::cli {
 
+namespace {
+
+// What a field holds: a word (such as a column name), or something that reads as a number,
+// finite or not ("nan", "-inf" and "INF" do; so does "1e999", out of a double's range).
+struct Token {
+  bool number = false;
+  bool in_range = true;
+  double value = 0;
+};
+
+Token read_token(std::string_view field) {
+  field = detail::trim(field);
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  Token t;
+  const auto* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, t.value);
+  t.number =
+      !field.empty() && ptr == end && (ec == std::errc() || ec == std::errc::result_out_of_range);
+  t.in_range = ec == std::errc();
+  return t;
+}
+
+}  // namespace
+
 std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& path, int columns) {
   const auto text = read_text_file(path);
   std::vector<std::vector<double>> rows;
+  bool first_row = true;
   int line_number = 0;
   for (const auto line : detail::split_lines(text)) {
     ++line_number;
     if (detail::trim(line).empty()) continue;
     const auto fields = detail::split(line, ',');
     std::vector<double> row;
-    bool numeric = true;
+    bool any_word = false;
     for (const auto field : fields) {
-      const auto v = detail::parse_double(detail::trim(field));
-      if (!v) {
-        numeric = false;
-        break;
+      const auto token = read_token(field);
+      if (!token.number) {
+        any_word = true;
+        continue;
       }
-      row.push_back(*v);
+      if (!token.in_range || !std::isfinite(token.value))
+        throw Error(
+            fmt::format("{}:{}: '{}' is {}", path.string(), line_number, detail::trim(field),
+                        token.in_range ? "not a finite number" : "out of a double's range"));
+      row.push_back(token.value);
     }
-    if (!numeric) {
-      if (rows.empty() && line_number == 1) continue;  // header
+    const bool header = first_row && row.empty();  // a first row of names only
+    first_row = false;
+    if (header) continue;
+    if (any_word)
       throw Error(fmt::format("{}:{}: not a row of numbers: '{}'", path.string(), line_number,
                               detail::trim(line)));
-    }
     if (static_cast<int>(row.size()) != columns)
       throw Error(fmt::format("{}:{}: expected {} values (the observation size), got {}",
                               path.string(), line_number, columns, row.size()));

@@ -6,8 +6,9 @@
 
 namespace ncp::cli {
 
-// Rows of numbers; a first row that is not numeric is taken as a header and skipped.
-// Every row must have `columns` values; errors name FILE:LINE.
+// Rows of finite numbers. A first row of names only (no field reads as a number) is a header
+// and skipped; a row mixing numbers and words, a nan or inf anywhere (the first row too) and a
+// row without `columns` values are errors naming FILE:LINE.
 std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& path, int columns);
 
 class CsvWriter {
