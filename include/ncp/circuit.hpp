@@ -2,10 +2,14 @@
 // The circuit model: named neurons with roles, chemical synapses and gap junctions
 // (model.md). Parameters are exposed as one flat vector for the trainer.
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace ncp {
@@ -100,8 +104,20 @@ class Circuit {
   std::string name;  // free text, e.g. "tw"
 
  private:
+  struct NameHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view name) const {
+      return std::hash<std::string_view>{}(name);
+    }
+  };
+  static std::uint64_t pair_key(const Synapse& synapse);
+
   std::vector<Neuron> neurons_;
   std::vector<Synapse> synapses_;
+  // Name -> index and one key per wired pair, so adding, finding and the duplicate checks take
+  // constant time: a 100,000-neuron circuit loads in linear time.
+  std::unordered_map<std::string, int, NameHash, std::equal_to<>> index_;
+  std::unordered_set<std::uint64_t> pairs_;
   ParameterBounds bounds_;
 };
 

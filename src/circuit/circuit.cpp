@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 #include "ncp/error.hpp"
 
@@ -28,9 +29,20 @@ Bounds ParameterBounds::of(ParameterKind kind) const {
 
 int Circuit::add_neuron(Neuron neuron) {
   if (neuron.name.empty()) throw Error("a neuron needs a name");
-  if (find(neuron.name)) throw Error(fmt::format("duplicate neuron name '{}'", neuron.name));
+  if (index_.contains(neuron.name))
+    throw Error(fmt::format("duplicate neuron name '{}'", neuron.name));
+  index_.emplace(neuron.name, size());
   neurons_.push_back(std::move(neuron));
   return size() - 1;
+}
+
+// Two chemical synapses on the same ordered pair, or two gap junctions on the same unordered
+// pair, share a key.
+std::uint64_t Circuit::pair_key(const Synapse& synapse) {
+  auto a = static_cast<std::uint64_t>(synapse.source);
+  auto b = static_cast<std::uint64_t>(synapse.target);
+  if (!synapse.is_chemical() && a > b) std::swap(a, b);
+  return a << 33 | b << 1 | (synapse.is_chemical() ? 1u : 0u);
 }
 
 int Circuit::add_synapse(Synapse synapse) {
@@ -46,23 +58,17 @@ int Circuit::add_synapse(Synapse synapse) {
   const bool gap = !synapse.is_chemical();
   if (gap && synapse.source == synapse.target)
     throw Error(fmt::format("gap junction from {} to itself", source.name));
-  for (const auto& s : synapses_) {
-    const bool same_pair = s.source == synapse.source && s.target == synapse.target;
-    const bool same_class = s.is_chemical() == synapse.is_chemical();
-    const bool mirrored_gap =
-        gap && !s.is_chemical() && s.source == synapse.target && s.target == synapse.source;
-    if ((same_pair && same_class) || mirrored_gap)
-      throw Error(fmt::format("duplicate {} between {} and {}", gap ? "gap junction" : "synapse",
-                              source.name, target.name));
-  }
+  if (!pairs_.insert(pair_key(synapse)).second)
+    throw Error(fmt::format("duplicate {} between {} and {}", gap ? "gap junction" : "synapse",
+                            source.name, target.name));
   synapses_.push_back(synapse);
   return static_cast<int>(synapses_.size()) - 1;
 }
 
 std::optional<int> Circuit::find(std::string_view neuron_name) const {
-  for (int i = 0; i < size(); ++i)
-    if (neurons_[i].name == neuron_name) return i;
-  return std::nullopt;
+  const auto it = index_.find(neuron_name);
+  if (it == index_.end()) return std::nullopt;
+  return it->second;
 }
 
 int Circuit::find_or_throw(std::string_view neuron_name) const {
@@ -147,6 +153,9 @@ void Circuit::rename_neuron(int neuron, std::string new_name) {
   if (new_name.empty()) throw Error("a neuron needs a name");
   const auto other = find(new_name);
   if (other && *other != neuron) throw Error(fmt::format("duplicate neuron name '{}'", new_name));
+  if (other) return;  // its own name again
+  index_.erase(n.name);
+  index_.emplace(new_name, neuron);
   n.name = std::move(new_name);
 }
 

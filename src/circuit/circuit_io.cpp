@@ -64,6 +64,11 @@ struct BnnSynapse {
 std::vector<Neuron> bnn_neurons(int size, const std::vector<BnnSynapse>& synapses) {
   std::vector<Neuron> neurons(size);
   const bool tw_family = size == 11 || size == 13;
+  std::vector<char> has_input(size), has_output(size);
+  for (const auto& s : synapses) {
+    has_input[s.synapse.target] = 1;
+    has_output[s.synapse.source] = 1;
+  }
   for (int i = 0; i < size; ++i) {
     if (tw_family && i < 11) {
       neurons[i].name = kTwNeurons[i].name;
@@ -73,14 +78,9 @@ std::vector<Neuron> bnn_neurons(int size, const std::vector<BnnSynapse>& synapse
       neurons[i].role = i == 11 ? Role::motor : Role::inter;
     } else {
       neurons[i].name = fmt::format("N{}", i);
-      bool has_input = false, has_output = false;
-      for (const auto& s : synapses) {
-        has_input |= s.synapse.target == i;
-        has_output |= s.synapse.source == i;
-      }
-      neurons[i].role = !has_input && has_output   ? Role::sensory
-                        : has_input && !has_output ? Role::motor
-                                                   : Role::inter;
+      neurons[i].role = !has_input[i] && has_output[i]   ? Role::sensory
+                        : has_input[i] && !has_output[i] ? Role::motor
+                                                         : Role::inter;
     }
   }
   return neurons;
