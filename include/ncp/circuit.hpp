@@ -36,6 +36,9 @@ struct ParameterBounds {
 };
 
 inline constexpr double kRestPotential = -70.0;  // every neuron starts an episode here
+// A held (`hold=` / `const`) potential, in mV: finite and far beyond any physiological value,
+// so that no current computed from it overflows.
+inline constexpr Bounds kHeldPotentialBounds{-1e4, 1e4};
 inline constexpr double kSynapseMu = -40.0;
 inline constexpr double kExcitatoryReversal = 0.0;
 inline constexpr double kInhibitoryReversal = -90.0;
@@ -46,7 +49,8 @@ struct Neuron {
   double cm = 0.05;
   double gleak = 1.0;
   double vleak = -70.0;
-  std::optional<double> held_potential;  // `const` neurons of the original format
+  std::optional<double> held_potential;  // `const` neurons of the original format; mV, bounded
+                                         // by kHeldPotentialBounds
 };
 
 struct Synapse {

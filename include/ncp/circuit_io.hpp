@@ -1,5 +1,6 @@
 #pragma once
 // Circuit files: ncp's own named format (docs/circuit-format.md) and the original `.bnn`.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -21,6 +22,10 @@ CircuitFormat format_from_path(const std::filesystem::path& path);
 Circuit load_circuit(std::string_view path_or_name);
 void save_circuit(const Circuit& circuit, const std::filesystem::path& path);
 
+// The largest text file (circuit, task, trace, table) ncp reads.
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{64} << 20;  // 64 MiB
+// The whole file; refuses directories, devices, FIFOs and sockets (never blocks or reads
+// forever) and files over kMaxTextFileBytes, with a message naming the file.
 std::string read_text_file(const std::filesystem::path& path);
 // Writes via a uniquely named temporary file beside the target and a rename, so readers never
 // see a half-written file and concurrent writers never collide. A symlinked target is written

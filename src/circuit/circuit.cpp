@@ -27,8 +27,20 @@ Bounds ParameterBounds::of(ParameterKind kind) const {
   return weight;
 }
 
+namespace {
+
+void require_held_potential_in_bounds(double potential, std::string_view neuron) {
+  constexpr Bounds b = kHeldPotentialBounds;
+  if (!b.contains(potential))
+    throw Error(fmt::format("held potential {} of {} is outside [{}, {}]", potential, neuron,
+                            b.lower, b.upper));
+}
+
+}  // namespace
+
 int Circuit::add_neuron(Neuron neuron) {
   if (neuron.name.empty()) throw Error("a neuron needs a name");
+  if (neuron.held_potential) require_held_potential_in_bounds(*neuron.held_potential, neuron.name);
   if (index_.contains(neuron.name))
     throw Error(fmt::format("duplicate neuron name '{}'", neuron.name));
   index_.emplace(neuron.name, size());
@@ -144,8 +156,12 @@ void Circuit::set_synapse_value(int synapse, double Synapse::*field, double valu
 }
 
 void Circuit::set_held_potential(int neuron, std::optional<double> potential) {
-  if (potential) require_finite(*potential, "held potential");
-  item_at(neurons_, neuron, "neuron").held_potential = potential;
+  Neuron& n = item_at(neurons_, neuron, "neuron");
+  if (potential) {
+    require_finite(*potential, "held potential");
+    require_held_potential_in_bounds(*potential, n.name);
+  }
+  n.held_potential = potential;
 }
 
 void Circuit::rename_neuron(int neuron, std::string new_name) {

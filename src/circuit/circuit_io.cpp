@@ -2,13 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <system_error>
 
 #include <fcntl.h>
@@ -131,7 +130,7 @@ class BnnParser {
       if (keyword == "cm") n.cm = bounded(v, bounds.cm, "cm");
       if (keyword == "gleak") n.gleak = bounded(v, bounds.gleak, "gleak");
       if (keyword == "vleak") n.vleak = bounded(v, bounds.vleak, "vleak");
-      if (keyword == "const") n.held_potential = v;
+      if (keyword == "const") n.held_potential = bounded(v, kHeldPotentialBounds, "const");
       return;
     }
     if (keyword == "ex" || keyword == "inh" || keyword == "gj") {
@@ -270,7 +269,7 @@ class NcpParser {
       else if (key == "vleak")
         n.vleak = bounded(value, b.vleak, key);
       else if (key == "hold")
-        n.held_potential = value;
+        n.held_potential = bounded(value, kHeldPotentialBounds, key);
       else
         context_.fail(fmt::format("unknown neuron attribute '{}' (cm, gleak, vleak, hold)", key));
     }
@@ -379,17 +378,6 @@ CircuitFormat format_from_path(const std::filesystem::path& path) {
   return path.extension() == ".bnn" ? CircuitFormat::bnn : CircuitFormat::ncp;
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(fmt::format("{}: is a directory", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(fmt::format("{}: cannot open file", path.string()));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 namespace {
 
 std::string error_text(int error) {
@@ -464,6 +452,50 @@ void write_text_file_atomically(const std::filesystem::path& path, std::string_v
   if (::close(fd) != 0 && error == 0) error = errno;
   if (error != 0) fail(error, "write failed");
   if (::rename(temporary.c_str(), target.c_str()) != 0) fail(errno, "cannot write file");
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  // O_NONBLOCK: opening a FIFO (or a device) must not wait for a writer; it is refused below.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0)
+    throw Error(fmt::format("{}: cannot open file ({})", path.string(), error_text(errno)));
+  const struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw Error(fmt::format("{}: cannot read file ({})", path.string(), error_text(errno)));
+  if (S_ISDIR(st.st_mode)) throw Error(fmt::format("{}: is a directory", path.string()));
+  if (!S_ISREG(st.st_mode))
+    throw Error(
+        fmt::format("{}: not a regular file (a device, FIFO or socket; ncp reads only "
+                    "regular files)",
+                    path.string()));
+  constexpr auto limit = kMaxTextFileBytes;
+  const auto too_large = [&] {
+    return Error(
+        fmt::format("{}: larger than the {} MiB limit for text files", path.string(), limit >> 20));
+  };
+  if (static_cast<std::uintmax_t>(st.st_size) > limit) throw too_large();
+  std::string text;
+  text.resize(static_cast<std::size_t>(st.st_size) + 1);  // one more byte: did it grow?
+  std::size_t used = 0;
+  while (true) {
+    if (used == text.size()) {
+      if (used > limit) throw too_large();
+      text.resize(std::min(limit + 1, 2 * used));
+    }
+    const auto got = ::read(fd, text.data() + used, text.size() - used);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0)
+      throw Error(fmt::format("{}: cannot read file ({})", path.string(), error_text(errno)));
+    if (got == 0) break;
+    used += static_cast<std::size_t>(got);
+  }
+  if (used > limit) throw too_large();
+  text.resize(used);
+  return text;
 }
 
 Circuit load_circuit(std::string_view path_or_name) {

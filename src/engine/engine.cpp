@@ -126,8 +126,8 @@ Incoming bucket_synapses(const Circuit& circuit, GapJunctionMode mode) {
 void validate(const Circuit& circuit, const std::vector<int>& clamped, const SolverOptions& o) {
   if (!(o.dt > 0) || !std::isfinite(o.dt))
     throw Error(fmt::format("solver time step must be positive, got {}", o.dt));
-  if (o.unfolds < 1)
-    throw Error(fmt::format("solver unfolds must be at least 1, got {}", o.unfolds));
+  if (o.unfolds < 1 || o.unfolds > kMaxUnfolds)
+    throw Error(fmt::format("solver unfolds must be in 1..{}, got {}", kMaxUnfolds, o.unfolds));
   for (int i : clamped)
     if (i < 0 || i >= circuit.size())
       throw Error(fmt::format("clamped neuron {} is not in the circuit", i));

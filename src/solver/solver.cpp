@@ -13,8 +13,9 @@ Solver::Solver(const Circuit& circuit, std::vector<int> clamped, SolverOptions o
     : options_(options), clamped_(std::move(clamped)) {
   if (!(options_.dt > 0) || !std::isfinite(options_.dt))
     throw Error(fmt::format("solver time step must be positive, got {}", options_.dt));
-  if (options_.unfolds < 1)
-    throw Error(fmt::format("solver unfolds must be at least 1, got {}", options_.unfolds));
+  if (options_.unfolds < 1 || options_.unfolds > kMaxUnfolds)
+    throw Error(
+        fmt::format("solver unfolds must be in 1..{}, got {}", kMaxUnfolds, options_.unfolds));
   const int n = circuit.size();
   integrated_.assign(n, 1);
   for (int i : clamped_) {

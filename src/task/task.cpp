@@ -129,6 +129,10 @@ std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
 void read_model(TableReader& r, Task& task) {
   task.solver.dt = r.get_positive("dt", task.solver.dt);
   task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1);
+  if (task.solver.unfolds > kMaxUnfolds)
+    r.fail(r.node_or_table("unfolds"),
+           fmt::format("'{}' must be at most {}, got {}", r.path("unfolds"), kMaxUnfolds,
+                       task.solver.unfolds));
   const auto gap = r.get<std::string>("gap_junctions");
   if (gap == "bidirectional") task.solver.gap_junctions = GapJunctionMode::bidirectional;
   else if (gap == "one-sided") task.solver.gap_junctions = GapJunctionMode::one_sided;
