@@ -110,8 +110,8 @@ class Circuit {
  private:
   struct NameHash {
     using is_transparent = void;
-    std::size_t operator()(std::string_view name) const {
-      return std::hash<std::string_view>{}(name);
+    std::size_t operator()(std::string_view text) const {
+      return std::hash<std::string_view>{}(text);
     }
   };
   static std::uint64_t pair_key(const Synapse& synapse);

@@ -9,6 +9,8 @@
 // held in the low mantissa bits of kd, and inverse_power_of_two(q) = 2^-floor(log2 q) for a
 // positive normal q. The kernel units are compiled with -ffp-contract=off, so no compiler
 // fuses a multiply and an add differently on different ISAs.
+#include <cmath>
+
 #include "engine/program.hpp"
 
 namespace ncp::engine {
@@ -270,7 +272,10 @@ struct Scalar {
     const double upper = t.x < c ? t.x : c;
     return {upper > -c ? upper : -c};
   }
-  static Scalar fraction(Scalar a) { return {a.x - __builtin_roundeven(a.x)}; }
+  // nearbyint rounds in the current rounding mode, which ncp never changes from the default
+  // round-to-nearest-even: the same value as roundeven (and as the SIMD kernels' round with
+  // _MM_FROUND_TO_NEAREST_INT), without __builtin_roundeven, which clang 14 lacks.
+  static Scalar fraction(Scalar a) { return {a.x - std::nearbyint(a.x)}; }
   static Scalar table_power(Scalar kd) {
     const auto n = __builtin_bit_cast(unsigned long long, kd.x);
     const auto bits = kExpTableBits.bits[n & 15] + (n << 48);
