@@ -45,7 +45,7 @@ target_compile_options(ncp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 if(NCP_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (std::regex)
   # once ASan instruments the code; the release build keeps the warning.
-  target_compile_options(ncp_warnings INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(ncp_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -29,5 +29,10 @@ set_source_files_properties(engine/kernels_scalar.cpp PROPERTIES COMPILE_OPTIONS
 set_source_files_properties(engine/kernels_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
 # (-Wno-maybe-uninitialized: GCC 12 false positive inside avx512fintrin.h's set1/undefined.)
+# (clang has no -Wmaybe-uninitialized and would warn about the unknown option.)
+set(ncp_avx512_options -mavx512f -mavx512dq -mavx2 -mfma -ffp-contract=off)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND ncp_avx512_options -Wno-maybe-uninitialized)
+endif()
 set_source_files_properties(engine/kernels_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized")
+  COMPILE_OPTIONS "${ncp_avx512_options}")

@@ -13,7 +13,7 @@ struct V256 {
   static V256 load(const double* p) { return {_mm256_loadu_pd(p)}; }
   static void store(double* p, V256 a) { _mm256_storeu_pd(p, a.x); }
   friend V256 operator+(V256 a, V256 b) { return {_mm256_add_pd(a.x, b.x)}; }
-  friend V256 operator-(V256 a, V256 b) { return {_mm256_sub_pd(a.x, b.x)}; }
+  [[maybe_unused]] friend V256 operator-(V256 a, V256 b) { return {_mm256_sub_pd(a.x, b.x)}; }
   friend V256 operator*(V256 a, V256 b) { return {_mm256_mul_pd(a.x, b.x)}; }
   friend V256 operator/(V256 a, V256 b) { return {_mm256_div_pd(a.x, b.x)}; }
   static V256 fma(V256 a, V256 b, V256 c) { return {_mm256_fmadd_pd(a.x, b.x, c.x)}; }

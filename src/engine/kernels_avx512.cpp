@@ -13,7 +13,7 @@ struct V512 {
   static V512 load(const double* p) { return {_mm512_loadu_pd(p)}; }
   static void store(double* p, V512 a) { _mm512_storeu_pd(p, a.x); }
   friend V512 operator+(V512 a, V512 b) { return {_mm512_add_pd(a.x, b.x)}; }
-  friend V512 operator-(V512 a, V512 b) { return {_mm512_sub_pd(a.x, b.x)}; }
+  [[maybe_unused]] friend V512 operator-(V512 a, V512 b) { return {_mm512_sub_pd(a.x, b.x)}; }
   friend V512 operator*(V512 a, V512 b) { return {_mm512_mul_pd(a.x, b.x)}; }
   friend V512 operator/(V512 a, V512 b) { return {_mm512_div_pd(a.x, b.x)}; }
   static V512 fma(V512 a, V512 b, V512 c) { return {_mm512_fmadd_pd(a.x, b.x, c.x)}; }
