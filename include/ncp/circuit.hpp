@@ -2,10 +2,14 @@
 // The circuit model: named neurons with roles, chemical synapses and gap junctions
 // (model.md). Parameters are exposed as one flat vector for the trainer.
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace ncp {
@@ -32,6 +36,9 @@ struct ParameterBounds {
 };
 
 inline constexpr double kRestPotential = -70.0;  // every neuron starts an episode here
+// A held (`hold=` / `const`) potential, in mV: finite and far beyond any physiological value,
+// so that no current computed from it overflows.
+inline constexpr Bounds kHeldPotentialBounds{-1e4, 1e4};
 inline constexpr double kSynapseMu = -40.0;
 inline constexpr double kExcitatoryReversal = 0.0;
 inline constexpr double kInhibitoryReversal = -90.0;
@@ -42,7 +49,8 @@ struct Neuron {
   double cm = 0.05;
   double gleak = 1.0;
   double vleak = -70.0;
-  std::optional<double> held_potential;  // `const` neurons of the original format
+  std::optional<double> held_potential;  // `const` neurons of the original format; mV, bounded
+                                         // by kHeldPotentialBounds
 };
 
 struct Synapse {
@@ -100,8 +108,20 @@ class Circuit {
   std::string name;  // free text, e.g. "tw"
 
  private:
+  struct NameHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view text) const {
+      return std::hash<std::string_view>{}(text);
+    }
+  };
+  static std::uint64_t pair_key(const Synapse& synapse);
+
   std::vector<Neuron> neurons_;
   std::vector<Synapse> synapses_;
+  // Name -> index and one key per wired pair, so adding, finding and the duplicate checks take
+  // constant time: a 100,000-neuron circuit loads in linear time.
+  std::unordered_map<std::string, int, NameHash, std::equal_to<>> index_;
+  std::unordered_set<std::uint64_t> pairs_;
   ParameterBounds bounds_;
 };
 
