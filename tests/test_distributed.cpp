@@ -121,8 +121,8 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   EXPECT_NE(r.out.find("distributed over 2 processes"), std::string::npos) << r.out;
   expect_same_results(reference(), run);
   int restarts = 0;
-  for (const auto& agent : nlohmann::json::parse(slurp(run / "summary.json"))["per_agent"])
-    restarts += agent["restarts"].get<int>();
+  const auto summary = nlohmann::json::parse(slurp(run / "summary.json"));
+  for (const auto& agent : summary["per_agent"]) restarts += agent["restarts"].get<int>();
   EXPECT_GT(restarts, 0);  // the restarts were exercised across processes
 }
 
