@@ -338,6 +338,57 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   EXPECT_EQ(result.final_return->mean, result.agents[0].final_mean);
 }
 
+// The checksum train() writes (FNV-1a over the text without it), to forge valid-looking files.
+std::string forged_checksum(const nlohmann::json& content) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : content.dump()) hash = (hash ^ c) * 0x100000001b3ULL;
+  return fmt::format("{:016x}", hash);
+}
+
+// A checkpoint is never trusted: damage is caught by its checksum, and a well-formed file
+// with impossible values (which used to crash with SIGFPE, hang, or run on silently) is one
+// clear error naming the file.
+TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
+  const Task task = small_task();
+  test::TempDir dir;
+  TrainOptions o;
+  o.agents = 1;
+  o.iterations = 20;
+  o.out_dir = dir.path();
+  train(task, load_circuit("tw"), o);
+  o.resume = true;
+  const auto file = dir / "agent-00" / "checkpoint.json";
+  const std::string original = read_text_file(file);
+  EXPECT_NO_THROW(train(task, load_circuit("tw"), o));  // the untouched file resumes
+  const auto expect_refused = [&](const std::string& text, const std::string& expected) {
+    test::write_file(file, text);
+    const auto message = test::error_of([&] { train(task, load_circuit("tw"), o); });
+    EXPECT_NE(message.find(file.string() + ": corrupt checkpoint"), std::string::npos) << message;
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  };
+  // One changed digit of theta, checksum left as it was.
+  auto flipped = original;
+  const auto digit = flipped.find_first_of("123456789", flipped.find("\"theta\""));
+  flipped[digit] = flipped[digit] == '9' ? '8' : static_cast<char>(flipped[digit] + 1);
+  expect_refused(flipped, "checksum mismatch");
+  const auto forged = [&](const std::function<void(nlohmann::json&)>& edit) {
+    auto j = nlohmann::json::parse(original);
+    j.erase("checksum");
+    edit(j);
+    j["checksum"] = forged_checksum(j);
+    return j.dump();
+  };
+  expect_refused(forged([](auto& j) { j["counts"] = {-1, -1, -1, -1, -1}; }), "counts[0] = -1");
+  expect_refused(forged([](auto& j) { j["counts"][0] = 2000000000; }), "counts[0] = 2000000000");
+  expect_refused(forged([](auto& j) { j["theta"][0] = 1e6; }), "theta[0] = 1000000 is outside");
+  expect_refused(forged([](auto& j) { j["iteration"] = -500; }), "iteration -500 is outside");
+  expect_refused(forged([](auto& j) { j["iteration"] = 99999; }), "iteration 99999 is outside");
+  expect_refused(forged([](auto& j) { j["agent"] = 7; }), "belongs to agent 7");
+  expect_refused(forged([](auto& j) { j["random"]["words"] = {0, 0, 0, 0}; }), "all zero");
+  expect_refused(forged([](auto& j) { j["elite_theta"] = {1.0}; }), "elite_theta has 1 parameters");
+  EXPECT_FALSE(std::filesystem::exists(dir / "agent-07"));  // nothing written for a stray agent
+}
+
 TEST(Train, RefusesBadSettingsBeforeWork) {
   const Task task = small_task();
   test::TempDir dir;

@@ -165,6 +165,8 @@ class RandomSearchAgent {
  private:
   double estimate(std::span<const double> theta);
   void start_run();  // symmetry breaking and the first estimate
+  // Throws ncp::Error unless `theta` fits the circuit and its bounds (a checkpoint's).
+  void check_parameters(std::span<const double> theta, std::string_view what) const;
   void perturbation_step();
   void after_evaluation(double evaluation);
   std::vector<EpisodeResult> run(const Evaluator& evaluator,

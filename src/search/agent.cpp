@@ -42,9 +42,8 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
     if (inert && !task_.search.perturb_clamped_neurons) continue;
     indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
   }
-  if (!state_.theta.empty() && state_.theta.size() != layout_.size())
-    throw Error(fmt::format("agent {}: checkpoint has {} parameters, the circuit has {}",
-                            state_.agent, state_.theta.size(), layout_.size()));
+  if (!state_.theta.empty()) check_parameters(state_.theta, "theta");
+  if (!state_.elite_theta.empty()) check_parameters(state_.elite_theta, "elite_theta");
 }
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
@@ -64,6 +63,17 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
   const double evaluation = evaluate(task_.search.eval_episodes, 0);
   record_curve_point(evaluation);
   after_evaluation(evaluation);
+}
+
+void RandomSearchAgent::check_parameters(std::span<const double> theta,
+                                         std::string_view what) const {
+  if (theta.size() != layout_.size())
+    throw Error(fmt::format("agent {}: {} has {} parameters, the circuit has {}", state_.agent,
+                            what, theta.size(), layout_.size()));
+  for (std::size_t i = 0; i < theta.size(); ++i)
+    if (!layout_[i].bounds.contains(theta[i]))
+      throw Error(fmt::format("agent {}: {}[{}] = {} is outside its bounds [{}, {}]", state_.agent,
+                              what, i, theta[i], layout_[i].bounds.lower, layout_[i].bounds.upper));
 }
 
 void RandomSearchAgent::start_run() {

@@ -163,11 +163,21 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   write_text_file_atomically(run_file, identity.dump(2) + "\n");
 }
 
+// FNV-1a over the checkpoint's text without its checksum: a flipped bit or a hand edit is
+// caught before the run continues from it.
+std::string content_checksum(const json& content) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : content.dump()) hash = (hash ^ c) * 0x100000001b3ULL;
+  return fmt::format("{:016x}", hash);
+}
+
 void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit) {
   const auto dir = agent_dir(out, s.agent);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  write_text_file_atomically(dir / "checkpoint.json", to_json(s).dump() + "\n");
+  json checkpoint = to_json(s);
+  checkpoint["checksum"] = content_checksum(checkpoint);
+  write_text_file_atomically(dir / "checkpoint.json", checkpoint.dump() + "\n");
   write_text_file_atomically(dir / "curve.csv", curve_csv(s));
   save_circuit(circuit, dir / "circuit.ncp");
 }
@@ -198,16 +208,45 @@ RolloutRunner default_runner(int agents) {
   };
 }
 
+// What the agent's own constructor cannot know: where the file was and the run's budget.
+void validate_checkpoint(const AgentState& s, const Task& task, int agent, int iterations) {
+  if (s.agent != agent)
+    throw Error(fmt::format("it belongs to agent {}, not to agent {}", s.agent, agent));
+  if (s.iteration < 0 || s.iteration > iterations)
+    throw Error(fmt::format("iteration {} is outside the run's 0..{}", s.iteration, iterations));
+  for (int k = 0; k < kParameterKinds; ++k) {
+    const auto& schedule = task.search.schedule[k];
+    const int highest = std::max(schedule.cap, schedule.start);
+    if (s.counts[k] < 0 || s.counts[k] > highest)
+      throw Error(fmt::format("counts[{}] = {} is outside 0..{}", k, s.counts[k], highest));
+  }
+  if (s.stall < 0 || s.stall > task.search.stall_limit)
+    throw Error(fmt::format("stall = {} is outside 0..{}", s.stall, task.search.stall_limit));
+  if (s.restarts < 0) throw Error(fmt::format("restarts = {} is negative", s.restarts));
+  if (!std::isfinite(s.objective) || !std::isfinite(s.estimate_sum) || !std::isfinite(s.return_sum))
+    throw Error("objective, estimate_sum and return_sum must be finite");
+  const auto& w = s.random.words;
+  if ((w[0] | w[1] | w[2] | w[3]) == 0) throw Error("the random state is all zero");
+}
+
 AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
                          const EnvironmentFactory& env, const RolloutRunner& runner, int agent,
-                         std::unique_ptr<RandomSearchAgent>& out) {
+                         int iterations, std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
     try {
-      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed,
-                                                agent_from_json(json::parse(*checkpoint)), runner);
+      json j = json::parse(*checkpoint);
+      const std::string recorded = j.value("checksum", std::string());
+      j.erase("checksum");
+      if (recorded != content_checksum(j))
+        throw Error("checksum mismatch: the file was changed or damaged since ncp wrote it");
+      const AgentState state = agent_from_json(j);
+      validate_checkpoint(state, task, agent, iterations);
+      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
     } catch (const json::exception& e) {
+      throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
+    } catch (const Error& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }
   } else {
@@ -317,7 +356,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       return;
     }
     std::unique_ptr<RandomSearchAgent> agent;
-    load_or_start(task, initial, o, env, runner, a, agent);
+    load_or_start(task, initial, o, env, runner, a, iterations, agent);
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
