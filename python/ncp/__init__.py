@@ -149,13 +149,14 @@ def trace(task, circuit=None, *, seed=1, env=None, overrides=None):
 
 
 def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out=None,
-          resume=False, overrides=None, env=None, progress=None):
+          resume=False, overrides=None, env=None, progress=None, method=None):
     """Trains an ensemble of circuits by random search, as ``ncp train``.
 
     The options are the CLI's: ``agents`` and ``iterations`` (0 / -1: the task's), ``threads``
     (0: all cores), ``seed``, ``out`` (a directory for checkpoints, curves, circuits and
     summary.json; None keeps nothing on disk), ``resume`` (continue the run in ``out``),
-    ``overrides`` (``--set``). ``env`` trains on an environment written in Python (its class
+    ``overrides`` (``--set``), ``method`` (``--method``: "restarts", the default, or "paper";
+    None: the task's). ``env`` trains on an environment written in Python (its class
     or a factory function); with it, ``threads=0`` means one thread, as the GIL serialises
     Python environments anyway.
 
@@ -164,6 +165,13 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
     Ctrl-C or an exception in it (raised once the checkpoints are written). Returns a
     :class:`TrainResult`; ``interrupted`` is True when stopped early.
     """
+    if method is not None:
+        if method not in ("restarts", "paper"):
+            raise Error(f"train: method must be 'restarts' or 'paper', got {method!r}")
+        if isinstance(task, Task):
+            raise Error("train: method applies while loading a task: pass its name or path, or "
+                        "load it with overrides={'search.method': ...}")
+        overrides = _override_strings(overrides) + [f"search.method={method}"]
     return _ncp._train(_task(task, overrides), _circuit(circuit), agents, iterations,
                        _threads(threads, env),
                        seed, None if out is None else str(out), resume, _env_factory(env),

@@ -41,6 +41,18 @@ def test_train_writes_the_run_directory_and_resumes(tmp_path):
         ncp.train("mountaincar-gym", resume=True)
 
 
+def test_method_chooses_the_search_and_the_summary_says_which(tmp_path):
+    for method in ("paper", "restarts"):
+        out = tmp_path / method
+        result = ncp.train("mountaincar-gym", agents=1, iterations=10, out=out, overrides=SMALL,
+                           method=method)
+        summary = json.loads((out / "summary.json").read_text())
+        assert summary["method"] == method
+        assert result.agents[0].restarts == 0
+    with pytest.raises(ncp.Error, match="method must be"):
+        ncp.train("mountaincar-gym", method="annealing")
+
+
 def test_progress_returning_false_stops_with_a_consistent_checkpoint(tmp_path):
     out = tmp_path / "run"
 
