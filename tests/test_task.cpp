@@ -80,6 +80,20 @@ TEST(Task, SearchMethodIsReadAndChecked) {
             std::string::npos);
 }
 
+// nan and inf are valid TOML numbers but no valid setting (issue: they reached best.ncp).
+TEST(Task, NonFiniteNumbersAreRefusedNamingTheKey) {
+  for (const std::string key : {"search.w.symmetry_std", "shaping.scale", "model.motor_v_lo",
+                                "model.motor_v_hi", "sensory[0].bound", "motor[0].bound",
+                                "success.threshold", "search.w.std_high", "model.dt"}) {
+    for (const std::string value : {"nan", "inf", "-inf"}) {
+      const std::vector<std::string> set{key + "=" + value};
+      const auto message = error_of([&] { load_task("invpend-roboschool", set); });
+      EXPECT_NE(message.find("'" + key + "' must be a finite number"), std::string::npos)
+          << key << "=" << value << ": " << message;
+    }
+  }
+}
+
 TEST(Task, OverridesChangeKeysBeforeValidation) {
   const std::vector<std::string> set{"model.sensory_saturation=true", "sensory[1].bound=0.3",
                                      "objective.filter=5", "search.w.start=8"};

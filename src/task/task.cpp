@@ -89,7 +89,12 @@ class TableReader {
   T convert(const toml::node& node, std::string_view key) {
     used_.insert(std::string(key));
     if constexpr (std::is_same_v<T, double>) {
-      if (auto v = node.value<double>(); v && node.is_number()) return *v;
+      if (auto v = node.value<double>(); v && node.is_number()) {
+        // nan and inf are TOML numbers, but no setting means anything with them (they used to
+        // reach circuit files that could not be read back).
+        if (!std::isfinite(*v)) fail(node, fmt::format("'{}' must be a finite number", path(key)));
+        return *v;
+      }
       fail(node, fmt::format("'{}' must be a number", path(key)));
     } else if constexpr (std::is_same_v<T, int>) {
       if (auto v = node.value_exact<int64_t>()) {
