@@ -144,7 +144,7 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
     fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}{}\n",
                a.agent, a.final_mean, a.final_std, a.average_over_training,
                a.success ? "solved" : "not solved", restarts);
-    if (a.trap) fmt::print("            stuck in {}\n", a.trap->meaning);
+    if (a.trap) fmt::print("            stuck in {}\n", *a.trap);
   }
   fmt::print("success rate {:.0f}% (threshold {})\n", 100 * r.success_rate, task.success.threshold);
   if (r.final_return && r.average_over_training)

@@ -109,7 +109,8 @@ struct AgentResult {
   std::int64_t environment_steps = 0;
   int first_success_iteration = -1;  // first evaluation at the threshold; -1: never
   std::int64_t first_success_steps = -1;
-  const TrapSpec* trap = nullptr;  // the known local optimum it ended in, if any
+  // What the known local optimum it ended in is (the task's [[success.trap]]), if any.
+  std::optional<std::string> trap;
 };
 
 struct MeanStd {

@@ -118,13 +118,8 @@ void bind_results(py::module_& m) {
                     &AgentResult::average_objective_over_training,
                     "Running mean of the worst-k objective of every estimate")
       .def_readonly("success", &AgentResult::success)
-      .def_property_readonly(
-          "trap",
-          [](const AgentResult& r) -> std::optional<std::string> {
-            if (!r.trap) return std::nullopt;
-            return r.trap->meaning;
-          },
-          "The task's known local optimum the agent ended in, or None")
+      .def_readonly("trap", &AgentResult::trap,
+                    "The task's known local optimum the agent ended in, or None")
       .def_readonly("iterations", &AgentResult::iterations)
       .def_readonly("restarts", &AgentResult::restarts)
       .def_property_readonly(

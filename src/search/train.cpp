@@ -301,7 +301,7 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"average_over_training", r.average_over_training},
          {"average_objective_over_training", r.average_objective_over_training},
          {"success", r.success},
-         {"trap", r.trap ? json(r.trap->meaning) : json()},
+         {"trap", r.trap ? json(*r.trap) : json()},
          {"iterations", r.iterations},
          {"restarts", r.restarts},
          {"environment_steps", r.environment_steps},
@@ -396,7 +396,8 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
     r.final_seed = agent->evaluation_seed(1);
     r.success = r.final_mean >= task.success.threshold;
-    if (!r.success) r.trap = find_trap(task.success, r.final_mean);
+    if (const auto* trap = r.success ? nullptr : find_trap(task.success, r.final_mean))
+      r.trap = trap->meaning;
   });
   result.interrupted = interrupted;
   if (result.interrupted) return result;

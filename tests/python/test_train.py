@@ -53,6 +53,17 @@ def test_method_chooses_the_search_and_the_summary_says_which(tmp_path):
         ncp.train("mountaincar-gym", method="annealing")
 
 
+def test_an_agent_in_a_known_trap_says_which_after_the_task_is_gone():
+    # A tolerance so wide that every unsolved agent is "in" mountain car's do-nothing trap.
+    result = ncp.train("mountaincar-gym", agents=1, iterations=2,
+                       overrides=dict(SMALL, **{"success.trap[0].tolerance": 1e9}))
+    import gc
+    gc.collect()  # the Task that train() loaded is gone; the result must not point into it
+    assert not result.agents[0].success
+    assert result.agents[0].trap.startswith("the do-nothing optimum")
+    assert result.final_return is None and result.average_over_training is None
+
+
 def test_progress_returning_false_stops_with_a_consistent_checkpoint(tmp_path):
     out = tmp_path / "run"
 
