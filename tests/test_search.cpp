@@ -386,6 +386,11 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   expect_refused(forged([](auto& j) { j["agent"] = 7; }), "belongs to agent 7");
   expect_refused(forged([](auto& j) { j["random"]["words"] = {0, 0, 0, 0}; }), "all zero");
   expect_refused(forged([](auto& j) { j["elite_theta"] = {1.0}; }), "elite_theta has 1 parameters");
+  expect_refused(forged([](auto& j) { j["version"] = 1; }), "checkpoint version 1 was written");
+  auto old = nlohmann::json::parse(original);  // an older ncp's file: no checksum, version 1
+  old.erase("checksum");
+  old["version"] = 1;
+  expect_refused(old.dump(), "checkpoint version 1 was written");
   EXPECT_FALSE(std::filesystem::exists(dir / "agent-07"));  // nothing written for a stray agent
 }
 

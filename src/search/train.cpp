@@ -62,12 +62,6 @@ json to_json(const AgentState& s) {
 }
 
 AgentState agent_from_json(const json& j) {
-  const int version = j.at("version");
-  if (version != kCheckpointVersion)
-    throw Error(
-        fmt::format("checkpoint version {} was written by another version of ncp (this "
-                    "one reads version {}); start a new run",
-                    version, kCheckpointVersion));
   AgentState s;
   constexpr double kNone = -std::numeric_limits<double>::infinity();
   s.agent = j.at("agent");
@@ -237,6 +231,11 @@ AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOp
   if (checkpoint) {
     try {
       json j = json::parse(*checkpoint);
+      if (j.is_object() && j.value("version", 0) != kCheckpointVersion)
+        throw Error(
+            fmt::format("checkpoint version {} was written by another version of ncp "
+                        "(this one reads version {}); start a new run",
+                        j.value("version", 0), kCheckpointVersion));
       const std::string recorded = j.value("checksum", std::string());
       j.erase("checksum");
       if (recorded != content_checksum(j))
