@@ -81,7 +81,7 @@ TEST_F(Interrupt, KillNineThenResume) {
   for (const char* agent : {"agent-00", "agent-01"}) {
     const auto file = out / agent / "checkpoint.json";
     if (std::filesystem::exists(file)) {
-      EXPECT_NO_THROW(nlohmann::json::parse(read_text_file(file))) << file;
+      EXPECT_TRUE(nlohmann::json::parse(read_text_file(file)).is_object()) << file;
     }
   }
   ASSERT_EQ(std::system((kTrain + " --out " + out.string() + " --resume >/dev/null").c_str()), 0);
