@@ -166,8 +166,6 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
     :class:`TrainResult`; ``interrupted`` is True when stopped early.
     """
     if method is not None:
-        if method not in ("restarts", "paper"):
-            raise Error(f"train: method must be 'restarts' or 'paper', got {method!r}")
         if isinstance(task, Task):
             raise Error("train: method applies while loading a task: pass its name or path, or "
                         "load it with overrides={'search.method': ...}")

@@ -49,7 +49,7 @@ def test_method_chooses_the_search_and_the_summary_says_which(tmp_path):
         summary = json.loads((out / "summary.json").read_text())
         assert summary["method"] == method
         assert result.agents[0].restarts == 0
-    with pytest.raises(ncp.Error, match="method must be"):
+    with pytest.raises(ncp.Error, match="'search.method' must be \"paper\" or \"restarts\""):
         ncp.train("mountaincar-gym", method="annealing")
 
 
