@@ -41,6 +41,17 @@ Task restarting_task(const std::vector<std::string>& extra = {}) {
   return small_task(set);
 }
 
+// One agent for `iterations` iterations, writing to `out` (empty: nothing on disk).
+TrainOptions one_agent(int iterations, const std::filesystem::path& out = {},
+                       std::uint64_t seed = 1) {
+  TrainOptions o;
+  o.agents = 1;
+  o.iterations = iterations;
+  o.seed = seed;
+  o.out_dir = out;
+  return o;
+}
+
 TEST(ObjectiveEstimate, MeanOfTheWorstK) {
   const std::vector<double> returns{5, -1, 3, 10, 0};
   EXPECT_DOUBLE_EQ(mean_of_worst(returns, 5), 17.0 / 5);
@@ -154,10 +165,7 @@ TEST(RandomSearchAgent, OutlivesTheTaskItWasMadeFrom) {
 
 TEST(Train, ImprovesTheObjectiveOnAShortRun) {
   const Task task = small_task();
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 60;
-  o.seed = 5;
+  TrainOptions o = one_agent(60, {}, 5);
   RandomSearchAgent agent(task, load_circuit("tw"), {}, o.seed, 0);
   const double start = agent.state().objective;
   for (int i = 0; i < o.iterations; ++i) agent.iterate();
@@ -257,10 +265,7 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
 TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {
   const Task task = small_task();              // N = 6, k = 3; evaluations of 4 and 8 episodes
   std::vector<std::vector<double>> estimates;  // the returns of every objective estimate
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 12;
-  o.seed = 3;
+  TrainOptions o = one_agent(12, {}, 3);
   o.runner = [&](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
     auto results = evaluator.episodes(seeds);
     if (seeds.size() == 6) estimates.push_back(training_returns(results));
@@ -292,11 +297,7 @@ TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {
 TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   const Task task = restarting_task();
   test::TempDir dir;
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 60;
-  o.seed = 4;
-  o.out_dir = dir.path();
+  TrainOptions o = one_agent(60, dir.path(), 4);
   const auto result = train(task, load_circuit("tw"), o);
   const int restarts = result.agents[0].restarts;
   EXPECT_GT(restarts, 0);
@@ -328,9 +329,7 @@ TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
 
 TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   const Task task = restarting_task({"success.threshold=-1e9"});
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 40;
+  TrainOptions o = one_agent(40);
   const auto result = train(task, load_circuit("tw"), o);
   EXPECT_EQ(result.agents[0].restarts, 0);
   EXPECT_EQ(result.agents[0].first_success_iteration, 0);
@@ -351,10 +350,7 @@ std::string forged_checksum(const nlohmann::json& content) {
 TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   const Task task = small_task();
   test::TempDir dir;
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 20;
-  o.out_dir = dir.path();
+  TrainOptions o = one_agent(20, dir.path(), 1);
   train(task, load_circuit("tw"), o);
   o.resume = true;
   const auto file = dir / "agent-00" / "checkpoint.json";
@@ -397,10 +393,7 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
 TEST(Train, RefusesBadSettingsBeforeWork) {
   const Task task = small_task();
   test::TempDir dir;
-  TrainOptions o;
-  o.agents = 1;
-  o.iterations = 1;
-  o.out_dir = dir.path();
+  TrainOptions o = one_agent(1, dir.path(), 1);
   train(task, load_circuit("tw"), o);
   EXPECT_THROW(train(task, load_circuit("tw"), o), Error);  // another run there, no --resume
   o.resume = true;
