@@ -327,6 +327,30 @@ TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   EXPECT_FALSE(result.final_return.has_value());
 }
 
+// A restart with less than restart_patience iterations of the budget left could not show
+// progress before the end; the run keeps crawling instead (the last evaluations of parking
+// used to restart runs whose result was then never looked at again).
+TEST(Train, NoRestartWithoutTimeForANewRunToShowProgress) {
+  // Out of reach, so every window fails: runs restart at iterations 10, 25, 40, 55 and would
+  // at 70, with 5 of the 75 left.
+  const Task task = restarting_task({"search.restart_patience=10"});
+  constexpr int kIterations = 75;
+  test::TempDir dir;
+  const auto result = train(task, load_circuit("tw"), one_agent(kIterations, dir.path()));
+  EXPECT_EQ(result.agents[0].restarts, 4);
+  std::ifstream curve(dir / "agent-00" / "curve.csv");
+  std::string line;
+  std::getline(curve, line);
+  std::vector<int> restarted_at;
+  int previous = 0;
+  while (std::getline(curve, line)) {
+    const int count = std::stoi(line.substr(line.rfind(',') + 1));
+    if (count > previous) restarted_at.push_back(std::stoi(line.substr(0, line.find(','))));
+    previous = count;
+  }
+  EXPECT_EQ(restarted_at, (std::vector<int>{10, 25, 40, 55}));
+}
+
 TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   const Task task = restarting_task({"success.threshold=-1e9"});
   TrainOptions o = one_agent(40);

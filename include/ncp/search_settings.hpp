@@ -47,7 +47,8 @@ struct SearchSettings {
   int eval_episodes = 50;
   // restarts: while no evaluation has reached the success threshold, a run whose best
   // evaluation rose by less than restart_min_gain times its distance to the threshold over
-  // the last restart_patience iterations starts again from fresh symmetry breaking.
+  // the last restart_patience iterations starts again from fresh symmetry breaking, unless
+  // fewer than restart_patience iterations of the budget (`iterations`) are left.
   int restart_patience = 2500;
   double restart_min_gain = 0.1;
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too

@@ -218,10 +218,12 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
     return;
   }
   if (state_.iteration - state_.window_iteration < search.restart_patience) return;
+  // A run started now could not show progress before the budget ends: keep crawling instead.
+  const bool time_for_a_run = search.iterations - state_.iteration >= search.restart_patience;
   const double gain = state_.run_best_evaluation - state_.window_evaluation;
   const double needed =
       search.restart_min_gain * (task_.success.threshold - state_.window_evaluation);
-  if (gain < needed) {
+  if (gain < needed && time_for_a_run) {
     ++state_.restarts;
     start_run();
     return;

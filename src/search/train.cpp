@@ -339,6 +339,9 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     prepare_directory(o.out_dir, detail::run_identity(task, initial, o, agents, iterations),
                       o.resume);
 
+  // The agents' budget is the run's (restarts leave no run without time to show progress).
+  Task budgeted = task;
+  budgeted.search.iterations = iterations;
   TrainResult result;
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
@@ -355,7 +358,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       return;
     }
     std::unique_ptr<RandomSearchAgent> agent;
-    load_or_start(task, initial, o, env, runner, a, iterations, agent);
+    load_or_start(budgeted, initial, o, env, runner, a, iterations, agent);
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
