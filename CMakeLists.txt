@@ -14,6 +14,9 @@ option(NCP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(NCP_BUILD_TESTS "Build the tests" ON)
 option(NCP_BUILD_BENCH "Build the Google Benchmark microbenchmarks" ON)
 option(NCP_BUILD_PYTHON "Build the Python package (pybind11)" ON)
+# libFuzzer harnesses of the file readers (tests/fuzz/README.md): clang only; everything is
+# then built with ASan + UBSan and libFuzzer's coverage instrumentation.
+option(NCP_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; implies ASan+UBSan)" OFF)
 
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
@@ -46,7 +49,20 @@ if(NCP_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (std::regex)
   # once ASan instruments the code; the release build keeps the warning.
   target_compile_options(ncp_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC's -fsanitize=undefined leaves out float-cast-overflow (a double out of an int's range
+  # converted to int: undefined behaviour that .bnn indices and trace steps once had).
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+
+if(NCP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "NCP_FUZZ needs clang (libFuzzer): configure with "
+                        "CC=clang-14 CXX=clang++-14 (scripts/fuzz.sh does)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -54,9 +70,14 @@ include(cmake/EmbedFiles.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps)
-if(NCP_BUILD_TESTS)
+if(NCP_BUILD_TESTS OR NCP_FUZZ)
   enable_testing()
+endif()
+if(NCP_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(NCP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(NCP_BUILD_BENCH)
   add_subdirectory(bench)

@@ -38,7 +38,11 @@ Token read_token(std::string_view field) {
 }  // namespace
 
 std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& path, int columns) {
-  const auto text = read_text_file(path);
+  return parse_numeric_csv(read_text_file(path), path.string(), columns);
+}
+
+std::vector<std::vector<double>> parse_numeric_csv(std::string_view text, std::string_view source,
+                                                   int columns) {
   std::vector<std::vector<double>> rows;
   bool first_row = true;
   int line_number = 0;
@@ -56,7 +60,7 @@ std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& p
       }
       if (!token.in_range || !std::isfinite(token.value))
         throw Error(
-            fmt::format("{}:{}: '{}' is {}", path.string(), line_number, detail::trim(field),
+            fmt::format("{}:{}: '{}' is {}", source, line_number, detail::trim(field),
                         token.in_range ? "not a finite number" : "out of a double's range"));
       row.push_back(token.value);
     }
@@ -64,14 +68,14 @@ std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& p
     first_row = false;
     if (header) continue;
     if (any_word)
-      throw Error(fmt::format("{}:{}: not a row of numbers: '{}'", path.string(), line_number,
+      throw Error(fmt::format("{}:{}: not a row of numbers: '{}'", source, line_number,
                               detail::trim(line)));
     if (static_cast<int>(row.size()) != columns)
-      throw Error(fmt::format("{}:{}: expected {} values (the observation size), got {}",
-                              path.string(), line_number, columns, row.size()));
+      throw Error(fmt::format("{}:{}: expected {} values (the observation size), got {}", source,
+                              line_number, columns, row.size()));
     rows.push_back(std::move(row));
   }
-  if (rows.empty()) throw Error(fmt::format("{}: no observation rows", path.string()));
+  if (rows.empty()) throw Error(fmt::format("{}: no observation rows", source));
   return rows;
 }
 

@@ -2,6 +2,7 @@
 // CSV in and out for the CLI: numeric tables with a header.
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ncp::cli {
@@ -10,6 +11,9 @@ namespace ncp::cli {
 // and skipped; a row mixing numbers and words, a nan or inf anywhere (the first row too) and a
 // row without `columns` values are errors naming FILE:LINE.
 std::vector<std::vector<double>> read_numeric_csv(const std::filesystem::path& path, int columns);
+// The same for text read from `source` (the name messages give).
+std::vector<std::vector<double>> parse_numeric_csv(std::string_view text, std::string_view source,
+                                                   int columns);
 
 class CsvWriter {
  public:

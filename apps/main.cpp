@@ -7,7 +7,8 @@
 #include "ncp/error.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"ncp: neuronal circuit policies - simulate, train and inspect small neural circuits"};
+  CLI::App app{
+      "ncp: neuronal circuit policies - simulate, train and inspect small neural circuits"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ncp 0.1.0");
   ncp::cli::Action action;
@@ -21,6 +22,17 @@ int main(int argc, char** argv) {
   ncp::cli::add_train_command(app, action);
   ncp::cli::add_reproduce_command(app, action);
   ncp::cli::add_plot_command(app, action);
+  // A usage error is one line, as every other error (CLI11's default adds a second one).
+  app.failure_message([](const CLI::App* root, const CLI::Error& e) {
+    std::string command = "ncp";
+    for (const CLI::App* sub = root; sub;) {
+      const auto parsed = sub->get_subcommands();
+      sub = parsed.empty() ? nullptr : parsed.front();
+      if (sub) command += " " + sub->get_name();
+    }
+    return fmt::format("ncp: error: {} (see `{} --help`)\n", ncp::detail::one_line(e.what()),
+                       command);
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

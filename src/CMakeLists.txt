@@ -13,6 +13,19 @@ target_link_libraries(ncp PUBLIC fmt::fmt TBB::tbb
                           mujoco::mujoco box2d::box2d)
 set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The file readers alone, for the libFuzzer harnesses (tests/fuzz): a fraction of the library,
+# so that a fuzz build takes a minute, not ten.
+if(NCP_FUZZ)
+  add_library(ncp_fuzz_core STATIC
+    circuit/circuit.cpp circuit/circuit_io.cpp util/text.cpp task/task.cpp
+    interface/interface.cpp search/checkpoint.cpp report/trace.cpp ${NCP_EMBEDDED_SOURCE})
+  target_include_directories(ncp_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
+                                                  ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(ncp_fuzz_core PUBLIC fmt::fmt
+                        PRIVATE ncp_warnings nlohmann_json::nlohmann_json
+                        tomlplusplus::tomlplusplus)
+endif()
+
 # Distributed training over MPI (docs/distributed.md), kept out of the core library.
 if(NCP_WITH_MPI)
   file(GLOB ncp_distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)

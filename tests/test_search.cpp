@@ -377,12 +377,28 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   expect_refused(forged([](auto& j) { j["counts"] = {-1, -1, -1, -1, -1}; }), "counts[0] = -1");
   expect_refused(forged([](auto& j) { j["counts"][0] = 2000000000; }), "counts[0] = 2000000000");
   expect_refused(forged([](auto& j) { j["theta"][0] = 1e6; }), "theta[0] = 1000000 is outside");
-  expect_refused(forged([](auto& j) { j["iteration"] = -500; }), "iteration -500 is outside");
-  expect_refused(forged([](auto& j) { j["iteration"] = 99999; }), "iteration 99999 is outside");
+  expect_refused(forged([](auto& j) { j["iteration"] = -500; }), "iteration = -500 is outside");
+  expect_refused(forged([](auto& j) { j["iteration"] = 99999; }), "iteration = 99999 is outside");
   expect_refused(forged([](auto& j) { j["agent"] = 7; }), "belongs to agent 7");
   expect_refused(forged([](auto& j) { j["random"]["words"] = {0, 0, 0, 0}; }), "all zero");
   expect_refused(forged([](auto& j) { j["elite_theta"] = {1.0}; }), "elite_theta has 1 parameters");
   expect_refused(forged([](auto& j) { j["version"] = 1; }), "checkpoint version 1 was written");
+  // Values of the wrong JSON type: a double 1e300 read as an int was undefined behaviour, a
+  // sixth count or a shorter curve point was dropped or read past.
+  expect_refused(forged([](auto& j) { j["agent"] = 1e300; }), "agent must be an integer");
+  expect_refused(forged([](auto& j) { j["version"] = 2.5e300; }), "checkpoint version 2.5e+300");
+  expect_refused(forged([](auto& j) { j["iteration"] = "5"; }), "iteration must be an integer");
+  expect_refused(forged([](auto& j) { j["counts"].push_back(1); }), "counts has 6 entries");
+  expect_refused(forged([](auto& j) { j["stall"] = -3; }), "stall = -3 is outside");
+  expect_refused(forged([](auto& j) { j["random"]["words"][0] = -1; }),
+                 "random.words must be an unsigned integer");
+  expect_refused(forged([](auto& j) { j["elapsed_seconds"] = -1.0; }), "elapsed_seconds");
+  expect_refused(forged([](auto& j) { j["objective"] = nullptr; }), "objective must be a number");
+  expect_refused(forged([](auto& j) { j["curve"][0] = {1, 2}; }), "curve[0] must be an array");
+  expect_refused(forged([](auto& j) { j["curve"][0][0] = 1000000000; }),
+                 "curve[0][0] = 1000000000");
+  expect_refused(forged([](auto& j) { j["theta"][0] = nullptr; }), "theta[0] must be a number");
+  expect_refused(forged([](auto& j) { j.erase("stall"); }), "missing 'stall'");
   auto old = nlohmann::json::parse(original);  // an older ncp's file: no checksum, version 1
   old.erase("checksum");
   old["version"] = 1;

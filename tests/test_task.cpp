@@ -94,6 +94,77 @@ TEST(Task, NonFiniteNumbersAreRefusedNamingTheKey) {
   }
 }
 
+// Finite but absurd values (1e308 overflows the first reward it scales) are refused too: every
+// numeric key has a documented range (docs/task-format.md "Ranges").
+TEST(Task, EveryNumberHasAFiniteRange) {
+  struct Case {
+    std::string set, expected;
+  } cases[] = {
+      {"shaping.scale=1e308", "'shaping.scale' must be between -1000000 and 1000000, got 1e+308"},
+      {"model.dt=5", "'model.dt' must be between 0 and 1, got 5"},
+      {"model.dt=0", "'model.dt' must be above 0, got 0"},
+      {"model.motor_v_lo=-1e300", "'model.motor_v_lo' must be between -10000 and 10000"},
+      {"model.motor_v_hi=1e5", "'model.motor_v_hi' must be between -10000 and 10000"},
+      {"sensory[0].bound=1e300", "'sensory[0].bound' must be between 0 and 1000000000"},
+      {"motor[0].bound=-1", "'motor[0].bound' must be above 0, got -1"},
+      {"success.threshold=1e200", "'success.threshold' must be between"},
+      {"search.w.std_high=1e9", "'search.w.std_high' must be between 0 and 1000"},
+      {"search.w.symmetry_std=-1", "'search.w.symmetry_std' must be between 0 and 1000"},
+      {"search.w.cap=2000000000", "'search.w.cap' must be at most 100000"},
+      {"search.agents=1000000", "'search.agents' must be at most 10000"},
+      {"horizon=2000000000", "'horizon' must be at most 10000000"},
+      {"objective.rollouts=100000000", "'objective.rollouts' must be at most 1000000"},
+      {"success.episodes=2000000000", "'success.episodes' must be at most 1000000"},
+      {"sensory[0].observation=2000000000", "'sensory[0].observation' must be at most 1000000"},
+  };
+  for (const auto& c : cases) {
+    const std::vector<std::string> set{c.set};
+    const auto message = error_of([&] { load_task("invpend-roboschool", set); });
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.set << ": " << message;
+  }
+}
+
+// An error in a value given with --set names the option: the task file does not hold it (it
+// used to say "tasks/parking.toml:1: ...", a line of the file that has nothing to do with it).
+TEST(Task, AnErrorInASetValueNamesTheOption) {
+  struct Case {
+    std::string set, expected;
+  } cases[] = {
+      {"model.dt=nan", "--set model.dt: 'model.dt' must be a finite number"},
+      {"horizon=x", "--set horizon: 'horizon' must be an integer"},
+      {"search.w.std_low=0.9", "--set search.w.std_low: [search.w]: need std_low <= std_high"},
+      {"objective.filter=50", "--set objective.filter: objective.filter (k = 50) cannot exceed"},
+      {"model.gap_junctions=sideways", "--set model.gap_junctions: 'model.gap_junctions' must"},
+      {"model.motor_v_lo=0", "--set model.motor_v_lo: 'model.motor_v_lo' must be below"},
+      {"success.return=x", "--set success.return: 'success.return' must be"},
+      {"bogus=1", "--set bogus: unknown key 'bogus'"},
+      {"odel.dt=1", "--set odel.dt: unknown key 'odel'"},  // a table the option made
+  };
+  for (const auto& c : cases) {
+    const std::vector<std::string> set{c.set};
+    const auto message = error_of([&] { load_task("mountaincar-gym", set); });
+    EXPECT_TRUE(message.starts_with(c.expected)) << c.set << ": " << message;
+  }
+  const std::vector<std::string> scale{"shaping.scale=1e308"};  // a task with [shaping]
+  EXPECT_TRUE(error_of([&] {
+                load_task("invpend-roboschool", scale);
+              }).starts_with("--set shaping.scale: 'shaping.scale' must be between"));
+  // The file's own errors still name the file and line.
+  const auto message = error_of([] {
+    parse_task(builtin_task_text("mountaincar-gym") + "\nbogus = 1\n", "t.toml",
+               std::vector<std::string>{"horizon=10"});
+  });
+  EXPECT_TRUE(message.starts_with("t.toml:")) << message;
+  // A table made by the option lacks its required keys (invpend-v5 has no [shaping]).
+  const std::vector<std::string> shaping{"shaping.scale=0.5"};
+  EXPECT_EQ(error_of([&] { load_task("invpend-v5", shaping); }),
+            "--set shaping.scale: missing key 'shaping.kind'");
+  // A second line in a value was parsed as another key and dropped without a word.
+  const std::vector<std::string> two_lines{"horizon=100\nsearch.agents=3"};
+  EXPECT_EQ(error_of([&] { load_task("mountaincar-gym", two_lines); }),
+            "--set horizon: the value must be one line");
+}
+
 TEST(Task, OverridesChangeKeysBeforeValidation) {
   const std::vector<std::string> set{"model.sensory_saturation=true", "sensory[1].bound=0.3",
                                      "objective.filter=5", "search.w.start=8"};

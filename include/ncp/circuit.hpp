@@ -76,14 +76,16 @@ class Circuit {
  public:
   Circuit() = default;
 
-  // Both throw ncp::Error on a duplicate name, unknown index, duplicate or invalid synapse.
+  // Both throw ncp::Error on a name that is a duplicate or not valid (is_valid_neuron_name), an
+  // unknown index, a duplicate or invalid synapse, or a value that is not finite or has the
+  // wrong sign (cm and sigma must be positive, gleak and weights at least 0).
   int add_neuron(Neuron neuron);
   int add_synapse(Synapse synapse);
 
   const std::vector<Neuron>& neurons() const { return neurons_; }
   const std::vector<Synapse>& synapses() const { return synapses_; }
   // Edits that keep the circuit valid (the wiring, roles and kinds are fixed once added). All
-  // throw ncp::Error on an unknown index, a non-finite value or a duplicate or empty name.
+  // throw ncp::Error on an unknown index, a non-finite value or a duplicate or invalid name.
   void set_neuron_value(int neuron, double Neuron::*field, double value);     // cm, gleak, vleak
   void set_synapse_value(int synapse, double Synapse::*field, double value);  // weight, sigma
   void set_held_potential(int neuron, std::optional<double> potential);
@@ -124,6 +126,14 @@ class Circuit {
   std::unordered_set<std::uint64_t> pairs_;
   ParameterBounds bounds_;
 };
+
+// A neuron name every file format can carry and read back: 1 to 64 characters, each a letter,
+// digit or one of _ - . : + ( ) [ ] / @ (names are words in .ncp files, column headers in
+// trace CSVs and strings in task files). Circuit refuses any other name.
+inline constexpr std::size_t kMaxNeuronName = 64;
+bool is_valid_neuron_name(std::string_view name);
+// Why `name` is not valid ("" when it is), quoting it with its bytes escaped.
+std::string neuron_name_problem(std::string_view name);
 
 std::string_view to_string(Role role);
 std::string_view to_string(SynapseKind kind);

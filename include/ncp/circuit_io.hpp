@@ -11,6 +11,9 @@ namespace ncp {
 
 enum class CircuitFormat { ncp, bnn };
 
+// The most neurons a .bnn file holds (its `size`), read or written.
+inline constexpr int kMaxBnnNeurons = 100000;
+
 // `source` names the input in error messages ("FILE:LINE: what is wrong").
 Circuit parse_ncp(std::string_view text, std::string_view source);
 Circuit parse_bnn(std::string_view text, std::string_view source);

@@ -37,6 +37,9 @@ Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
 // Columns step, obs0.., action0.., reward, training_reward, then one per neuron.
 void write_trace(const Trace& trace, const fs::path& path);
 Trace read_trace(const fs::path& path);  // throws ncp::Error naming FILE:LINE
+// The same as text; `source` names the input in messages ("SOURCE:LINE: what is wrong").
+std::string format_trace(const Trace& trace);
+Trace parse_trace(std::string_view text, std::string_view source);
 
 // ---- Analysis ----
 // Paper Fig. 6: per neuron, V_leak -> 0, its maximum over the episode -> 1, its minimum -> -1

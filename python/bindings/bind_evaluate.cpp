@@ -33,6 +33,7 @@ std::unique_ptr<tbb::global_control> limit_threads(int threads) {
 Evaluation evaluate(const Task& task, const std::optional<Circuit>& circuit, int episodes,
                     std::uint64_t seed, const py::object& env, int threads) {
   if (episodes < 1) throw Error("evaluate: episodes must be at least 1");
+  if (threads < 0) throw Error("evaluate: threads must be at least 0 (0: all cores)");
   const Evaluator evaluator(task, circuit ? *circuit : load_task_circuit(task),
                             factory_or_default(env));
   std::vector<EpisodeResult> results;

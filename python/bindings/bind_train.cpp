@@ -28,6 +28,11 @@ class ProgressRelay {
       : callback_(callback.is_none() ? SharedPyObject() : SharedPyObject(callback)), stop_(stop) {}
 
   void operator()(const Progress& p) {
+    // One call at a time, as documented: the GIL alone does not ensure it (a callback that
+    // prints or sleeps releases the GIL, and another worker's call starts). The lock is taken
+    // before the GIL, never while holding it, so a thread waiting for it holds nothing another
+    // thread needs.
+    std::lock_guard calls(call_mutex_);
     py::gil_scoped_acquire gil;
     if (stop_) return;
     try {
@@ -49,6 +54,7 @@ class ProgressRelay {
   SharedPyObject callback_;
   std::atomic<bool>& stop_;
   std::mutex mutex_;
+  std::mutex call_mutex_;
   std::exception_ptr error_;
 };
 

@@ -21,8 +21,8 @@ void bind_train(py::module_& m);
 // A new float64 numpy array holding a copy of `values`.
 py::array_t<double> to_numpy(std::span<const double> values);
 // `object` (a number, sequence or array) as doubles; throws ncp::Error naming `what` unless
-// it has exactly `expected` entries (any count when expected < 0) and none is NaN or, unless
-// `allow_infinite`, infinite.
+// it is a number or a flat (1-D) sequence or array with exactly `expected` entries (any count when
+// expected < 0) and none is NaN or, unless `allow_infinite`, infinite.
 std::vector<double> to_vector(const py::handle& object, long expected, const std::string& what,
                               bool allow_infinite = false);
 

@@ -22,6 +22,14 @@ std::vector<double> to_vector(const py::handle& object, long expected, const std
   if (!array)
     throw Error(fmt::format("{}: expected numbers, got {}", what,
                             py::str(py::type::of(object)).cast<std::string>()));
+  // A (2, 1) or (1, 2, 1) array is not a vector of 2 (it used to be flattened silently).
+  if (array.ndim() > 1) {
+    std::string shape;
+    for (py::ssize_t d = 0; d < array.ndim(); ++d)
+      shape += fmt::format("{}{}", d ? ", " : "", array.shape(d));
+    throw Error(fmt::format("{}: expected a flat vector of numbers, got an array of shape ({})",
+                            what, shape));
+  }
   const auto size = static_cast<long>(array.size());
   if (expected >= 0 && size != expected)
     throw Error(fmt::format("{}: expected {} values, got {}", what, expected, size));

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
+
 #include "ncp/error.hpp"
 #include "python_object.hpp"
 
@@ -27,13 +30,22 @@ std::vector<Bounds> space_bounds(const py::object& env, const char* space, const
 
 // Steps after which the environment truncates by itself: `time_limit` or the Gymnasium
 // `spec.max_episode_steps`, when present.
-int own_time_limit(const py::object& env) {
+int own_time_limit(const py::object& env, const std::string& who) {
+  const auto steps = [&](const py::object& value, const char* what) {
+    // An int (or numpy integer); not a float, a string or a bool.
+    if (!py::isinstance<py::bool_>(value) && PyIndex_Check(value.ptr())) {
+      const auto n = py::int_(value);
+      if (n >= py::int_(0) && n <= py::int_(std::numeric_limits<int>::max())) return n.cast<int>();
+    }
+    throw Error(fmt::format("{}: {} must be a whole number of steps (0 or more) or None, got {}",
+                            who, what, py::repr(value).cast<std::string>()));
+  };
   if (py::hasattr(env, "time_limit") && !env.attr("time_limit").is_none())
-    return env.attr("time_limit").cast<int>();
+    return steps(env.attr("time_limit"), "time_limit");
   if (py::hasattr(env, "spec") && !env.attr("spec").is_none() &&
       py::hasattr(env.attr("spec"), "max_episode_steps") &&
       !env.attr("spec").attr("max_episode_steps").is_none())
-    return env.attr("spec").attr("max_episode_steps").cast<int>();
+    return steps(env.attr("spec").attr("max_episode_steps"), "spec.max_episode_steps");
   return 0;
 }
 
@@ -45,7 +57,7 @@ class PythonEnvironment final : public Environment {
                          py::str(py::type::of(env).attr("__name__")).cast<std::string>())),
         observation_bounds_(space_bounds(env, "observation_space", who_)),
         action_bounds_(space_bounds(env, "action_space", who_)),
-        time_limit_(own_time_limit(env)),
+        time_limit_(own_time_limit(env, who_)),
         env_(std::move(env)),
         stop_(stop) {
     if (!py::hasattr(env_.get(), "reset") || !py::hasattr(env_.get(), "step"))
@@ -85,6 +97,9 @@ class PythonEnvironment final : public Environment {
                         who_, t.size()));
       copy_observation(t[0], observation, "step()");
       out.reward = t[1].cast<double>();
+      if (!std::isfinite(out.reward))
+        throw Error(fmt::format("{}: step() returned the reward {}, not a finite number", who_,
+                                out.reward));
       out.terminated = t[2].cast<bool>();
       out.truncated = t.size() == 5 && t[3].cast<bool>();
     });

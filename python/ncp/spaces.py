@@ -14,8 +14,14 @@ class Box:
         if shape is not None:
             low = np.broadcast_to(np.asarray(low, dtype=dtype), shape)
             high = np.broadcast_to(np.asarray(high, dtype=dtype), shape)
-        self.low = np.array(low, dtype=dtype).reshape(-1)
-        self.high = np.array(high, dtype=dtype).reshape(-1)
+        low, high = np.array(low, dtype=dtype), np.array(high, dtype=dtype)
+        # ncp's observations and actions are vectors: a (2, 2) box is no vector of 4.
+        for name, bound in (("low", low), ("high", high)):
+            if bound.ndim > 1:
+                raise ValueError(f"Box: {name} has shape {bound.shape}; ncp's spaces are flat "
+                                 "vectors (one dimension)")
+        self.low = low.reshape(-1)
+        self.high = high.reshape(-1)
         if self.low.shape != self.high.shape:
             raise ValueError(f"Box: low has shape {self.low.shape}, high {self.high.shape}")
         if np.any(self.low > self.high):

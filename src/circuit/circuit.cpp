@@ -36,10 +36,52 @@ void require_held_potential_in_bounds(double potential, std::string_view neuron)
                             b.lower, b.upper));
 }
 
+void require_name(std::string_view name) {
+  if (auto problem = neuron_name_problem(name); !problem.empty()) throw Error(problem);
+}
+
+enum class Sign { any, at_least_zero, positive };
+
+// A value of a neuron or synapse being added: finite, with the sign it needs.
+void require_value(double value, Sign sign, std::string_view what, std::string_view where) {
+  const bool ok = std::isfinite(value) &&
+                  (sign == Sign::any || (sign == Sign::positive ? value > 0 : value >= 0));
+  if (!ok)
+    throw Error(fmt::format("{} of {} is {}: it must be a finite number{}", what, where, value,
+                            sign == Sign::any        ? ""
+                            : sign == Sign::positive ? " above 0"
+                                                     : " of at least 0"));
+}
+
 }  // namespace
 
+bool is_valid_neuron_name(std::string_view name) {
+  if (name.empty() || name.size() > kMaxNeuronName) return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    std::string_view("_-.:+()[]/@").find(c) != std::string_view::npos;
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::string neuron_name_problem(std::string_view name) {
+  if (is_valid_neuron_name(name)) return {};
+  if (name.empty()) return "a neuron needs a name";
+  if (name.size() > kMaxNeuronName)
+    return fmt::format("neuron name '{}...' is longer than {} characters", name.substr(0, 20),
+                       kMaxNeuronName);
+  return fmt::format(
+      "neuron name '{}' cannot be written to circuit and trace files: use letters, digits "
+      "and _ - . : + ( ) [ ] / @ only",
+      name);
+}
+
 int Circuit::add_neuron(Neuron neuron) {
-  if (neuron.name.empty()) throw Error("a neuron needs a name");
+  require_name(neuron.name);
+  require_value(neuron.cm, Sign::positive, "cm", neuron.name);
+  require_value(neuron.gleak, Sign::at_least_zero, "gleak", neuron.name);
+  require_value(neuron.vleak, Sign::any, "vleak", neuron.name);
   if (neuron.held_potential) require_held_potential_in_bounds(*neuron.held_potential, neuron.name);
   if (index_.contains(neuron.name))
     throw Error(fmt::format("duplicate neuron name '{}'", neuron.name));
@@ -68,6 +110,9 @@ int Circuit::add_synapse(Synapse synapse) {
     throw Error(fmt::format("synapse {} -> {}: {} is a sensory neuron and cannot receive synapses",
                             source.name, target.name, target.name));
   const bool gap = !synapse.is_chemical();
+  const auto where = fmt::format("synapse {} -> {}", source.name, target.name);
+  require_value(synapse.weight, Sign::at_least_zero, "weight", where);
+  if (!gap) require_value(synapse.sigma, Sign::positive, "sigma", where);
   if (gap && synapse.source == synapse.target)
     throw Error(fmt::format("gap junction from {} to itself", source.name));
   if (!pairs_.insert(pair_key(synapse)).second)
@@ -166,7 +211,7 @@ void Circuit::set_held_potential(int neuron, std::optional<double> potential) {
 
 void Circuit::rename_neuron(int neuron, std::string new_name) {
   Neuron& n = item_at(neurons_, neuron, "neuron");
-  if (new_name.empty()) throw Error("a neuron needs a name");
+  require_name(new_name);
   const auto other = find(new_name);
   if (other && *other != neuron) throw Error(fmt::format("duplicate neuron name '{}'", new_name));
   if (other) return;  // its own name again

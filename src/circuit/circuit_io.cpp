@@ -110,7 +110,7 @@ class BnnParser {
       expect_words(w, 2, 2);
       if (size_ >= 0) context_.fail("'size' given twice");
       const double n = number(w[1]);
-      if (n < 1 || n > 100000 || n != static_cast<int>(n))
+      if (!(n >= 1 && n <= kMaxBnnNeurons && n == std::floor(n)))
         context_.fail(fmt::format("size must be a positive integer, got '{}'", w[1]));
       size_ = static_cast<int>(n);
       neurons_.assign(size_, Neuron{});
@@ -232,6 +232,10 @@ class NcpParser {
       context_.line = 0;
       context_.fail("empty circuit file (expected 'ncp-circuit 1')");
     }
+    if (circuit_.size() == 0) {
+      context_.line = 0;
+      context_.fail("the circuit has no neurons");
+    }
     return std::move(circuit_);
   }
 
@@ -334,6 +338,10 @@ Circuit parse_ncp(std::string_view text, std::string_view source) {
 }
 
 std::string format_ncp(const Circuit& circuit) {
+  // The reader takes the name as one word, up to a comment.
+  if (circuit.name.find_first_of(" \t\r\n#") != std::string::npos)
+    throw Error(fmt::format(
+        "circuit name '{}' cannot be written to a circuit file (no spaces or '#')", circuit.name));
   std::string out = "ncp-circuit 1\n";
   if (!circuit.name.empty()) out += fmt::format("name {}\n", circuit.name);
   for (const auto& n : circuit.neurons()) {
@@ -355,6 +363,10 @@ std::string format_ncp(const Circuit& circuit) {
 }
 
 std::string format_bnn(const Circuit& circuit) {
+  // What the reader takes (BnnParser's `size`): a file it would refuse is never written.
+  if (circuit.size() < 1 || circuit.size() > kMaxBnnNeurons)
+    throw Error(fmt::format("a .bnn file holds 1 to {} neurons; this circuit has {}",
+                            kMaxBnnNeurons, circuit.size()));
   std::string out = "# written by ncp; neurons:";
   for (int i = 0; i < circuit.size(); ++i)
     out += fmt::format(" {}={}", i, circuit.neurons()[i].name);

@@ -1,8 +1,10 @@
-// Recording, writing and reading episode traces (the CSV format of `ncp trace`).
+// Writing and reading episode traces (the CSV format of `ncp trace`); recording one is
+// trace_record.cpp.
 #include <fmt/format.h>
 
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
@@ -40,7 +42,15 @@ std::size_t read_header(std::string_view line, const std::string& where, Trace& 
   }
   expect("reward");
   expect("training_reward");
-  for (; i < fields.size(); ++i) trace.neuron_names.emplace_back(detail::trim(fields[i]));
+  std::unordered_set<std::string_view> seen;
+  for (; i < fields.size(); ++i) {
+    const auto name = detail::trim(fields[i]);
+    if (auto problem = neuron_name_problem(name); !problem.empty())
+      throw Error(fmt::format("{}:1: column {}: {}", where, i + 1, problem));
+    if (!seen.insert(name).second)
+      throw Error(fmt::format("{}:1: column {}: neuron '{}' appears twice", where, i + 1, name));
+    trace.neuron_names.emplace_back(name);
+  }
   if (trace.observation_size == 0 || trace.action_size == 0 || trace.neuron_names.empty())
     throw Error(fmt::format("{}:1: a trace needs obs, action and neuron columns", where));
   return fields.size();
@@ -48,26 +58,7 @@ std::size_t read_header(std::string_view line, const std::string& where, Trace& 
 
 }  // namespace
 
-Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
-                   EpisodeResult* result) {
-  const Evaluator evaluator(task, circuit);
-  Trace trace;
-  trace.observation_size = evaluator.interface().observation_size();
-  trace.action_size = evaluator.interface().action_size();
-  for (const auto& n : circuit.neurons()) trace.neuron_names.push_back(n.name);
-  const auto episode = evaluator.episode(seed, [&trace](const StepRecord& r) {
-    trace.steps.push_back(r.step);
-    trace.observations.emplace_back(r.observation.begin(), r.observation.end());
-    trace.actions.emplace_back(r.action.begin(), r.action.end());
-    trace.potentials.emplace_back(r.potentials.begin(), r.potentials.end());
-    trace.rewards.push_back(r.reward);
-    trace.training_rewards.push_back(r.training_reward);
-  });
-  if (result) *result = episode;
-  return trace;
-}
-
-void write_trace(const Trace& trace, const fs::path& path) {
+std::string format_trace(const Trace& trace) {
   std::string out = "step";
   for (int i = 0; i < trace.observation_size; ++i) out += fmt::format(",obs{}", i);
   for (int i = 0; i < trace.action_size; ++i) out += fmt::format(",action{}", i);
@@ -82,12 +73,19 @@ void write_trace(const Trace& trace, const fs::path& path) {
     for (double v : trace.potentials[t]) out += fmt::format(",{}", v);
     out += '\n';
   }
-  write_text_file_atomically(path, out);
+  return out;
+}
+
+void write_trace(const Trace& trace, const fs::path& path) {
+  write_text_file_atomically(path, format_trace(trace));
 }
 
 Trace read_trace(const fs::path& path) {
-  const auto text = read_text_file(path);
-  const std::string where = path.string();
+  return parse_trace(read_text_file(path), path.string());
+}
+
+Trace parse_trace(std::string_view text, std::string_view source) {
+  const std::string where(source);
   Trace trace;
   std::size_t columns = 0;
   int line_number = 0;

@@ -12,7 +12,10 @@
 #include <memory>
 #include <numeric>
 
+#include <fmt/format.h>
+
 #include "ncp/engine.hpp"
+#include "ncp/error.hpp"
 #include "ncp/random.hpp"
 
 namespace ncp {
@@ -32,6 +35,26 @@ class BorrowedEnvironment {
   EnvironmentPool& pool_;
   std::unique_ptr<Environment> env_;
 };
+
+// What an environment gives and the policy answers, checked once per step (a few values, never
+// per neuron): a nan or inf observation, reward or action is an error naming the step, not a
+// finite-looking return.
+void require_finite(std::span<const double> values, std::string_view what, const Environment& env,
+                    std::uint64_t seed, int step) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i])) [[unlikely]]
+      throw Error(
+          fmt::format("{}: step {} of the episode with seed {}: {}[{}] is {}, not a finite "
+                      "number",
+                      env.name(), step, seed, what, i, values[i]));
+}
+
+void require_finite_reward(double reward, const Environment& env, std::uint64_t seed, int step) {
+  if (!std::isfinite(reward)) [[unlikely]]
+    throw Error(fmt::format(
+        "{}: step {} of the episode with seed {}: the reward is {}, not a finite number",
+        env.name(), step, seed, reward));
+}
 
 double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> obs) {
   if (shaping.kind != ShapingSpec::Kind::centering_bonus || !(reward > 0)) return 0;
@@ -86,13 +109,17 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
   env->reset(seed, observation);
+  require_finite(observation, "observation", *env, seed, 0);
   if (task.warmup_step) policy.step(observation, action);
   EpisodeResult result;
   const int limit = task.horizon;
   while (result.steps < limit) {
     policy.step(observation, action);
+    require_finite(action, "action", *env, seed, result.steps + 1);
     if (observer) previous = observation;
     const auto outcome = env->step(action, observation);
+    require_finite(observation, "observation", *env, seed, result.steps + 1);
+    require_finite_reward(outcome.reward, *env, seed, result.steps + 1);
     const double bonus = shaping_bonus(task.shaping, outcome.reward, observation);
     ++result.steps;
     result.environment_return += outcome.reward;
@@ -163,6 +190,7 @@ class BatchWorker {
   struct Lane {
     std::unique_ptr<Environment> env;
     std::size_t index = 0;  // into seeds and results
+    std::uint64_t seed = 0;
     bool warming_up = false;
     EpisodeResult result;
     std::vector<double> observation, action;
@@ -186,6 +214,8 @@ class BatchWorker {
       l.observation.assign(static_cast<std::size_t>(l.env->observation_size()), 0.0);
       l.action.assign(static_cast<std::size_t>(l.env->action_size()), 0.0);
       l.env->reset(seeds[i], l.observation);
+      l.seed = seeds[i];
+      require_finite(l.observation, "observation", *l.env, l.seed, 0);
       batch_.reset(lane);
       return true;
     }
@@ -201,7 +231,11 @@ class BatchWorker {
       l.warming_up = false;
       return false;
     }
+    const int step = l.result.steps + 1;
+    require_finite(l.action, "action", *l.env, l.seed, step);
     const auto outcome = l.env->step(l.action, l.observation);
+    require_finite(l.observation, "observation", *l.env, l.seed, step);
+    require_finite_reward(outcome.reward, *l.env, l.seed, step);
     const double bonus = shaping_bonus(task_.shaping, outcome.reward, l.observation);
     ++l.result.steps;
     l.result.environment_return += outcome.reward;

@@ -10,6 +10,7 @@
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
+#include "search/checkpoint.hpp"
 #include "search/run_identity.hpp"
 
 namespace ncp {
@@ -17,92 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr int kCheckpointVersion = 2;
-
-json finite_or_null(double v) {
-  return std::isfinite(v) ? json(v) : json();
-}
-
-double double_or(const json& j, double fallback) {
-  return j.is_null() ? fallback : j.get<double>();
-}
-
-json to_json(const AgentState& s) {
-  json curve = json::array();
-  for (const auto& p : s.curve)
-    curve.push_back({p.iteration, p.objective,
-                     std::isnan(p.evaluation) ? json() : json(p.evaluation), p.running_mean,
-                     p.elapsed_seconds, p.environment_steps, p.running_mean_return, p.restarts});
-  return {
-      {"version", kCheckpointVersion},
-      {"agent", s.agent},
-      {"iteration", s.iteration},
-      {"theta", s.theta},
-      {"objective", s.objective},
-      {"counts", s.counts},
-      {"stall", s.stall},
-      {"estimates", s.estimates},
-      {"estimate_sum", s.estimate_sum},
-      {"return_sum", s.return_sum},
-      {"random",
-       {{"words", s.random.words}, {"spare", s.random.spare}, {"has_spare", s.random.has_spare}}},
-      {"environment_steps", s.environment_steps},
-      {"elapsed_seconds", s.elapsed_seconds},
-      {"finished", s.finished},
-      {"elite_theta", s.elite_theta},
-      {"elite_evaluation", finite_or_null(s.elite_evaluation)},
-      {"run_best_evaluation", finite_or_null(s.run_best_evaluation)},
-      {"window_iteration", s.window_iteration},
-      {"window_evaluation", finite_or_null(s.window_evaluation)},
-      {"restarts", s.restarts},
-      {"first_success_iteration", s.first_success_iteration},
-      {"first_success_steps", s.first_success_steps},
-      {"curve", curve}};
-}
-
-AgentState agent_from_json(const json& j) {
-  AgentState s;
-  constexpr double kNone = -std::numeric_limits<double>::infinity();
-  s.agent = j.at("agent");
-  s.iteration = j.at("iteration");
-  s.theta = j.at("theta").get<std::vector<double>>();
-  s.objective = j.at("objective");
-  s.counts = j.at("counts");
-  s.stall = j.at("stall");
-  s.estimates = j.at("estimates");
-  s.estimate_sum = j.at("estimate_sum");
-  s.return_sum = j.at("return_sum");
-  const auto& r = j.at("random");
-  const auto words = r.at("words").get<std::array<std::uint64_t, 4>>();
-  for (int i = 0; i < 4; ++i) s.random.words[i] = words[i];
-  s.random.spare = r.at("spare");
-  s.random.has_spare = r.at("has_spare");
-  s.environment_steps = j.at("environment_steps");
-  s.elapsed_seconds = j.at("elapsed_seconds");
-  s.finished = j.at("finished");
-  s.elite_theta = j.at("elite_theta").get<std::vector<double>>();
-  s.elite_evaluation = double_or(j.at("elite_evaluation"), kNone);
-  s.run_best_evaluation = double_or(j.at("run_best_evaluation"), kNone);
-  s.window_iteration = j.at("window_iteration");
-  s.window_evaluation = double_or(j.at("window_evaluation"), kNone);
-  s.restarts = j.at("restarts");
-  s.first_success_iteration = j.at("first_success_iteration");
-  s.first_success_steps = j.at("first_success_steps");
-  for (const auto& p : j.at("curve")) {
-    CurvePoint c;
-    c.iteration = p[0];
-    c.objective = p[1];
-    c.evaluation = p[2].is_null() ? std::nan("") : p[2].get<double>();
-    c.running_mean = p[3];
-    c.elapsed_seconds = p[4];
-    c.environment_steps = p[5];
-    c.running_mean_return = p[6];
-    c.restarts = p[7];
-    s.curve.push_back(c);
-  }
-  return s;
-}
 
 std::string curve_csv(const AgentState& s) {
   std::string out =
@@ -157,21 +72,11 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   write_text_file_atomically(run_file, identity.dump(2) + "\n");
 }
 
-// FNV-1a over the checkpoint's text without its checksum: a flipped bit or a hand edit is
-// caught before the run continues from it.
-std::string content_checksum(const json& content) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const unsigned char c : content.dump()) hash = (hash ^ c) * 0x100000001b3ULL;
-  return fmt::format("{:016x}", hash);
-}
-
 void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit) {
   const auto dir = agent_dir(out, s.agent);
   std::error_code ec;
   fs::create_directories(dir, ec);
-  json checkpoint = to_json(s);
-  checkpoint["checksum"] = content_checksum(checkpoint);
-  write_text_file_atomically(dir / "checkpoint.json", checkpoint.dump() + "\n");
+  write_text_file_atomically(dir / "checkpoint.json", detail::format_checkpoint(s));
   write_text_file_atomically(dir / "curve.csv", curve_csv(s));
   save_circuit(circuit, dir / "circuit.ncp");
 }
@@ -202,49 +107,16 @@ RolloutRunner default_runner(int agents) {
   };
 }
 
-// What the agent's own constructor cannot know: where the file was and the run's budget.
-void validate_checkpoint(const AgentState& s, const Task& task, int agent, int iterations) {
-  if (s.agent != agent)
-    throw Error(fmt::format("it belongs to agent {}, not to agent {}", s.agent, agent));
-  if (s.iteration < 0 || s.iteration > iterations)
-    throw Error(fmt::format("iteration {} is outside the run's 0..{}", s.iteration, iterations));
-  for (int k = 0; k < kParameterKinds; ++k) {
-    const auto& schedule = task.search.schedule[k];
-    const int highest = std::max(schedule.cap, schedule.start);
-    if (s.counts[k] < 0 || s.counts[k] > highest)
-      throw Error(fmt::format("counts[{}] = {} is outside 0..{}", k, s.counts[k], highest));
-  }
-  if (s.stall < 0 || s.stall > task.search.stall_limit)
-    throw Error(fmt::format("stall = {} is outside 0..{}", s.stall, task.search.stall_limit));
-  if (s.restarts < 0) throw Error(fmt::format("restarts = {} is negative", s.restarts));
-  if (!std::isfinite(s.objective) || !std::isfinite(s.estimate_sum) || !std::isfinite(s.return_sum))
-    throw Error("objective, estimate_sum and return_sum must be finite");
-  const auto& w = s.random.words;
-  if ((w[0] | w[1] | w[2] | w[3]) == 0) throw Error("the random state is all zero");
-}
-
 AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
                          const EnvironmentFactory& env, const RolloutRunner& runner, int agent,
                          int iterations, std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
+    const AgentState state =
+        detail::parse_checkpoint(*checkpoint, file.string(), task, initial, agent, iterations);
     try {
-      json j = json::parse(*checkpoint);
-      if (j.is_object() && j.value("version", 0) != kCheckpointVersion)
-        throw Error(
-            fmt::format("checkpoint version {} was written by another version of ncp "
-                        "(this one reads version {}); start a new run",
-                        j.value("version", 0), kCheckpointVersion));
-      const std::string recorded = j.value("checksum", std::string());
-      j.erase("checksum");
-      if (recorded != content_checksum(j))
-        throw Error("checksum mismatch: the file was changed or damaged since ncp wrote it");
-      const AgentState state = agent_from_json(j);
-      validate_checkpoint(state, task, agent, iterations);
       out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
-    } catch (const json::exception& e) {
-      throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     } catch (const Error& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }

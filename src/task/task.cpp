@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 #include <cmath>
 #include <set>
+#include <unordered_map>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/embedded.hpp"
@@ -13,6 +14,26 @@
 
 namespace ncp {
 namespace {
+
+// The nodes `--set KEY=VALUE` put into the document, by the "--set KEY" that put them there:
+// an error in such a value names the option, not the task file (which does not hold it).
+using OverrideSources = std::unordered_map<const toml::node*, std::string>;
+thread_local const OverrideSources* t_override_sources = nullptr;
+
+// Limits of the task's numbers (docs/task-format.md "Ranges"): wide enough for every sensible
+// task, narrow enough that no value overflows or makes a run hang.
+constexpr double kMaxDt = 1.0;                 // seconds per solver step
+constexpr double kMaxPotential = 1e4;          // mV, as kHeldPotentialBounds
+constexpr double kMaxMappingBound = 1e9;       // |observation or action| mapped to a neuron
+constexpr double kMaxShapingScale = 1e6;       // |shaping.scale|
+constexpr double kMaxReturn = 1e12;            // |success.threshold|, trap mean and tolerance
+constexpr double kMaxSearchStd = 1e3;          // perturbation and symmetry-breaking stds
+constexpr int kMaxHorizon = 10'000'000;        // environment steps per episode
+constexpr int kMaxIndex = 1'000'000;           // observation and action indices
+constexpr int kMaxEpisodes = 1'000'000;        // rollouts, eval_episodes, success.episodes
+constexpr int kMaxAgents = 10'000;             // search.agents
+constexpr int kMaxIterations = 1'000'000'000;  // iterations, stall_limit, intervals
+constexpr int kMaxCount = 100'000;             // perturbation counts per kind
 
 // Reads one TOML table strictly: every key must be consumed, required keys must exist,
 // and every error names the file, line and dotted key.
@@ -42,17 +63,28 @@ class TableReader {
   T get_or(std::string_view key, T fallback) {
     return has(key) ? get<T>(key) : fallback;
   }
-  double get_positive(std::string_view key, double fallback) {
-    const double v = get_or(key, fallback);
-    if (!(v > 0)) fail(node_or_table(key), fmt::format("'{}' must be positive", path(key)));
+  // A number in [lowest, highest] (above `lowest` when `above`); required when `fallback` is
+  // empty.
+  double get_number(std::string_view key, std::optional<double> fallback, double lowest,
+                    double highest, bool above = false) {
+    const double v = fallback ? get_or(key, *fallback) : get<double>(key);
+    if (above && !(v > lowest))
+      fail(node_or_table(key), fmt::format("'{}' must be above {}, got {}", path(key), lowest, v));
+    if (v < lowest || v > highest)
+      fail(node_or_table(key),
+           fmt::format("'{}' must be between {} and {}, got {}", path(key), lowest, highest, v));
     return v;
   }
-  // A required integer when `fallback` is empty.
-  int get_at_least(std::string_view key, std::optional<int> fallback, int minimum) {
+  // An integer in [minimum, maximum]; required when `fallback` is empty.
+  int get_at_least(std::string_view key, std::optional<int> fallback, int minimum,
+                   int maximum = kMaxIterations) {
     const int v = fallback ? get_or(key, *fallback) : get<int>(key);
     if (v < minimum)
       fail(node_or_table(key),
            fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
+    if (v > maximum)
+      fail(node_or_table(key),
+           fmt::format("'{}' must be at most {}, got {}", path(key), maximum, v));
     return v;
   }
   const toml::node& node_or_table(std::string_view key) const {
@@ -79,9 +111,25 @@ class TableReader {
   }
   const std::string& source() const { return source_; }
   [[noreturn]] void fail(const toml::node& node, const std::string& message) const {
+    if (const auto* sources = t_override_sources) {
+      if (const auto it = sources->find(&node); it != sources->end())
+        throw Error(fmt::format("{}: {}", it->second, message));
+    }
     const auto line = node.source().begin.line;
     if (line > 0) throw Error(fmt::format("{}:{}: {}", source_, line, message));
     throw Error(fmt::format("{}: {}", source_, message));
+  }
+  // An error about several keys together: names the `--set` that gave one of them, else the
+  // line of the first one there is, else the table.
+  [[noreturn]] void fail_on(std::initializer_list<std::string_view> keys,
+                            const std::string& message) const {
+    if (const auto* sources = t_override_sources)
+      for (const auto key : keys)
+        if (const auto* node = table_.get(key); node && sources->contains(node))
+          fail(*node, message);
+    for (const auto key : keys)
+      if (const auto* node = table_.get(key)) fail(*node, message);
+    fail(table_, message);
   }
 
  private:
@@ -121,40 +169,36 @@ class TableReader {
 // `bound = b` (symmetric) or `lower`/`upper`.
 std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
   if (r.has("bound")) {
-    const double b = r.get<double>("bound");
-    if (!(b > 0))
-      throw Error(fmt::format("{}: '{}' must be positive", r.source(), r.path("bound")));
+    const double b = r.get_number("bound", std::nullopt, 0, kMaxMappingBound, true);
     return {-b, b};
   }
-  const double upper = r.get<double>("upper");
-  const double lower = one_sided ? -upper : r.get<double>("lower");
-  if (!(lower < 0 && upper > 0))
-    throw Error(
-        fmt::format("{}: {}: bounds must satisfy lower < 0 < upper", r.source(), r.path("upper")));
+  const double upper = r.get_number("upper", std::nullopt, 0, kMaxMappingBound, true);
+  const double lower =
+      one_sided ? -upper : r.get_number("lower", std::nullopt, -kMaxMappingBound, 0);
+  if (!(lower < 0))
+    r.fail_on({"lower"}, fmt::format("'{}' must be below 0, got {}", r.path("lower"), lower));
   return {lower, upper};
 }
 
 void read_model(TableReader& r, Task& task) {
-  task.solver.dt = r.get_positive("dt", task.solver.dt);
-  task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1);
-  if (task.solver.unfolds > kMaxUnfolds)
-    r.fail(r.node_or_table("unfolds"),
-           fmt::format("'{}' must be at most {}, got {}", r.path("unfolds"), kMaxUnfolds,
-                       task.solver.unfolds));
+  task.solver.dt = r.get_number("dt", task.solver.dt, 0, kMaxDt, true);
+  task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1, kMaxUnfolds);
   const auto gap = r.get<std::string>("gap_junctions");
   if (gap == "bidirectional")
     task.solver.gap_junctions = GapJunctionMode::bidirectional;
   else if (gap == "one-sided")
     task.solver.gap_junctions = GapJunctionMode::one_sided;
   else
-    throw Error(fmt::format(
-        "{}: model.gap_junctions must be \"bidirectional\" or \"one-sided\", got \"{}\"",
-        r.source(), gap));
+    r.fail_on({"gap_junctions"},
+              fmt::format("'{}' must be \"bidirectional\" or \"one-sided\", got \"{}\"",
+                          r.path("gap_junctions"), gap));
   task.mapping.saturate = r.get<bool>("sensory_saturation");
-  task.mapping.motor_v_lo = r.get<double>("motor_v_lo");
-  task.mapping.motor_v_hi = r.get_or("motor_v_hi", task.mapping.motor_v_hi);
+  task.mapping.motor_v_lo = r.get_number("motor_v_lo", std::nullopt, -kMaxPotential, kMaxPotential);
+  task.mapping.motor_v_hi =
+      r.get_number("motor_v_hi", task.mapping.motor_v_hi, -kMaxPotential, kMaxPotential);
   if (!(task.mapping.motor_v_hi > task.mapping.motor_v_lo))
-    throw Error(fmt::format("{}: model.motor_v_lo must be below model.motor_v_hi", r.source()));
+    r.fail_on({"motor_v_lo", "motor_v_hi"},
+              fmt::format("'{}' must be below '{}'", r.path("motor_v_lo"), r.path("motor_v_hi")));
   task.warmup_step = r.get<bool>("warmup_step");
 }
 
@@ -171,37 +215,34 @@ void read_search(TableReader& r, Task& task) {
   }
   s.reevaluate = r.get_or("reevaluate", s.reevaluate);
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
-  s.restart_min_gain = r.get_or("restart_min_gain", s.restart_min_gain);
-  if (!(s.restart_min_gain >= 0 && s.restart_min_gain <= 1))
-    r.fail(r.node_or_table("restart_min_gain"),
-           fmt::format("'{}' must be between 0 and 1", r.path("restart_min_gain")));
+  s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
-  s.agents = r.get_at_least("agents", s.agents, 1);
+  s.agents = r.get_at_least("agents", s.agents, 1, kMaxAgents);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);
   s.eval_interval = r.get_at_least("eval_interval", s.eval_interval, 1);
-  s.eval_episodes = r.get_at_least("eval_episodes", s.eval_episodes, 1);
+  s.eval_episodes = r.get_at_least("eval_episodes", s.eval_episodes, 1, kMaxEpisodes);
   s.perturb_clamped_neurons = r.get_or("perturb_clamped_neurons", s.perturb_clamped_neurons);
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto kind = std::string(to_string(static_cast<ParameterKind>(k)));
     if (!r.has(kind)) continue;
     TableReader kr(r.table(kind), r.source(), r.path(kind));
     auto& sched = s.schedule[k];
-    sched.std_low = kr.get_or("std_low", sched.std_low);
-    sched.std_high = kr.get_or("std_high", sched.std_high);
-    sched.start = kr.get_at_least("start", sched.start, 0);
-    sched.floor = kr.get_at_least("floor", sched.floor, 0);
-    sched.cap = kr.get_at_least("cap", sched.cap, 0);
-    sched.over_cap = kr.get_at_least("over_cap", sched.over_cap, -1);
+    sched.std_low = kr.get_number("std_low", sched.std_low, 0, kMaxSearchStd);
+    sched.std_high = kr.get_number("std_high", sched.std_high, 0, kMaxSearchStd);
+    sched.start = kr.get_at_least("start", sched.start, 0, kMaxCount);
+    sched.floor = kr.get_at_least("floor", sched.floor, 0, kMaxCount);
+    sched.cap = kr.get_at_least("cap", sched.cap, 0, kMaxCount);
+    sched.over_cap = kr.get_at_least("over_cap", sched.over_cap, -1, kMaxCount);
     auto& sb = s.symmetry_breaking[k];
-    sb.count = kr.get_at_least("symmetry_count", sb.count, 0);
-    sb.std = kr.get_or("symmetry_std", sb.std);
-    if (!(sched.std_low >= 0 && sched.std_low <= sched.std_high) || sched.floor > sched.cap ||
-        sched.start < sched.floor || sched.start > sched.cap || sb.std < 0 ||
+    sb.count = kr.get_at_least("symmetry_count", sb.count, 0, kMaxCount);
+    sb.std = kr.get_number("symmetry_std", sb.std, 0, kMaxSearchStd);
+    if (!(sched.std_low <= sched.std_high) || sched.floor > sched.cap ||
+        sched.start < sched.floor || sched.start > sched.cap ||
         (sched.over_cap != -1 && (sched.over_cap < sched.floor || sched.over_cap > sched.cap)))
-      throw Error(
-          fmt::format("{}: [{}]: need 0 <= std_low <= std_high, floor <= start <= cap, "
-                      "floor <= over_cap <= cap (or -1), symmetry_std >= 0",
-                      r.source(), r.path(kind)));
+      kr.fail_on({"std_low", "std_high", "start", "floor", "cap", "over_cap"},
+                 fmt::format("[{}]: need std_low <= std_high, floor <= start <= cap, "
+                             "floor <= over_cap <= cap (or -1)",
+                             r.path(kind)));
   }
 }
 
@@ -209,7 +250,7 @@ void read_sensory(const toml::array& entries, const std::string& source, Task& t
   for (std::size_t i = 0; i < entries.size(); ++i) {
     TableReader r(*entries[i].as_table(), source, fmt::format("sensory[{}]", i));
     SensorySpec spec;
-    spec.observation = r.get_at_least("observation", std::nullopt, 0);
+    spec.observation = r.get_at_least("observation", std::nullopt, 0, kMaxIndex);
     spec.positive = r.get<std::string>("positive");
     spec.negative = r.get_or<std::string>("negative", "");
     std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
@@ -217,8 +258,8 @@ void read_sensory(const toml::array& entries, const std::string& source, Task& t
     if (transform == "arcsin")
       spec.transform = InputTransform::arcsin;
     else if (transform != "identity")
-      throw Error(fmt::format("{}: {}: unknown transform \"{}\" (identity, arcsin)", source,
-                              r.path("transform"), transform));
+      r.fail_on({"transform"}, fmt::format("'{}': unknown transform \"{}\" (identity, arcsin)",
+                                           r.path("transform"), transform));
     task.sensory.push_back(spec);
   }
 }
@@ -227,7 +268,7 @@ void read_motor(const toml::array& entries, const std::string& source, Task& tas
   for (std::size_t i = 0; i < entries.size(); ++i) {
     TableReader r(*entries[i].as_table(), source, fmt::format("motor[{}]", i));
     MotorSpec spec;
-    spec.action = r.get_at_least("action", std::nullopt, 0);
+    spec.action = r.get_at_least("action", std::nullopt, 0, kMaxIndex);
     spec.positive = r.get<std::string>("positive");
     spec.negative = r.get_or<std::string>("negative", "");
     std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
@@ -239,11 +280,8 @@ void read_traps(const toml::array& entries, const std::string& source, Task& tas
   for (std::size_t i = 0; i < entries.size(); ++i) {
     TableReader r(*entries[i].as_table(), source, fmt::format("success.trap[{}]", i));
     TrapSpec trap;
-    trap.mean = r.get<double>("mean");
-    trap.tolerance = r.get_or("tolerance", trap.tolerance);
-    if (!(trap.tolerance >= 0))
-      r.fail(r.node_or_table("tolerance"),
-             fmt::format("'{}' must be at least 0", r.path("tolerance")));
+    trap.mean = r.get_number("mean", std::nullopt, -kMaxReturn, kMaxReturn);
+    trap.tolerance = r.get_number("tolerance", trap.tolerance, 0, kMaxReturn);
     trap.meaning = r.get<std::string>("meaning");
     task.success.traps.push_back(trap);
   }
@@ -255,7 +293,7 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
   task.description = r.get_or<std::string>("description", "");
   task.environment = r.get<std::string>("environment");
   task.circuit = r.get_or<std::string>("circuit", task.circuit);
-  task.horizon = r.get_at_least("horizon", std::nullopt, 1);
+  task.horizon = r.get_at_least("horizon", std::nullopt, 1, kMaxHorizon);
   {
     TableReader m(r.table("model"), source, "model");
     read_model(m, task);
@@ -268,18 +306,21 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
     if (kind == "centering_bonus")
       task.shaping.kind = ShapingSpec::Kind::centering_bonus;
     else if (kind != "none")
-      throw Error(fmt::format("{}: shaping.kind must be \"none\" or \"centering_bonus\"", source));
-    task.shaping.observation = s.get_at_least("observation", 0, 0);
-    task.shaping.scale = s.get_or("scale", task.shaping.scale);
+      s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\" or \"centering_bonus\", "
+                                      "got \"{}\"",
+                                      kind));
+    task.shaping.observation = s.get_at_least("observation", 0, 0, kMaxIndex);
+    task.shaping.scale =
+        s.get_number("scale", task.shaping.scale, -kMaxShapingScale, kMaxShapingScale);
   }
   {
     TableReader o(r.table("objective"), source, "objective");
-    task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1);
-    task.objective.filter = o.get_at_least("filter", std::nullopt, 1);
+    task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1, kMaxEpisodes);
+    task.objective.filter = o.get_at_least("filter", std::nullopt, 1, kMaxEpisodes);
     if (task.objective.filter > task.objective.rollouts)
-      throw Error(
-          fmt::format("{}: objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
-                      source, task.objective.filter, task.objective.rollouts));
+      o.fail_on({"filter", "rollouts"},
+                fmt::format("objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
+                            task.objective.filter, task.objective.rollouts));
   }
   if (r.has("search")) {
     TableReader s(r.table("search"), source, "search");
@@ -287,25 +328,39 @@ void read_task(const toml::table& root, const std::string& source, Task& task) {
   }
   {
     TableReader s(r.table("success"), source, "success");
-    task.success.threshold = s.get<double>("threshold");
-    task.success.episodes = s.get_at_least("episodes", task.success.episodes, 1);
+    task.success.threshold = s.get_number("threshold", std::nullopt, -kMaxReturn, kMaxReturn);
+    task.success.episodes = s.get_at_least("episodes", task.success.episodes, 1, kMaxEpisodes);
     const auto which = s.get_or<std::string>("return", "training");
     if (which == "environment")
       task.success.on_environment_return = true;
     else if (which != "training")
-      throw Error(
-          fmt::format("{}: success.return must be \"training\" or \"environment\"", source));
+      s.fail_on({"return"}, fmt::format("'success.return' must be \"training\" or "
+                                        "\"environment\", got \"{}\"",
+                                        which));
     if (s.has("trap")) read_traps(s.array_of_tables("trap"), source, task);
   }
 }
 
+// Records `node` and everything in it as given by `option`.
+void record_override(const toml::node& node, const std::string& option, OverrideSources& sources) {
+  sources[&node] = option;
+  if (const auto* t = node.as_table())
+    for (const auto& [key, child] : *t) record_override(child, option, sources);
+  if (const auto* a = node.as_array())
+    for (const auto& child : *a) record_override(child, option, sources);
+}
+
 // "a.b[2].c=value": sets that key, parsing the value as TOML (or as a string if it is not).
-void apply_override(toml::table& root, const std::string& assignment) {
+void apply_override(toml::table& root, const std::string& assignment, OverrideSources& sources) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw Error(fmt::format("--set '{}': expected KEY=VALUE", assignment));
   const auto key_path = assignment.substr(0, eq);
   const auto value_text = assignment.substr(eq + 1);
+  const std::string option = fmt::format("--set {}", key_path);
+  // "v = 1\nhorizon = 5" would parse, and quietly drop the second line.
+  if (value_text.find_first_of("\n\r") != std::string::npos)
+    throw Error(fmt::format("{}: the value must be one line", option));
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value_text);
@@ -327,7 +382,7 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
     const bool last = i + 1 == parts.size();
     if (last && !index) {
-      table->insert_or_assign(part, value);
+      record_override(table->insert_or_assign(part, value).first->second, option, sources);
       return;
     }
     toml::node* node = table->get(part);
@@ -342,7 +397,10 @@ void apply_override(toml::table& root, const std::string& assignment) {
             fmt::format("--set '{}': a key must follow '{}[{}]'", assignment, part, *index));
       continue;
     }
-    if (!node) node = table->insert_or_assign(part, toml::table{}).first->second.as_table();
+    if (!node) {  // a table the task does not have: made by this option
+      node = table->insert_or_assign(part, toml::table{}).first->second.as_table();
+      record_override(*node, option, sources);
+    }
     if (!node->is_table())
       throw Error(fmt::format("--set '{}': '{}' is not a table", assignment, part));
     table = node->as_table();
@@ -366,11 +424,23 @@ Task parse_task(std::string_view text, std::string_view source,
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw Error(fmt::format("{}:{}: {}", source, e.source().begin.line, e.description()));
+    // toml++'s descriptions may span lines; ncp's messages are one line (Error escapes the rest).
+    std::string description(e.description());
+    for (auto& c : description)
+      if (c == '\n') c = ' ';
+    throw Error(fmt::format("{}:{}:{}: {}", source, e.source().begin.line, e.source().begin.column,
+                            detail::trim(description)));
   }
-  for (const auto& o : overrides) apply_override(root, o);
+  OverrideSources sources;
+  for (const auto& o : overrides) apply_override(root, o, sources);
   Task task;
   task.source = std::string(source);
+  struct Scope {
+    explicit Scope(const OverrideSources* s) { t_override_sources = s; }
+    ~Scope() { t_override_sources = nullptr; }
+    Scope(const Scope&) = delete;
+    Scope& operator=(const Scope&) = delete;
+  } scope(&sources);
   read_task(root, task.source, task);
   if (!source.starts_with("tasks/")) {
     // A circuit path in a task file is relative to that file.

@@ -60,6 +60,20 @@ def test_build_a_wiring_in_code():
     (lambda c: c.add_synapse("A", "S"), "S is a sensory neuron"),
     (lambda c: c.add_synapse("S", "A", kind="gap"), "unknown synapse kind 'gap'"),
     (lambda c: c.add_gap_junction("M", "A"), "duplicate gap junction"),
+    # Values no circuit file can hold (they used to be accepted and written as w=nan).
+    (lambda c: c.add_synapse("S", "M", weight=float("nan")), "weight of synapse S -> M is nan"),
+    (lambda c: c.add_synapse("S", "M", weight=float("inf")), "weight of synapse S -> M is inf"),
+    (lambda c: c.add_synapse("S", "M", weight=-1.0), "weight of synapse S -> M is -1: it must"),
+    (lambda c: c.add_synapse("S", "M", sigma=0.0), "sigma of synapse S -> M is 0"),
+    (lambda c: c.add_gap_junction("S", "M", weight=float("-inf")), "weight of synapse S -> M"),
+    (lambda c: c.add_neuron("B", cm=float("nan")), "cm of B is nan"),
+    (lambda c: c.add_neuron("B", cm=-0.1), "cm of B is -0.1"),
+    (lambda c: c.add_neuron("B", gleak=float("inf")), "gleak of B is inf"),
+    (lambda c: c.add_neuron("B", vleak=float("nan")), "vleak of B is nan"),
+    (lambda c: c.add_neuron("B", held_potential=float("nan")), "held potential nan of B"),
+    # Names that circuit and trace files cannot carry.
+    (lambda c: c.add_neuron("D,VA"), "neuron name 'D,VA' cannot be written"),
+    (lambda c: c.add_neuron("two words"), "neuron name 'two words' cannot be written"),
 ])
 def test_bad_wiring_raises_ncp_error(build, message):
     c = build_small()

@@ -102,3 +102,8 @@ def test_tasks_and_their_errors(tmp_path):
     bad.write_text(ncp.task_text("mountaincar-gym").replace('positive = "PLM"', 'positive = "XYZ"'))
     with pytest.raises(ncp.Error, match="the circuit has no neuron 'XYZ'"):
         ncp.evaluate(str(bad), episodes=1)
+
+
+def test_evaluate_refuses_a_negative_thread_count():
+    with pytest.raises(ncp.Error, match="evaluate: threads must be at least 0"):
+        ncp.evaluate("mountaincar-gym", episodes=1, threads=-1)

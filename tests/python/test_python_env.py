@@ -91,3 +91,65 @@ def test_malformed_python_environments_raise_ncp_errors(pendulum, pendulum_task)
         ncp.evaluate(pendulum_task, episodes=1, env=pendulum())
     with pytest.raises(ncp.Error, match="expected a class or function"):
         ncp.train(pendulum_task, iterations=1, env=42)
+
+
+class Shaped(Raising):
+    """Returns observations of `shape` (holding 2 values) and rewards `reward`."""
+
+    shape, reward = (2,), 0.0
+
+    def reset(self, seed=None, options=None):
+        return np.zeros(self.shape), {}
+
+    def step(self, action):
+        return np.zeros(self.shape), self.reward, False, False, {}
+
+
+def shaped(shape=(2,), reward=0.0):
+    return type("Shaped", (Shaped,), {"shape": shape, "reward": reward})
+
+
+def test_wrongly_shaped_observations_are_refused(pendulum_task):
+    # A (2, 1) or (1, 2, 1) array holds 2 values but is no vector; it used to be flattened.
+    for shape in [(2, 1), (1, 2, 1), (1, 2)]:
+        with pytest.raises(ncp.Error, match=r"observation from reset\(\): expected a flat vector "
+                                            r"of numbers, got an array of shape"):
+            ncp.evaluate(pendulum_task, episodes=1, env=shaped(shape))
+    assert ncp.evaluate(pendulum_task, episodes=1, env=shaped((2,))).steps == [100]
+
+
+def test_non_finite_rewards_are_refused(pendulum_task):
+    for reward in [float("nan"), float("inf"), -float("inf")]:
+        with pytest.raises(ncp.Error, match=r"Python environment Shaped: step\(\) returned the "
+                                            r"reward -?(nan|inf), not a finite number"):
+            ncp.evaluate(pendulum_task, episodes=2, env=shaped(reward=reward))
+        with pytest.raises(ncp.Error, match="not a finite number"):
+            ncp.train(pendulum_task, agents=1, iterations=1, env=shaped(reward=reward))
+
+
+class MatrixActions(Raising):
+    """A 2-D action space, as gymnasium's Box(shape=(1, 1)) would give."""
+
+    def __init__(self):
+        super().__init__()
+        self.action_space = type("Box2D", (), {"low": -np.ones((1, 1)), "high": np.ones((1, 1))})()
+
+
+def test_two_dimensional_spaces_are_refused(pendulum_task):
+    with pytest.raises(ncp.Error, match=r"action_space.low: expected a flat vector of numbers, got "
+                                        r"an array of shape \(1, 1\)"):
+        ncp.evaluate(pendulum_task, episodes=1, env=MatrixActions)
+    with pytest.raises(ValueError, match=r"Box: low has shape \(2, 2\)"):
+        ncp.Box(np.zeros((2, 2)), np.ones((2, 2)))
+    with pytest.raises(ValueError, match="flat vectors"):
+        ncp.Box(0.0, 1.0, shape=(2, 2))
+
+
+def test_a_bad_time_limit_is_an_ncp_error(pendulum, pendulum_task):
+    for limit in ["x", 2.5, -1, True, [3]]:
+        env = type("Limited", (pendulum,), {"time_limit": limit})
+        with pytest.raises(ncp.Error, match="Python environment Limited: time_limit must be a "
+                                            "whole number of steps"):
+            ncp.evaluate(pendulum_task, episodes=1, env=env)
+    env = type("Limited", (pendulum,), {"time_limit": np.int64(5)})
+    assert ncp.evaluate(pendulum_task, episodes=1, env=env).steps == [100]  # information only

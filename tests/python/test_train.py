@@ -114,6 +114,27 @@ def test_the_gil_is_released_while_cpp_rollouts_run():
     assert len(during) >= 3, f"{len(during)} ticks in {end - start:.3f} s of training"
 
 
+def test_the_progress_callback_runs_one_call_at_a_time():
+    # A callback that releases the GIL (sleep, print, I/O) let another worker's call start:
+    # a counter inside measured 2 calls at once before the callback was serialised.
+    state = {"inside": 0, "most": 0, "calls": 0}
+    lock = threading.Lock()
+
+    def progress(p):
+        with lock:
+            state["inside"] += 1
+            state["calls"] += 1
+            state["most"] = max(state["most"], state["inside"])
+        time.sleep(0.002)  # releases the GIL
+        with lock:
+            state["inside"] -= 1
+
+    ncp.train("mountaincar-gym", agents=4, iterations=30, seed=5, threads=2,
+              overrides=SMALL, progress=progress)
+    assert state["calls"] >= 4 * 31
+    assert state["most"] == 1
+
+
 def test_bad_options_raise_ncp_errors():
     with pytest.raises(ncp.Error, match="agents must be at least 0"):
         ncp.train("mountaincar-gym", agents=-1, iterations=1, overrides=SMALL)

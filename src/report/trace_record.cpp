@@ -1,0 +1,25 @@
+// Recording an episode trace (the writer and reader, without the simulator, are trace.cpp).
+#include "ncp/report.hpp"
+
+namespace ncp::report {
+
+Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
+                   EpisodeResult* result) {
+  const Evaluator evaluator(task, circuit);
+  Trace trace;
+  trace.observation_size = evaluator.interface().observation_size();
+  trace.action_size = evaluator.interface().action_size();
+  for (const auto& n : circuit.neurons()) trace.neuron_names.push_back(n.name);
+  const auto episode = evaluator.episode(seed, [&trace](const StepRecord& r) {
+    trace.steps.push_back(r.step);
+    trace.observations.emplace_back(r.observation.begin(), r.observation.end());
+    trace.actions.emplace_back(r.action.begin(), r.action.end());
+    trace.potentials.emplace_back(r.potentials.begin(), r.potentials.end());
+    trace.rewards.push_back(r.reward);
+    trace.training_rewards.push_back(r.training_reward);
+  });
+  if (result) *result = episode;
+  return trace;
+}
+
+}  // namespace ncp::report
