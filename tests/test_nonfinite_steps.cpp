@@ -18,16 +18,10 @@ using test::error_of;
 
 // Mountain car's shape (2 observations, 1 action); at step `bad_step` it returns `value` as
 // observation[1] (or as the reward), otherwise small finite numbers.
-class FaultyEnvironment : public Environment {
+class FaultyEnvironment : public test::MountainCarShaped {
  public:
   FaultyEnvironment(int bad_step, double value, bool in_reward)
-      : bad_step_(bad_step), value_(value), in_reward_(in_reward) {}
-  std::string_view name() const override { return "faulty"; }
-  int observation_size() const override { return 2; }
-  int action_size() const override { return 1; }
-  std::vector<Bounds> observation_bounds() const override { return {{-1, 1}, {-1, 1}}; }
-  std::vector<Bounds> action_bounds() const override { return {{-1, 1}}; }
-  int time_limit() const override { return 0; }
+      : MountainCarShaped("faulty"), bad_step_(bad_step), value_(value), in_reward_(in_reward) {}
   void reset(std::uint64_t, std::span<double> observation) override {
     step_ = 0;
     observation[0] = -0.5;

@@ -110,14 +110,9 @@ TEST(RandomSearchAgent, AWeightCountPastItsCapGoesBackToTwelveOnMountainCar) {
 }
 
 // An environment that pays nothing whatever the circuit does: a pure plateau.
-class FlatEnvironment : public Environment {
+class FlatEnvironment : public test::MountainCarShaped {
  public:
-  std::string_view name() const override { return "flat"; }
-  int observation_size() const override { return 2; }
-  int action_size() const override { return 1; }
-  std::vector<Bounds> observation_bounds() const override { return {{-1, 1}, {-1, 1}}; }
-  std::vector<Bounds> action_bounds() const override { return {{-1, 1}}; }
-  int time_limit() const override { return 0; }
+  FlatEnvironment() : MountainCarShaped("flat") {}
   void reset(std::uint64_t, std::span<double> observation) override {
     std::fill(observation.begin(), observation.end(), 0.5);
   }

@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <vector>
+
+#include "ncp/environment.hpp"
 
 namespace ncp::test {
 
@@ -38,5 +42,21 @@ struct CommandResult {
 };
 // Runs `build/ncp ARGS` through the shell (args are shell words; quote them yourself).
 CommandResult run_cli(const std::string& args);
+
+// A test environment of mountain car's shape (2 observations and 1 action, each in [-1, 1]),
+// without a time limit of its own; tests write reset() and step().
+class MountainCarShaped : public Environment {
+ public:
+  explicit MountainCarShaped(std::string_view name) : name_(name) {}
+  std::string_view name() const override { return name_; }
+  int observation_size() const override { return 2; }
+  int action_size() const override { return 1; }
+  std::vector<Bounds> observation_bounds() const override { return {{-1, 1}, {-1, 1}}; }
+  std::vector<Bounds> action_bounds() const override { return {{-1, 1}}; }
+  int time_limit() const override { return 0; }
+
+ private:
+  std::string_view name_;
+};
 
 }  // namespace ncp::test
