@@ -5,7 +5,7 @@ include(GoogleTest)
 file(GLOB ncp_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(ncp_tests ${ncp_test_sources})
 target_include_directories(ncp_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ncp_tests PRIVATE ncp ncp_warnings GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(ncp_tests PRIVATE ncp ncp_warnings GTest::gmock GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(ncp_tests PRIVATE
   NCP_REFERENCE_DIR="${NCP_REFERENCE_DIR}"
   NCP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

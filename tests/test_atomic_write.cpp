@@ -1,5 +1,6 @@
 // write_text_file_atomically: special files are refused, symlinks keep working, a failed
 // write leaves the old file and no temporary behind, concurrent writers never collide.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -14,6 +15,8 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -32,7 +35,7 @@ TEST(AtomicWrite, RefusesAFifoAndLeavesItInPlace) {
   const auto fifo = dir / "pipe.ncp";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const auto message = error_of([&] { write_text_file_atomically(fifo, "x\n"); });
-  EXPECT_NE(message.find(fifo.string() + ": not a regular file"), std::string::npos) << message;
+  EXPECT_THAT(message, HasSubstr(fifo.string() + ": not a regular file"));
   EXPECT_TRUE(fs::is_fifo(fifo));
   EXPECT_EQ(entries(dir.path()), std::set<std::string>{"pipe.ncp"});
 }
@@ -41,8 +44,7 @@ TEST(AtomicWrite, RefusesADirectory) {
   test::TempDir dir;
   fs::create_directory(dir / "out.csv");
   const auto message = error_of([&] { write_text_file_atomically(dir / "out.csv", "x\n"); });
-  EXPECT_NE(message.find((dir / "out.csv").string() + ": not a regular file"), std::string::npos)
-      << message;
+  EXPECT_THAT(message, HasSubstr((dir / "out.csv").string() + ": not a regular file"));
   EXPECT_TRUE(fs::is_directory(dir / "out.csv"));
   EXPECT_EQ(entries(dir.path()), std::set<std::string>{"out.csv"});
 }
@@ -53,7 +55,7 @@ TEST(AtomicWrite, CliRefusesAFifoWithOneLineAndNonzeroExit) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const auto r = test::run_cli("circuit convert tw " + fifo.string());
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find(fifo.string() + ": not a regular file"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr(fifo.string() + ": not a regular file"));
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_TRUE(fs::is_fifo(fifo));
 }
@@ -86,12 +88,12 @@ TEST(AtomicWrite, RefusesASymlinkLoopAndASymlinkToAFifo) {
   fs::create_symlink("b", dir / "a");
   fs::create_symlink("a", dir / "b");
   const auto loop = error_of([&] { write_text_file_atomically(dir / "a", "x\n"); });
-  EXPECT_NE(loop.find((dir / "a").string() + ": "), std::string::npos) << loop;
-  EXPECT_NE(loop.find("symbolic links"), std::string::npos) << loop;
+  EXPECT_THAT(loop, HasSubstr((dir / "a").string() + ": "));
+  EXPECT_THAT(loop, HasSubstr("symbolic links"));
   ASSERT_EQ(::mkfifo((dir / "pipe").c_str(), 0600), 0);
   fs::create_symlink("pipe", dir / "to-pipe");
   const auto fifo = error_of([&] { write_text_file_atomically(dir / "to-pipe", "x\n"); });
-  EXPECT_NE(fifo.find("not a regular file"), std::string::npos) << fifo;
+  EXPECT_THAT(fifo, HasSubstr("not a regular file"));
   EXPECT_TRUE(fs::is_fifo(dir / "pipe"));
   EXPECT_TRUE(fs::is_symlink(dir / "to-pipe"));
   EXPECT_EQ(entries(dir.path()), (std::set<std::string>{"a", "b", "pipe", "to-pipe"}));
@@ -112,7 +114,7 @@ TEST(AtomicWrite, AFailedWriteKeepsTheOldFileAndLeavesNoTemporary) {
       error_of([&] { write_text_file_atomically(dir / "out.csv", std::string(100000, 'x')); });
   ::setrlimit(RLIMIT_FSIZE, &saved);
   std::signal(SIGXFSZ, previous_handler);
-  EXPECT_NE(message.find((dir / "out.csv").string() + ": "), std::string::npos) << message;
+  EXPECT_THAT(message, HasSubstr((dir / "out.csv").string() + ": "));
   EXPECT_EQ(read_text_file(dir / "out.csv"), "old\n");
   EXPECT_EQ(entries(dir.path()), std::set<std::string>{"out.csv"});
 }

@@ -1,4 +1,5 @@
 // Circuit files: the ncp format and the original .bnn, round trips and every parser error.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +8,8 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -109,7 +112,7 @@ TEST(BnnFormat, ErrorsNameFileAndLine) {
   };
   for (const auto& c : cases) {
     const auto message = error_of([&] { parse_bnn(c.text, "x.bnn"); });
-    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << "got: " << message;
   }
 }
 
@@ -137,14 +140,14 @@ TEST(NcpFormat, ErrorsNameFileAndLine) {
                                  ? std::string(c.text)
                                  : head + c.text;
     const auto message = error_of([&] { parse_ncp(text, "c.ncp"); });
-    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << "got: " << message;
   }
 }
 
 TEST(CircuitFiles, MissingFileAndUnknownBuiltin) {
-  EXPECT_NE(error_of([] { load_circuit("/nonexistent/c.ncp"); }).find("no such circuit file"),
-            std::string::npos);
-  EXPECT_NE(error_of([] { load_circuit("nope"); }).find("built-ins: "), std::string::npos);
+  EXPECT_THAT(error_of([] { load_circuit("/nonexistent/c.ncp"); }),
+              HasSubstr("no such circuit file"));
+  EXPECT_THAT(error_of([] { load_circuit("nope"); }), HasSubstr("built-ins: "));
 }
 
 TEST(Circuit, ParameterVectorLayoutAndBounds) {
@@ -174,17 +177,14 @@ TEST(Circuit, EditsKeepItValid) {
   EXPECT_EQ(c.neurons()[8].held_potential, -33.0);
   EXPECT_EQ(c.find("AVA2"), 2);
   c.rename_neuron(2, "AVA2");  // its own name again
-  EXPECT_NE(error_of([&] { c.rename_neuron(2, "PVD"); }).find("duplicate neuron name 'PVD'"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { c.rename_neuron(2, ""); }).find("needs a name"), std::string::npos);
-  EXPECT_NE(error_of([&] { c.set_neuron_value(11, &Neuron::cm, 1); }).find("no neuron 11"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] { c.set_synapse_value(-1, &Synapse::weight, 1); }).find("no synapse -1"),
-            std::string::npos);
-  EXPECT_NE(error_of([&] {
-              c.set_neuron_value(0, &Neuron::gleak, std::nan(""));
-            }).find("not a finite number"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { c.rename_neuron(2, "PVD"); }),
+              HasSubstr("duplicate neuron name 'PVD'"));
+  EXPECT_THAT(error_of([&] { c.rename_neuron(2, ""); }), HasSubstr("needs a name"));
+  EXPECT_THAT(error_of([&] { c.set_neuron_value(11, &Neuron::cm, 1); }), HasSubstr("no neuron 11"));
+  EXPECT_THAT(error_of([&] { c.set_synapse_value(-1, &Synapse::weight, 1); }),
+              HasSubstr("no synapse -1"));
+  EXPECT_THAT(error_of([&] { c.set_neuron_value(0, &Neuron::gleak, std::nan("")); }),
+              HasSubstr("not a finite number"));
   c.set_held_potential(8, std::nullopt);
   EXPECT_FALSE(c.neurons()[8].held_potential);
 }

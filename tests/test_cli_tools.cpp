@@ -1,4 +1,5 @@
 // ncp simulate, trace and circuit: outputs checked against the library.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,6 +9,8 @@
 #include "ncp/rollout.hpp"
 #include "test_support.hpp"
 #include "util/text.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -36,8 +39,9 @@ TEST(CliSimulate, OpenLoopMatchesThePolicy) {
     obs += std::to_string(rows.back()[0]) + "," + std::to_string(rows.back()[1]) + "\n";
   }
   test::write_file(dir / "obs.csv", obs);
-  const auto r = test::run_cli("simulate mountaincar-gym --circuit " + kCircuit + " --observations " +
-                               (dir / "obs.csv").string() + " --out " + (dir / "out.csv").string());
+  const auto r =
+      test::run_cli("simulate mountaincar-gym --circuit " + kCircuit + " --observations " +
+                    (dir / "obs.csv").string() + " --out " + (dir / "out.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto out = lines_of(read_text_file(dir / "out.csv"));
   ASSERT_EQ(out.size(), 31u);
@@ -47,7 +51,8 @@ TEST(CliSimulate, OpenLoopMatchesThePolicy) {
   Policy policy(c, make_interface(task, c, *make_environment(task.environment)), task.solver);
   std::vector<double> action(1);
   std::vector<std::vector<double>> parsed;
-  for (const auto& line : lines_of(obs)) if (line[0] != 'p') parsed.push_back(numbers(line));
+  for (const auto& line : lines_of(obs))
+    if (line[0] != 'p') parsed.push_back(numbers(line));
   policy.step(parsed[0], action);  // the task's warm-up step
   for (int t = 0; t < 30; ++t) {
     policy.step(parsed[t], action);
@@ -61,12 +66,14 @@ TEST(CliSimulate, OpenLoopMatchesThePolicy) {
 TEST(CliSimulate, RejectsMalformedObservations) {
   test::TempDir dir;
   test::write_file(dir / "bad.csv", "x,v\n0.1,0.2\n0.3\n");
-  const auto r = test::run_cli("simulate mountaincar-gym --observations " + (dir / "bad.csv").string());
+  const auto r =
+      test::run_cli("simulate mountaincar-gym --observations " + (dir / "bad.csv").string());
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("bad.csv:3: expected 2 values"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("bad.csv:3: expected 2 values"));
   test::write_file(dir / "text.csv", "x,v\n0.1,abc\n");
-  const auto t = test::run_cli("simulate mountaincar-gym --observations " + (dir / "text.csv").string());
-  EXPECT_NE(t.err.find("text.csv:2: not a row of numbers"), std::string::npos) << t.err;
+  const auto t =
+      test::run_cli("simulate mountaincar-gym --observations " + (dir / "text.csv").string());
+  EXPECT_THAT(t.err, HasSubstr("text.csv:2: not a row of numbers"));
 }
 
 TEST(CliTrace, OneEpisodeWithPotentialsByName) {
@@ -75,29 +82,32 @@ TEST(CliTrace, OneEpisodeWithPotentialsByName) {
                                (dir / "trace.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto out = lines_of(read_text_file(dir / "trace.csv"));
-  EXPECT_EQ(out[0],
-            "step,obs0,obs1,action0,reward,training_reward,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,DVA,FWD,REV");
+  EXPECT_EQ(
+      out[0],
+      "step,obs0,obs1,action0,reward,training_reward,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,DVA,FWD,REV");
   const Task task = load_task("mountaincar-gym");
   const auto episode = Evaluator(task, load_circuit(kCircuit)).episode(4);
   ASSERT_EQ(out.size(), static_cast<std::size_t>(episode.steps) + 1);
   double total = 0;
   for (std::size_t i = 1; i < out.size(); ++i) total += numbers(out[i])[4];
   EXPECT_NEAR(total, episode.environment_return, 1e-9);
-  EXPECT_NE(r.out.find("terminated"), std::string::npos);
+  EXPECT_THAT(r.out, HasSubstr("terminated"));
 }
 
 TEST(CliCircuit, ShowAndConvert) {
   test::TempDir dir;
   const auto show = test::run_cli("circuit show tw");
   ASSERT_EQ(show.exit_code, 0) << show.err;
-  EXPECT_NE(show.out.find("11 neurons, 28 synapses"), std::string::npos) << show.out;
-  const auto convert = test::run_cli("circuit convert " + kCircuit + " " + (dir / "mc.ncp").string());
+  EXPECT_THAT(show.out, HasSubstr("11 neurons, 28 synapses"));
+  const auto convert =
+      test::run_cli("circuit convert " + kCircuit + " " + (dir / "mc.ncp").string());
   ASSERT_EQ(convert.exit_code, 0) << convert.err;
-  EXPECT_EQ(load_circuit((dir / "mc.ncp").string()).parameters(), load_circuit(kCircuit).parameters());
+  EXPECT_EQ(load_circuit((dir / "mc.ncp").string()).parameters(),
+            load_circuit(kCircuit).parameters());
   const auto tasks = test::run_cli("tasks");
-  EXPECT_NE(tasks.out.find("mountaincar-gym"), std::string::npos);
+  EXPECT_THAT(tasks.out, HasSubstr("mountaincar-gym"));
   const auto template_text = test::run_cli("tasks --show mountaincar-gym");
-  EXPECT_NE(template_text.out.find("[objective]"), std::string::npos);
+  EXPECT_THAT(template_text.out, HasSubstr("[objective]"));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // Distributed training (docs/distributed.md): the real CLI under the real mpirun.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,6 +11,8 @@
 
 #include "ncp/circuit_io.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -118,7 +121,7 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   const auto run = dir / "run";
   const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " " + kRun + "--out " + run.string(), dir);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("distributed over 2 processes"), std::string::npos) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("distributed over 2 processes"));
   expect_same_results(reference(), run);
   int restarts = 0;
   const auto summary = nlohmann::json::parse(slurp(run / "summary.json"));
@@ -145,8 +148,8 @@ TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {
   const auto killed = run_shell(script, dir);
   EXPECT_NE(killed.exit_code, 0) << killed.out << killed.err;
   EXPECT_NE(killed.exit_code, 124) << "the job hung after a process was killed";
-  EXPECT_NE(killed.err.find("rank 1"), std::string::npos) << killed.err;
-  EXPECT_NE(killed.err.find("signal 9"), std::string::npos) << killed.err;
+  EXPECT_THAT(killed.err, HasSubstr("rank 1"));
+  EXPECT_THAT(killed.err, HasSubstr("signal 9"));
   ASSERT_FALSE(fs::exists(run / "summary.json")) << "the run finished before the kill";
 
   // The last checkpoint is whole: it parses, names a completed iteration, its circuit loads.
@@ -167,8 +170,8 @@ TEST_F(Distributed, AFailingProcessEndsTheJobWithItsMessage) {
   const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " train no-such-task --iterations 1", dir);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.exit_code, 124) << "the job hung";
-  EXPECT_NE(r.err.find("no-such-task"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("ending the whole job"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("no-such-task"));
+  EXPECT_THAT(r.err, HasSubstr("ending the whole job"));
 }
 
 TEST(DistributedBuild, WithoutMpiAnMpiStartIsRefused) {
@@ -179,7 +182,7 @@ TEST(DistributedBuild, WithoutMpiAnMpiStartIsRefused) {
       std::string("OMPI_COMM_WORLD_SIZE=2 ") + NCP_CLI + " train mountaincar-gym --iterations 1",
       dir);
   EXPECT_EQ(refused.exit_code, 1);
-  EXPECT_NE(refused.err.find("built without MPI"), std::string::npos) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("built without MPI"));
 }
 
 }  // namespace

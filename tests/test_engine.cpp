@@ -1,6 +1,7 @@
 // The fast engine against the reference solver (ncp::Solver): potentials, returns, and the
 // bit-identity of its kernels across instruction sets, lanes, threads and batch/single runs.
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -18,6 +19,8 @@
 #include "ncp/solver.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace {
 
@@ -365,7 +368,7 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
   EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
   EXPECT_EQ(j.at("estimates").at("rounds").get<int>(), 1);
 #if defined(__linux__) && defined(__x86_64__)  // named from /proc/cpuinfo, not the fallback
-  EXPECT_NE(j.at("machine").at("cpu").get<std::string>().find("model"), std::string::npos);
+  EXPECT_THAT(j.at("machine").at("cpu").get<std::string>(), HasSubstr("model"));
 #endif
   EXPECT_GE(j.at("machine").at("hardware_threads").get<unsigned>(), 1u);
 }
@@ -373,7 +376,7 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
 TEST(EngineCli, BenchRejectsUnknownIsa) {
   const auto r = ncp::test::run_cli("bench --quick --isa sse9");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("sse9"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("sse9"));
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // RoboschoolInvertedPendulum-v1 on MuJoCo (spec/tasks.md section 1).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,8 @@
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace {
 
@@ -141,14 +144,13 @@ TEST(EnvInvpendRoboschool, MalformedOrMissingModelNamesThePath) {
     ncp::env::compile_mjcf("<mujoco><worldbody><body>", "models/broken.xml");
     FAIL() << "no error";
   } catch (const ncp::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("models/broken.xml"), std::string::npos) << e.what();
+    EXPECT_THAT(std::string(e.what()), HasSubstr("models/broken.xml")) << e.what();
   }
   try {
     ncp::env::embedded_model("models/no-such-model.xml");
     FAIL() << "no error";
   } catch (const ncp::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("models/no-such-model.xml"), std::string::npos)
-        << e.what();
+    EXPECT_THAT(std::string(e.what()), HasSubstr("models/no-such-model.xml")) << e.what();
   }
 }
 

@@ -1,4 +1,5 @@
 // The rover parking simulator and its tasks (spec/tasks.md section 5).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,8 @@
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace {
 
@@ -39,10 +42,10 @@ TEST(EnvParking, TrajectoryErrorsNameTheLine) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message("# c\n0 0 0\n1 0 x\n").find("track.dat:3:"), std::string::npos);
-  EXPECT_NE(message("0 0\n").find("track.dat:1:"), std::string::npos);
-  EXPECT_NE(message("2 0 0\n1 0 0\n").find("track.dat:2: times"), std::string::npos);
-  EXPECT_NE(message("# nothing\n").find("no checkpoints"), std::string::npos);
+  EXPECT_THAT(message("# c\n0 0 0\n1 0 x\n"), HasSubstr("track.dat:3:"));
+  EXPECT_THAT(message("0 0\n"), HasSubstr("track.dat:1:"));
+  EXPECT_THAT(message("2 0 0\n1 0 0\n"), HasSubstr("track.dat:2: times"));
+  EXPECT_THAT(message("# nothing\n"), HasSubstr("no checkpoints"));
   EXPECT_EQ(ncp::env::parse_trajectory("0 1 2\n3 4 5 6\n", "t").size(), 2u);
 }
 

@@ -1,5 +1,6 @@
 // `ncp export`: the generated C, compiled with the system C compiler, must compute what
 // `ncp simulate` computes on the same observations (closed-loop traces of the tasks).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -15,6 +16,9 @@
 #include "ncp/export.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -167,7 +171,7 @@ void check_against_simulate(const Case& c, const std::string& simulate_flags = "
   const auto exported =
       run_cli("export " + common + " --out " + quote(dir.path()) + " --name " + c.name);
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
-  EXPECT_NE(exported.out.find("per step:"), std::string::npos) << exported.out;
+  EXPECT_THAT(exported.out, HasSubstr("per step:"));
   const auto trace = run_cli("trace " + common + " --out " + quote(dir / "trace.csv"));
   ASSERT_EQ(trace.exit_code, 0) << trace.err;
   write_observations(read_csv(dir / "trace.csv"), dir / "obs.csv", max_rows);
@@ -240,7 +244,7 @@ TEST(Export, ObjectHasNoWritableDataAndNeedsOnlyTheMathLibrary) {
   EXPECT_EQ(r.err, "");
   const std::string source = slurp(dir / "pend.c") + slurp(dir / "pend.h");
   for (const char* forbidden : {"malloc", "double", "printf"})
-    EXPECT_EQ(source.find(forbidden), std::string::npos) << forbidden;
+    EXPECT_THAT(source, Not(HasSubstr(forbidden))) << forbidden;
   ASSERT_EQ(shell("cc -std=c99 -O2 -c " + quote(dir / "pend.c") + " -o " + quote(dir / "pend.o"),
                   dir / "cc.log"),
             0)
@@ -273,9 +277,7 @@ TEST(Export, HeaderReportsMeasuredStackAndStateSize) {
   ASSERT_TRUE(std::regex_search(header, m, std::regex("#define MC_STEP_STACK_BYTES ([0-9]+)")))
       << header;
   const long reported = std::stol(m[1]);
-  EXPECT_NE(r.out.find("stack of mc_step: " + std::to_string(reported) + " bytes"),
-            std::string::npos)
-      << r.out;
+  EXPECT_THAT(r.out, HasSubstr("stack of mc_step: " + std::to_string(reported) + " bytes"));
   ASSERT_EQ(shell("cd " + quote(dir.path()) + " && cc -std=c99 -O2 -fstack-usage -c mc.c -o mc.o",
                   dir / "cc.log"),
             0)
@@ -285,10 +287,10 @@ TEST(Export, HeaderReportsMeasuredStackAndStateSize) {
   EXPECT_GE(reported, std::stol(m[1]));
   EXPECT_LT(reported, 4096);  // a small, fixed frame
   // 11 potentials and the warm-up flag.
-  EXPECT_NE(r.out.find("state: 48 bytes"), std::string::npos) << r.out;
-  EXPECT_NE(header.find("#define MC_STATE_BYTES (sizeof(mc_state))"), std::string::npos);
+  EXPECT_THAT(r.out, HasSubstr("state: 48 bytes"));
+  EXPECT_THAT(header, HasSubstr("#define MC_STATE_BYTES (sizeof(mc_state))"));
   // 21 of the 26 chemical synapses have a nonzero weight: 21 exp per solver step, 10 unfolds.
-  EXPECT_NE(r.out.find("per step: 210 exp"), std::string::npos) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("per step: 210 exp"));
 }
 
 // Two states stepped alternately give what each gives alone: no state shared in the code.
@@ -366,14 +368,13 @@ TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
                   dir / "timing.txt"),
             0)
       << slurp(dir / "timing.txt");
-  EXPECT_NE(slurp(dir / "timing.txt").find("p99 "), std::string::npos);
+  EXPECT_THAT(slurp(dir / "timing.txt"), HasSubstr("p99 "));
   // Bad input: a row of the wrong length names its line.
   ncp::test::write_file(dir / "bad.csv", "x,v\n0.1,0.2\n0.3\n");
   EXPECT_EQ(
       shell(quote(dir / "build" / "controller") + " <" + quote(dir / "bad.csv"), dir / "bad.log"),
       1);
-  EXPECT_NE(slurp(dir / "bad.log").find("line 3: expected 2 values"), std::string::npos)
-      << slurp(dir / "bad.log");
+  EXPECT_THAT(slurp(dir / "bad.log"), HasSubstr("line 3: expected 2 values"));
 }
 
 TEST(Export, RejectsBadNamesAndUnknownTasks) {
@@ -383,14 +384,14 @@ TEST(Export, RejectsBadNamesAndUnknownTasks) {
     const auto r = run_cli("export mountaincar-gym --circuit " + circuit + " --out " +
                            quote(dir.path()) + " --name " + name);
     EXPECT_EQ(r.exit_code, 1) << name;
-    EXPECT_NE(r.err.find(std::string("--name '") + name + "'"), std::string::npos) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(std::string("--name '") + name + "'"));
   }
   const auto r = run_cli("export no-such-task --out " + quote(dir.path()));
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("no-such-task"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("no-such-task"));
   const auto missing = run_cli("export mountaincar-gym --circuit " + circuit);
   EXPECT_NE(missing.exit_code, 0);
-  EXPECT_NE(missing.err.find("--out"), std::string::npos) << missing.err;
+  EXPECT_THAT(missing.err, HasSubstr("--out"));
 }
 
 TEST(ExportText, NamesAndLiterals) {

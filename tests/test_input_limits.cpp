@@ -1,6 +1,7 @@
 // Inputs that would read forever, block forever, run forever or overflow to inf are refused
 // with one message naming the file, line or option.
 #include <fcntl.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -17,6 +18,8 @@
 #include "ncp/solver.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -52,21 +55,20 @@ TEST(ReadTextFile, RefusesAFifoInsteadOfBlocking) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const FifoUnblocker unblocker(fifo);
   const auto message = error_of([&] { load_circuit(fifo.string()); });
-  EXPECT_NE(message.find(fifo.string() + ": not a regular file"), std::string::npos) << message;
+  EXPECT_THAT(message, HasSubstr(fifo.string() + ": not a regular file"));
 }
 
 TEST(ReadTextFile, RefusesCharacterDevices) {
   for (const char* device : {"/dev/null", "/dev/zero"}) {
     const auto message = error_of([&] { read_text_file(device); });
-    EXPECT_NE(message.find(std::string(device) + ": not a regular file"), std::string::npos)
-        << message;
+    EXPECT_THAT(message, HasSubstr(std::string(device) + ": not a regular file"));
   }
 }
 
 TEST(ReadTextFile, CliRefusesDevZeroAsACircuit) {
   const auto r = test::run_cli("circuit show /dev/zero");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("/dev/zero: not a regular file"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("/dev/zero: not a regular file"));
 }
 
 TEST(ReadTextFile, RefusesFilesOverTheSizeLimit) {
@@ -74,9 +76,7 @@ TEST(ReadTextFile, RefusesFilesOverTheSizeLimit) {
   test::write_file(dir / "big.ncp", "");
   fs::resize_file(dir / "big.ncp", (64u << 20) + 1);  // sparse: no disk space used
   const auto message = error_of([&] { load_circuit((dir / "big.ncp").string()); });
-  EXPECT_NE(message.find((dir / "big.ncp").string() + ": larger than the 64 MiB limit"),
-            std::string::npos)
-      << message;
+  EXPECT_THAT(message, HasSubstr((dir / "big.ncp").string() + ": larger than the 64 MiB limit"));
   fs::resize_file(dir / "big.ncp", 64u << 20);  // exactly at the limit: read
   EXPECT_EQ(read_text_file(dir / "big.ncp").size(), 64u << 20);
 }
@@ -84,16 +84,14 @@ TEST(ReadTextFile, RefusesFilesOverTheSizeLimit) {
 TEST(TaskLimits, UnfoldsHaveAFiniteMaximum) {
   const std::vector<std::string> huge{"model.unfolds=2000000000"};
   const auto message = error_of([&] { load_task("mountaincar-gym", huge); });
-  EXPECT_NE(message.find("'model.unfolds' must be at most 10000, got 2000000000"),
-            std::string::npos)
-      << message;
+  EXPECT_THAT(message, HasSubstr("'model.unfolds' must be at most 10000, got 2000000000"));
   const std::vector<std::string> at_limit{"model.unfolds=10000"};
   EXPECT_EQ(load_task("mountaincar-gym", at_limit).solver.unfolds, 10000);
   const auto r = test::run_cli(
       "simulate mountaincar-gym --set model.unfolds=2000000000 "
       "--observations /dev/null");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("'model.unfolds' must be at most 10000"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("'model.unfolds' must be at most 10000"));
 }
 
 TEST(TaskLimits, SolverRefusesUnfoldsOverTheMaximum) {
@@ -101,20 +99,17 @@ TEST(TaskLimits, SolverRefusesUnfoldsOverTheMaximum) {
   SolverOptions options;
   options.unfolds = 10001;
   const auto message = error_of([&] { Solver(tw, {}, options); });
-  EXPECT_NE(message.find("solver unfolds must be in 1..10000, got 10001"), std::string::npos)
-      << message;
+  EXPECT_THAT(message, HasSubstr("solver unfolds must be in 1..10000, got 10001"));
   const auto engine = error_of([&] { CompiledCircuit(tw, {}, options); });
-  EXPECT_NE(engine.find("solver unfolds must be in 1..10000, got 10001"), std::string::npos)
-      << engine;
+  EXPECT_THAT(engine, HasSubstr("solver unfolds must be in 1..10000, got 10001"));
 }
 
 TEST(HeldPotential, BoundedInBothFormats) {
   const auto ncp = error_of(
       [] { parse_ncp("ncp-circuit 1\nneuron S sensory\nneuron H inter hold=1e308\n", "c.ncp"); });
-  EXPECT_NE(ncp.find("c.ncp:3: hold 1e+308 is outside [-10000, 10000]"), std::string::npos) << ncp;
+  EXPECT_THAT(ncp, HasSubstr("c.ncp:3: hold 1e+308 is outside [-10000, 10000]"));
   const auto bnn = error_of([] { parse_bnn("size 3\nconst 0 -1e308\n", "x.bnn"); });
-  EXPECT_NE(bnn.find("x.bnn:2: const -1e+308 is outside [-10000, 10000]"), std::string::npos)
-      << bnn;
+  EXPECT_THAT(bnn, HasSubstr("x.bnn:2: const -1e+308 is outside [-10000, 10000]"));
   EXPECT_EQ(parse_bnn("size 3\nconst 0 -10000\n", "x.bnn").neurons()[0].held_potential, -1e4);
   EXPECT_EQ(
       parse_ncp("ncp-circuit 1\nneuron H inter hold=1e4\n", "c.ncp").neurons()[0].held_potential,
@@ -123,12 +118,12 @@ TEST(HeldPotential, BoundedInBothFormats) {
 
 TEST(HeldPotential, BoundedWhenSetOrAdded) {
   Circuit c = load_circuit("tw");
-  EXPECT_NE(error_of([&] { c.set_held_potential(8, 1e308); }).find("outside [-10000, 10000]"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { c.set_held_potential(8, 1e308); }),
+              HasSubstr("outside [-10000, 10000]"));
   Neuron n;
   n.name = "H";
   n.held_potential = 2e4;
-  EXPECT_NE(error_of([&] { c.add_neuron(n); }).find("outside [-10000, 10000]"), std::string::npos);
+  EXPECT_THAT(error_of([&] { c.add_neuron(n); }), HasSubstr("outside [-10000, 10000]"));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Numbers that become integers (a .bnn neuron index, a trace's step) are range-checked before
 // the conversion: a huge, negative or fractional value is an error naming FILE:LINE.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,6 +9,8 @@
 #include "ncp/error.hpp"
 #include "ncp/report.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -30,7 +33,7 @@ TEST(BnnFormat, NeuronIndicesMustBeIntegersInRange) {
   };
   for (const auto& c : cases) {
     const auto message = error_of([&] { parse_bnn(c.text, "x.bnn"); });
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.text << "got: " << message;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << c.text << "got: " << message;
   }
   EXPECT_EQ(parse_bnn("size 3\ncm 2 0.5\n", "x.bnn").neurons()[2].cm, 0.5);
 }
@@ -43,10 +46,8 @@ TEST(TraceFile, StepsMustBeNonNegativeIntegers) {
     test::write_file(dir / "t.csv", std::string(kTraceHeader) + "0,0.1,0.2,1,1,-70\n" + step +
                                         ",0.1,0.2,1,1,-70\n");
     const auto message = error_of([&] { report::read_trace(dir / "t.csv"); });
-    EXPECT_NE(message.find((dir / "t.csv").string() + ":3: step '" + step +
-                           "' must be an integer in 0.."),
-              std::string::npos)
-        << message;
+    EXPECT_THAT(message, HasSubstr((dir / "t.csv").string() + ":3: step '" + step +
+                                   "' must be an integer in 0.."));
   }
   test::write_file(dir / "ok.csv",
                    std::string(kTraceHeader) + "0,0.1,0.2,1,1,-70\n7,0,0,0,0,-60\n");
@@ -62,7 +63,7 @@ TEST(TraceFile, PlotActivityRejectsAHugeStep) {
   const auto r = test::run_cli("plot activity mountaincar-gym --trace " + (dir / "t.csv").string() +
                                " --out " + (dir / "activity").string());
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find((dir / "t.csv").string() + ":2: step '1e10'"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr((dir / "t.csv").string() + ":2: step '1e10'"));
 }
 
 }  // namespace

@@ -31,8 +31,8 @@ TEST(SensoryMapping, SignedPairInsideAndAtBounds) {
 TEST(SensoryMapping, PastBoundsExtrapolatesUnlessSaturating) {
   const auto c = pair_channel();
   using P = std::pair<double, double>;
-  EXPECT_EQ(Interface::sensory_potentials(c, 1.0, false), P(30, -70));   // the original code
-  EXPECT_EQ(Interface::sensory_potentials(c, 1.0, true), P(-20, -70));   // the paper
+  EXPECT_EQ(Interface::sensory_potentials(c, 1.0, false), P(30, -70));  // the original code
+  EXPECT_EQ(Interface::sensory_potentials(c, 1.0, true), P(-20, -70));  // the paper
   EXPECT_EQ(Interface::sensory_potentials(c, -6.0, false), P(-70, 80));
   EXPECT_EQ(Interface::sensory_potentials(c, -6.0, true), P(-70, -20));
   EXPECT_EQ(Interface::sensory_potentials(c, 0.25, true), P(-45, -70));  // inside: the same
@@ -54,11 +54,11 @@ TEST(MotorMapping, PairUsesVloMinus60ByDefault) {
   MotorChannel m{0, 0, 1, -0.3, 0.3};
   const MappingOptions o;  // V_lo -60, V_hi -20
   EXPECT_DOUBLE_EQ(Interface::motor_output(m, -60, -60, o), 0.0);
-  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -70, -90, o), 0.0);    // below: clamped to 0
-  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -40, -60, o), 0.15);   // inside
-  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -20, -60, o), 0.3);    // at the bound
-  EXPECT_DOUBLE_EQ(Interface::motor_output(m, 10, -60, o), 0.3);     // past: clamped
-  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -20, -20, o), 0.0);    // both sides cancel
+  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -70, -90, o), 0.0);   // below: clamped to 0
+  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -40, -60, o), 0.15);  // inside
+  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -20, -60, o), 0.3);   // at the bound
+  EXPECT_DOUBLE_EQ(Interface::motor_output(m, 10, -60, o), 0.3);    // past: clamped
+  EXPECT_DOUBLE_EQ(Interface::motor_output(m, -20, -20, o), 0.0);   // both sides cancel
   EXPECT_DOUBLE_EQ(Interface::motor_output(m, -60, -30, o), -0.225);
 }
 
@@ -86,9 +86,9 @@ TEST(Interface, EncodeDecodeOrderAndValidation) {
   std::vector<double> action(1);
   io.decode(std::vector<double>{0, 0, 0, -40, -60}, action);
   EXPECT_DOUBLE_EQ(action[0], 0.5);
-  EXPECT_THROW(Interface({a}, {m}, {}, 0, 1), Error);   // observation 0 does not exist
+  EXPECT_THROW(Interface({a}, {m}, {}, 0, 1), Error);     // observation 0 does not exist
   EXPECT_THROW(Interface({a, a}, {m}, {}, 1, 1), Error);  // one neuron driven twice
-  EXPECT_THROW(Interface({a}, {m}, {}, 1, 0), Error);   // action 0 does not exist
+  EXPECT_THROW(Interface({a}, {m}, {}, 1, 0), Error);     // action 0 does not exist
 }
 
 }  // namespace

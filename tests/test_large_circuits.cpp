@@ -1,6 +1,7 @@
 // Loading is linear in the size of the file: 100,000-neuron circuits in both formats load,
 // and name lookup and the duplicate checks still work at that size. (Timings are measured by
 // hand, never asserted: see docs/guarantees.md.)
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -10,6 +11,8 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -33,10 +36,9 @@ TEST(LargeCircuit, BnnWithOneHundredThousandNeurons) {
   EXPECT_EQ(c.synapses()[kNeurons - 2].source, kNeurons - 2);
   EXPECT_EQ(c.synapses()[kNeurons - 2].target, kNeurons - 1);
   const auto duplicate = error_of([&] { parse_bnn(text + "gj 7 5 1\n", "big.bnn"); });
-  EXPECT_NE(duplicate.find(
-                fmt::format("big.bnn:{}: duplicate gap junction between N7 and N5", kNeurons + 2)),
-            std::string::npos)
-      << duplicate;
+  EXPECT_THAT(
+      duplicate,
+      HasSubstr(fmt::format("big.bnn:{}: duplicate gap junction between N7 and N5", kNeurons + 2)));
 }
 
 TEST(LargeCircuit, NcpWithOneHundredThousandNeurons) {
@@ -55,9 +57,9 @@ TEST(LargeCircuit, NcpWithOneHundredThousandNeurons) {
   EXPECT_EQ(c.synapses()[kNeurons - 2].target, kNeurons - 1);
   EXPECT_EQ(parse_ncp(format_ncp(c), "again.ncp").parameters(), c.parameters());
   const auto name = error_of([&] { parse_ncp(text + "neuron n77777 inter\n", "big.ncp"); });
-  EXPECT_NE(name.find("duplicate neuron name 'n77777'"), std::string::npos) << name;
+  EXPECT_THAT(name, HasSubstr("duplicate neuron name 'n77777'"));
   const auto synapse = error_of([&] { parse_ncp(text + "inhibitory n4 n5 w=1\n", "big.ncp"); });
-  EXPECT_NE(synapse.find("duplicate synapse between n4 and n5"), std::string::npos) << synapse;
+  EXPECT_THAT(synapse, HasSubstr("duplicate synapse between n4 and n5"));
 }
 
 TEST(LargeCircuit, RenamingKeepsTheNameIndex) {
@@ -68,8 +70,8 @@ TEST(LargeCircuit, RenamingKeepsTheNameIndex) {
   Neuron n;
   n.name = "N42";  // free again
   EXPECT_EQ(c.add_neuron(n), kNeurons);
-  EXPECT_NE(error_of([&] { c.rename_neuron(0, "FORTY_TWO"); }).find("duplicate neuron name"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { c.rename_neuron(0, "FORTY_TWO"); }),
+              HasSubstr("duplicate neuron name"));
   const Circuit copy = c;
   EXPECT_EQ(copy.find("N42"), kNeurons);
 }

@@ -1,5 +1,6 @@
 // Every error is one line of printable text, and names that the file formats cannot carry are
 // refused where they enter (issue 15, item 10).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,6 +11,8 @@
 #include "ncp/report.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -68,10 +71,9 @@ TEST(Messages, UsageErrorsAreOneLine) {
     ASSERT_FALSE(r.err.empty()) << args;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
     EXPECT_TRUE(r.err.starts_with("ncp: error: ")) << r.err;
-    EXPECT_NE(r.err.find("--help"), std::string::npos) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("--help"));
   }
-  EXPECT_NE(test::run_cli("run mountaincar-gym --bogus").err.find("see `ncp run --help`"),
-            std::string::npos);
+  EXPECT_THAT(test::run_cli("run mountaincar-gym --bogus").err, HasSubstr("see `ncp run --help`"));
   EXPECT_EQ(test::run_cli("--help").exit_code, 0);  // help is no error
 }
 
@@ -99,8 +101,7 @@ TEST(NeuronNames, NamesTheFormatsCannotCarryAreRefused) {
   }
   Circuit c;
   c.add_neuron({"A", Role::inter, 0.05, 1, -70, {}});
-  EXPECT_NE(error_of([&] { c.rename_neuron(0, "D,VA"); }).find("neuron name 'D,VA'"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { c.rename_neuron(0, "D,VA"); }), HasSubstr("neuron name 'D,VA'"));
   EXPECT_EQ(error_of([] { parse_ncp("ncp-circuit 1\nneuron \"A\" inter\n", "q.ncp"); }),
             "q.ncp:2: neuron name '\"A\"' cannot be written to circuit and trace files: use "
             "letters, digits and _ - . : + ( ) [ ] / @ only");
@@ -109,8 +110,8 @@ TEST(NeuronNames, NamesTheFormatsCannotCarryAreRefused) {
 TEST(NeuronNames, ACircuitNameThatCannotBeReadBackIsRefused) {
   Circuit c = load_circuit("tw");
   c.name = "two words";
-  EXPECT_NE(error_of([&] { format_ncp(c); }).find("circuit name 'two words' cannot be written"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { format_ncp(c); }),
+              HasSubstr("circuit name 'two words' cannot be written"));
   c.name = "tw#2";
   EXPECT_NE(error_of([&] { format_ncp(c); }), "no error");
 }
@@ -127,10 +128,10 @@ TEST(NeuronNames, TraceColumnsMustBeValidDistinctNames) {
               report::parse_trace("step,obs0,action0,reward,training_reward,A,A\n" + row, "t.csv");
             }),
             "t.csv:1: column 7: neuron 'A' appears twice");
-  EXPECT_NE(error_of([&] {
-              report::parse_trace("step,obs0,action0,reward,training_reward,A,\n" + row, "t.csv");
-            }).find("a neuron needs a name"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] {
+                report::parse_trace("step,obs0,action0,reward,training_reward,A,\n" + row, "t.csv");
+              }),
+              HasSubstr("a neuron needs a name"));
   EXPECT_NO_THROW(
       report::parse_trace("step,obs0,action0,reward,training_reward,A,B\n" + row, "t.csv"));
 }
@@ -149,7 +150,7 @@ TEST(CircuitValues, AddRefusesNonFiniteAndNegativeValues) {
   for (const double w : {nan, inf, -inf, -0.5}) {
     Circuit c = circuit();
     const auto message = error_of([&] { c.add_synapse({0, 1, SynapseKind::excitatory, w, 0.1}); });
-    EXPECT_NE(message.find("weight of synapse S -> M"), std::string::npos) << w << message;
+    EXPECT_THAT(message, HasSubstr("weight of synapse S -> M")) << w << message;
     EXPECT_EQ(c.synapses().size(), 0u);
     EXPECT_NE(error_of([&] {
                 c.add_synapse({0, 1, SynapseKind::gap_junction, w, 0.1});
@@ -158,10 +159,10 @@ TEST(CircuitValues, AddRefusesNonFiniteAndNegativeValues) {
   }
   for (const double sigma : {nan, inf, 0.0, -0.1}) {
     Circuit c = circuit();
-    EXPECT_NE(error_of([&] {
-                c.add_synapse({0, 1, SynapseKind::inhibitory, 1, sigma});
-              }).find("sigma of synapse S -> M"),
-              std::string::npos);
+    EXPECT_THAT(error_of([&] {
+                  c.add_synapse({0, 1, SynapseKind::inhibitory, 1, sigma});
+                }),
+                HasSubstr("sigma of synapse S -> M"));
   }
   Circuit c = circuit();
   EXPECT_NO_THROW(c.add_synapse({0, 1, SynapseKind::excitatory, 0.0, 0.1}));
@@ -174,7 +175,7 @@ TEST(CircuitValues, AddRefusesNonFiniteAndNegativeValues) {
                                                                   {&Neuron::vleak, -inf}}) {
     Neuron n{"X", Role::inter, 0.05, 1, -70, {}};
     n.*field = value;
-    EXPECT_NE(error_of([&] { c.add_neuron(n); }).find("of X is"), std::string::npos) << value;
+    EXPECT_THAT(error_of([&] { c.add_neuron(n); }), HasSubstr("of X is")) << value;
   }
 }
 

@@ -1,5 +1,6 @@
 // MountainCarContinuous-v0 against the closed form of tasks.md section 2, and the reference
 // circuit's measured performance.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -8,6 +9,8 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/rollout.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -136,7 +139,7 @@ TEST(CliRun, BadInputGivesOneLineAndNonzeroExit) {
   for (const auto& c : cases) {
     const auto r = test::run_cli(c.args);
     EXPECT_NE(r.exit_code, 0) << c.args;
-    EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args << ": " << r.err;
   }
 }
 

@@ -1,5 +1,6 @@
 // A nan or inf from an environment (observation or reward) is an error naming the step, in the
 // single-episode loop and in the batched engine alike; it used to give a finite-looking return.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +11,8 @@
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -61,15 +64,15 @@ TEST(NonFiniteSteps, AnEnvironmentsNanOrInfIsAnErrorNamingTheStep) {
     };
     const Evaluator evaluator(task, circuit, factory);
     const auto single = error_of([&] { evaluator.episode(7); });
-    EXPECT_NE(single.find(c.expected), std::string::npos) << single;
+    EXPECT_THAT(single, HasSubstr(c.expected));
     EXPECT_TRUE(single.starts_with("faulty: step ")) << single;
     const auto reference = error_of([&] { evaluator.reference_episode(7); });
-    EXPECT_NE(reference.find(c.expected), std::string::npos) << reference;
+    EXPECT_THAT(reference, HasSubstr(c.expected));
     // The batched engine, several lanes at once.
     const std::vector<std::uint64_t> seeds{1, 2, 7, 4, 5};
     const auto batched = error_of([&] { evaluator.episodes(seeds); });
-    EXPECT_NE(batched.find(c.expected.substr(0, 7)), std::string::npos) << batched;
-    EXPECT_NE(batched.find(c.expected.substr(c.expected.find(':'))), std::string::npos) << batched;
+    EXPECT_THAT(batched, HasSubstr(c.expected.substr(0, 7)));
+    EXPECT_THAT(batched, HasSubstr(c.expected.substr(c.expected.find(':'))));
   }
   // Finite values run as before.
   const EnvironmentFactory fine = [] { return std::make_unique<FaultyEnvironment>(-1, 0, false); };

@@ -1,10 +1,13 @@
 // ncp simulate --observations: a header is a first row of names; nan and inf are errors
 // naming their line, never a silently dropped row.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -19,28 +22,27 @@ TEST(ObservationCsv, NanOrInfOnTheFirstLineIsAnErrorNotAHeader) {
   test::TempDir dir;
   const auto nan = simulate(dir, "0.1,nan\n0.2,0.3\n");
   EXPECT_NE(nan.exit_code, 0);
-  EXPECT_NE(nan.err.find("obs.csv:1: 'nan' is not a finite number"), std::string::npos) << nan.err;
+  EXPECT_THAT(nan.err, HasSubstr("obs.csv:1: 'nan' is not a finite number"));
   const auto inf = simulate(dir, "-inf,0.1\n0.2,0.3\n");
   EXPECT_NE(inf.exit_code, 0);
-  EXPECT_NE(inf.err.find("obs.csv:1: '-inf' is not a finite number"), std::string::npos) << inf.err;
+  EXPECT_THAT(inf.err, HasSubstr("obs.csv:1: '-inf' is not a finite number"));
 }
 
 TEST(ObservationCsv, NanOrInfInALaterRowNamesItsLine) {
   test::TempDir dir;
   const auto r = simulate(dir, "position,velocity\n0.1,0.2\n0.3,INF\n");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("obs.csv:3: 'INF' is not a finite number"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("obs.csv:3: 'INF' is not a finite number"));
   const auto huge = simulate(dir, "position,velocity\n0.1,1e999\n");
   EXPECT_NE(huge.exit_code, 0);
-  EXPECT_NE(huge.err.find("obs.csv:2: '1e999' is out of a double's range"), std::string::npos)
-      << huge.err;
+  EXPECT_THAT(huge.err, HasSubstr("obs.csv:2: '1e999' is out of a double's range"));
 }
 
 TEST(ObservationCsv, AFirstRowMixingNumbersAndNamesIsAnError) {
   test::TempDir dir;
   const auto r = simulate(dir, "0.1,velocity\n0.2,0.3\n");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("obs.csv:1: not a row of numbers"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("obs.csv:1: not a row of numbers"));
 }
 
 TEST(ObservationCsv, AHeaderOfNamesIsSkippedAndNumericFirstRowsAreData) {

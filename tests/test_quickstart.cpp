@@ -1,5 +1,6 @@
 // The README's main command path (scripts/demo.sh, called by scripts/quickstart.sh after the
 // build) on the default task, with a tiny budget.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -7,6 +8,8 @@
 #include <iterator>
 
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 TEST(Quickstart, DemoTrainsAndShowsTheResult) {
   ncp::test::TempDir dir;
@@ -18,17 +21,16 @@ TEST(Quickstart, DemoTrainsAndShowsTheResult) {
   ASSERT_EQ(std::system(command.c_str()), 0);
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("success rate"), std::string::npos) << text;
-  EXPECT_NE(text.find("parking: 1 episodes"), std::string::npos) << text;
-  EXPECT_NE(text.find("== what was learned =="), std::string::npos) << text;
-  EXPECT_NE(text.find("Untrained, the circuit's mean return is -47.058"), std::string::npos)
-      << text;
+  EXPECT_THAT(text, HasSubstr("success rate"));
+  EXPECT_THAT(text, HasSubstr("parking: 1 episodes"));
+  EXPECT_THAT(text, HasSubstr("== what was learned =="));
+  EXPECT_THAT(text, HasSubstr("Untrained, the circuit's mean return is -47.058"));
   // Three iterations cannot solve it, and the demo says so in plain words.
-  EXPECT_NE(text.find("not solved yet"), std::string::npos) << text;
-  EXPECT_NE(text.find("circuit parking"), std::string::npos) << text;
+  EXPECT_THAT(text, HasSubstr("not solved yet"));
+  EXPECT_THAT(text, HasSubstr("circuit parking"));
   for (const char* file : {"best.ncp", "best-episode.gif", "best-activity.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "run" / file)) << file;
-    EXPECT_NE(text.find((dir / "run" / file).string()), std::string::npos) << file;
+    EXPECT_THAT(text, HasSubstr((dir / "run" / file).string())) << file;
   }
   // Running it again continues the same run instead of failing.
   ASSERT_EQ(std::system(command.c_str()), 0);

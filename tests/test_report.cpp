@@ -1,6 +1,7 @@
 // The report module: the analysis behind the figures by hand, and `ncp reproduce` / `ncp plot`
 // end to end, checking that every picture is a decodable PNG/SVG/GIF and every table has its
 // columns.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,8 @@
 #include "ncp/error.hpp"
 #include "ncp/report.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -61,8 +64,8 @@ bool has_python() {
 void expect_svg(const fs::path& path) {
   SCOPED_TRACE(path.string());
   const auto text = slurp(path);
-  EXPECT_NE(text.find("<svg"), std::string::npos);
-  EXPECT_NE(text.rfind("</svg>"), std::string::npos);
+  EXPECT_THAT(text, HasSubstr("<svg"));
+  EXPECT_THAT(text, HasSubstr("</svg>"));
   if (has_python()) {
     const auto command =
         "/usr/bin/python3 -c \"import sys, xml.etree.ElementTree as E; "
@@ -174,7 +177,7 @@ TEST(Report, TraceRoundTripAndErrors) {
     report::read_trace(dir / "bad.csv");
     FAIL() << "a short row was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:2"), std::string::npos) << e.what();
+    EXPECT_THAT(std::string(e.what()), HasSubstr("bad.csv:2")) << e.what();
   }
   test::write_file(dir / "other.csv", "iteration,objective\n1,2\n");
   EXPECT_THROW(report::read_trace(dir / "other.csv"), Error);
@@ -198,7 +201,7 @@ TEST(Report, MissingGnuplotNamesThePackage) {
     none.require_gnuplot();
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("gnuplot-nox"), std::string::npos);
+    EXPECT_THAT(std::string(e.what()), HasSubstr("gnuplot-nox"));
   }
   test::TempDir dir;
   EXPECT_THROW(report::plot_wiring(none, load_circuit("tw"), dir / "wiring"), Error);
@@ -233,10 +236,10 @@ TEST(CliPlot, DrawsUserFigures) {
   r = test::run_cli("plot activity parking --trace " + (dir / "trace.csv").string() + " --out " +
                     (dir / "x").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("another circuit"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("another circuit"));
   r = test::run_cli("plot curves " + dir.path().string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("not a run directory"), std::string::npos) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("not a run directory"));
 }
 
 TEST(CliReproduce, TinyBudgetProducesEveryPictureAndTable) {
@@ -249,21 +252,21 @@ TEST(CliReproduce, TinyBudgetProducesEveryPictureAndTable) {
   ASSERT_EQ(ok.exit_code, 0) << ok.out << ok.err;
   const auto html = slurp(out / "report.html");
   EXPECT_EQ(html.substr(0, 15), "<!DOCTYPE html>");
-  EXPECT_NE(html.find("</html>"), std::string::npos);
-  EXPECT_NE(html.find("Table 2"), std::string::npos);
+  EXPECT_THAT(html, HasSubstr("</html>"));
+  EXPECT_THAT(html, HasSubstr("Table 2"));
   expect_csv_header(out / "table2.csv", "task,agents,iterations,success_rate,final_mean", 1);
-  EXPECT_NE(slurp(out / "table2.json").find("\"paper\""), std::string::npos);
+  EXPECT_THAT(slurp(out / "table2.json"), HasSubstr("\"paper\""));
 
   const auto builtin = builtin_task_names();
   int tasks = 0;
   for (const auto& task : report::paper_tasks()) {
     if (std::find(builtin.begin(), builtin.end(), task) == builtin.end()) {
-      EXPECT_NE(ok.out.find("task '" + task + "' skipped"), std::string::npos);
+      EXPECT_THAT(ok.out, HasSubstr("task '" + task + "' skipped"));
       continue;
     }
     ++tasks;
     SCOPED_TRACE(task);
-    EXPECT_NE(html.find("id=\"" + task + "\""), std::string::npos);
+    EXPECT_THAT(html, HasSubstr("id=\"" + task + "\""));
     const auto t = out / task;
     expect_csv_header(t / "curves.csv", "iteration,median,min,max,agent0,agent1\n", 2);
     expect_csv_header(t / "best/trace.csv", "step,obs0,", 1);
@@ -294,7 +297,7 @@ TEST(CliReproduce, TinyBudgetProducesEveryPictureAndTable) {
       ++images;
     EXPECT_GE(images, static_cast<std::size_t>(5 * tasks));
   } else {
-    EXPECT_NE(ok.out.find("gnuplot-nox"), std::string::npos);
+    EXPECT_THAT(ok.out, HasSubstr("gnuplot-nox"));
   }
 }
 
@@ -314,10 +317,10 @@ TEST(CliReproduce, WithoutToolsWritesTheDataAndSaysWhatToInstall) {
                                (dir / "out").string());
   ::setenv("PATH", saved.c_str(), 1);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("install the Debian package gnuplot-nox"), std::string::npos) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("install the Debian package gnuplot-nox"));
   const auto html = slurp(dir / "out/report.html");
-  EXPECT_NE(html.find("gnuplot-nox"), std::string::npos);
-  EXPECT_NE(html.find("ffmpeg"), std::string::npos);
+  EXPECT_THAT(html, HasSubstr("gnuplot-nox"));
+  EXPECT_THAT(html, HasSubstr("ffmpeg"));
   expect_csv_header(dir / "out/parking/best/activity.csv", "step,obs0,", 1);
   expect_csv_header(dir / "out/parking/curves.csv", "iteration,median,min,max", 1);
   EXPECT_FALSE(fs::exists(dir / "out/parking/best/activity.png"));

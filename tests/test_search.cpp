@@ -1,5 +1,6 @@
 // The trainer: Algorithm 1's rules, thread-count invariance, resume equivalence.
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -13,6 +14,8 @@
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -378,8 +381,8 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   const auto expect_refused = [&](const std::string& text, const std::string& expected) {
     test::write_file(file, text);
     const auto message = test::error_of([&] { train(task, load_circuit("tw"), o); });
-    EXPECT_NE(message.find(file.string() + ": corrupt checkpoint"), std::string::npos) << message;
-    EXPECT_NE(message.find(expected), std::string::npos) << message;
+    EXPECT_THAT(message, HasSubstr(file.string() + ": corrupt checkpoint"));
+    EXPECT_THAT(message, HasSubstr(expected));
   };
   // One changed digit of theta, checksum left as it was.
   auto flipped = original;
@@ -436,14 +439,14 @@ TEST(Train, RefusesBadSettingsBeforeWork) {
   EXPECT_THROW(train(task, load_circuit("tw"), o), Error);  // different seed
   o.seed = 1;
   const Task other_method = small_task({"search.method=restarts"});
-  EXPECT_NE(test::error_of([&] { train(other_method, load_circuit("tw"), o); }).find("method"),
-            std::string::npos);
+  EXPECT_THAT(test::error_of([&] { train(other_method, load_circuit("tw"), o); }),
+              HasSubstr("method"));
   // Any resolved setting counts, not only the few that run.json used to record; each differing
   // key is named (issue: a resume with another horizon and dt ran on silently).
   const Task changed = small_task({"horizon=100", "model.dt=0.02"});
   const auto message = test::error_of([&] { train(changed, load_circuit("tw"), o); });
-  EXPECT_NE(message.find("horizon (150 then, 100 now)"), std::string::npos) << message;
-  EXPECT_NE(message.find("model.dt (0.01 then, 0.02 now)"), std::string::npos) << message;
+  EXPECT_THAT(message, HasSubstr("horizon (150 then, 100 now)"));
+  EXPECT_THAT(message, HasSubstr("model.dt (0.01 then, 0.02 now)"));
   EXPECT_NO_THROW(train(task, load_circuit("tw"), o));  // the same settings resume
   TrainOptions fresh;
   fresh.out_dir = dir / "none";
@@ -476,15 +479,15 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   const auto again =
       test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
   EXPECT_NE(again.exit_code, 0);
-  EXPECT_NE(again.err.find("holds another run"), std::string::npos) << again.err;
+  EXPECT_THAT(again.err, HasSubstr("holds another run"));
   const auto zero = test::run_cli(common + "--agents 0");
   EXPECT_NE(zero.exit_code, 0);
   const auto bad_k = test::run_cli("train mountaincar-gym --set objective.filter=21");
   EXPECT_NE(bad_k.exit_code, 0);
-  EXPECT_NE(bad_k.err.find("cannot exceed"), std::string::npos) << bad_k.err;
+  EXPECT_THAT(bad_k.err, HasSubstr("cannot exceed"));
   const auto unwritable = test::run_cli(common + "--iterations 1 --out /proc/ncp-run");
   EXPECT_NE(unwritable.exit_code, 0);
-  EXPECT_NE(unwritable.err.find("cannot create directory"), std::string::npos) << unwritable.err;
+  EXPECT_THAT(unwritable.err, HasSubstr("cannot create directory"));
 }
 
 }  // namespace

@@ -114,17 +114,17 @@ std::vector<std::vector<double>> gap_run(GapJunctionMode mode) {
 
 TEST(Solver, GapJunctionBidirectional) {
   const auto v = gap_run(GapJunctionMode::bidirectional);
-  EXPECT_NEAR(v[0][0], (5 * -70.0 + 0 - 70.0) / 7, 1e-12);      // -60
-  EXPECT_NEAR(v[0][1], (5 * -70.0 - 70 - 70.0) / 7, 1e-12);     // -70
-  EXPECT_NEAR(v[1][0], (5 * -60.0 + 0 - 70.0) / 7, 1e-12);      // -52.857
-  EXPECT_NEAR(v[1][1], (5 * -70.0 - 70 - 60.0) / 7, 1e-12);     // -68.571
+  EXPECT_NEAR(v[0][0], (5 * -70.0 + 0 - 70.0) / 7, 1e-12);   // -60
+  EXPECT_NEAR(v[0][1], (5 * -70.0 - 70 - 70.0) / 7, 1e-12);  // -70
+  EXPECT_NEAR(v[1][0], (5 * -60.0 + 0 - 70.0) / 7, 1e-12);   // -52.857
+  EXPECT_NEAR(v[1][1], (5 * -70.0 - 70 - 60.0) / 7, 1e-12);  // -68.571
 }
 
 TEST(Solver, GapJunctionOneSidedAsTheOriginalCode) {
   const auto v = gap_run(GapJunctionMode::one_sided);
-  EXPECT_NEAR(v[0][0], (5 * -70.0 + 0) / 6, 1e-12);             // -58.333: A feels nothing
-  EXPECT_NEAR(v[0][1], (5 * -70.0 - 70 - 70.0) / 7, 1e-12);     // -70
-  EXPECT_NEAR(v[1][0], (5 * (-350.0 / 6)) / 6, 1e-12);          // -48.611
+  EXPECT_NEAR(v[0][0], (5 * -70.0 + 0) / 6, 1e-12);               // -58.333: A feels nothing
+  EXPECT_NEAR(v[0][1], (5 * -70.0 - 70 - 70.0) / 7, 1e-12);       // -70
+  EXPECT_NEAR(v[1][0], (5 * (-350.0 / 6)) / 6, 1e-12);            // -48.611
   EXPECT_NEAR(v[1][1], (5 * -70.0 - 70 - 350.0 / 6) / 7, 1e-12);  // -68.333
 }
 

@@ -51,8 +51,8 @@ std::string slurp(const std::filesystem::path& path) {
 CommandResult run_cli(const std::string& args) {
   TempDir dir;
   const auto out = dir / "stdout", err = dir / "stderr";
-  const std::string command = std::string(NCP_CLI) + " " + args + " </dev/null >" + out.string() +
-                              " 2>" + err.string();
+  const std::string command =
+      std::string(NCP_CLI) + " " + args + " </dev/null >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return {code, slurp(out), slurp(err)};

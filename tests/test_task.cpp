@@ -1,4 +1,5 @@
 // Task files: the built-in preset, overrides, and errors naming the file and key.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -6,6 +7,8 @@
 #include "ncp/error.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
+
+using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -73,11 +76,9 @@ TEST(Task, SearchMethodIsReadAndChecked) {
   EXPECT_FALSE(load_task("parking").search.reevaluate);  // deterministic: the original skips it
   EXPECT_TRUE(load_task("mountaincar-gym").search.reevaluate);
   const std::vector<std::string> bad{"search.method=annealing"};
-  EXPECT_NE(error_of([&] { load_task("parking", bad); }).find("search.method' must be"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { load_task("parking", bad); }), HasSubstr("search.method' must be"));
   const std::vector<std::string> over{"search.w.over_cap=20"};
-  EXPECT_NE(error_of([&] { load_task("mountaincar-gym", over); }).find("[search.w]"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { load_task("mountaincar-gym", over); }), HasSubstr("[search.w]"));
 }
 
 // nan and inf are valid TOML numbers but no valid setting (issue: they reached best.ncp).
@@ -88,7 +89,7 @@ TEST(Task, NonFiniteNumbersAreRefusedNamingTheKey) {
     for (const std::string value : {"nan", "inf", "-inf"}) {
       const std::vector<std::string> set{key + "=" + value};
       const auto message = error_of([&] { load_task("invpend-roboschool", set); });
-      EXPECT_NE(message.find("'" + key + "' must be a finite number"), std::string::npos)
+      EXPECT_THAT(message, HasSubstr("'" + key + "' must be a finite number"))
           << key << "=" << value << ": " << message;
     }
   }
@@ -120,7 +121,7 @@ TEST(Task, EveryNumberHasAFiniteRange) {
   for (const auto& c : cases) {
     const std::vector<std::string> set{c.set};
     const auto message = error_of([&] { load_task("invpend-roboschool", set); });
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.set << ": " << message;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << c.set << ": " << message;
   }
 }
 
@@ -174,11 +175,10 @@ TEST(Task, OverridesChangeKeysBeforeValidation) {
   EXPECT_EQ(t.objective.filter, 5);
   EXPECT_EQ(t.search.schedule[0].start, 8);
   const std::vector<std::string> bad{"objective.filter=50"};
-  EXPECT_NE(error_of([&] { load_task("mountaincar-gym", bad); }).find("cannot exceed"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { load_task("mountaincar-gym", bad); }), HasSubstr("cannot exceed"));
   const std::vector<std::string> malformed{"objective.filter"};
-  EXPECT_NE(error_of([&] { load_task("mountaincar-gym", malformed); }).find("expected KEY=VALUE"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { load_task("mountaincar-gym", malformed); }),
+              HasSubstr("expected KEY=VALUE"));
 }
 
 TEST(Task, ErrorsNameTheFileAndKey) {
@@ -199,13 +199,11 @@ TEST(Task, ErrorsNameTheFileAndKey) {
   };
   for (const auto& c : cases) {
     const auto message = error_of([&] { parse_task(c.text, "t.toml"); });
-    EXPECT_NE(message.find(c.expected), std::string::npos) << "got: " << message;
+    EXPECT_THAT(message, HasSubstr(c.expected)) << "got: " << message;
   }
   const auto unknown = error_of([] { load_task("no-such-task"); });
-  EXPECT_NE(unknown.find("no-such-task: no such task file or built-in task (built-ins: "),
-            std::string::npos)
-      << unknown;
-  EXPECT_NE(unknown.find("mountaincar-gym"), std::string::npos) << unknown;
+  EXPECT_THAT(unknown, HasSubstr("no-such-task: no such task file or built-in task (built-ins: "));
+  EXPECT_THAT(unknown, HasSubstr("mountaincar-gym"));
 }
 
 TEST(Task, InterfaceResolvesNeuronNames) {
@@ -215,8 +213,7 @@ TEST(Task, InterfaceResolvesNeuronNames) {
   n.name = "ONLY";
   c.add_neuron(n);
   const auto env = make_environment(t.environment);
-  EXPECT_NE(error_of([&] { make_interface(t, c, *env); }).find("has no neuron 'PLM'"),
-            std::string::npos);
+  EXPECT_THAT(error_of([&] { make_interface(t, c, *env); }), HasSubstr("has no neuron 'PLM'"));
 }
 
 }  // namespace

@@ -43,7 +43,8 @@ void expect_same_run(const std::filesystem::path& a, const std::filesystem::path
   ASSERT_EQ(sa["per_agent"].size(), sb["per_agent"].size());
   for (std::size_t i = 0; i < sa["per_agent"].size(); ++i) {
     EXPECT_EQ(sa["per_agent"][i]["final_mean"], sb["per_agent"][i]["final_mean"]);
-    EXPECT_EQ(sa["per_agent"][i]["average_over_training"], sb["per_agent"][i]["average_over_training"]);
+    EXPECT_EQ(sa["per_agent"][i]["average_over_training"],
+              sb["per_agent"][i]["average_over_training"]);
     EXPECT_EQ(sa["per_agent"][i]["environment_steps"], sb["per_agent"][i]["environment_steps"]);
     const auto name = "agent-0" + std::to_string(i) + "/circuit.ncp";
     EXPECT_EQ(read_text_file(a / name), read_text_file(b / name));
@@ -54,7 +55,9 @@ class Interrupt : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     reference_ = new test::TempDir;
-    ASSERT_EQ(std::system((kTrain + " --out " + (*reference_ / "run").string() + " >/dev/null").c_str()), 0);
+    ASSERT_EQ(
+        std::system((kTrain + " --out " + (*reference_ / "run").string() + " >/dev/null").c_str()),
+        0);
   }
   static void TearDownTestSuite() { delete reference_; }
   static test::TempDir* reference_;
