@@ -18,7 +18,13 @@ namespace {
 // The nodes `--set KEY=VALUE` put into the document, by the "--set KEY" that put them there:
 // an error in such a value names the option, not the task file (which does not hold it).
 using OverrideSources = std::unordered_map<const toml::node*, std::string>;
-thread_local const OverrideSources* t_override_sources = nullptr;
+
+// Where the values being read came from: the file, and the `--set` options that replaced some
+// of its nodes (an error about such a node names the option, not the file).
+struct Origin {
+  std::string file;
+  const OverrideSources* overrides = nullptr;
+};
 
 // Limits of the task's numbers (docs/task-format.md "Ranges"): wide enough for every sensible
 // task, narrow enough that no value overflows or makes a run hang.
@@ -35,15 +41,14 @@ constexpr int kMaxAgents = 10'000;             // search.agents
 constexpr int kMaxIterations = 1'000'000'000;  // iterations, stall_limit, intervals
 constexpr int kMaxCount = 100'000;             // perturbation counts per kind
 
-// Reads one TOML table strictly: every key must be consumed, required keys must exist,
-// and every error names the file, line and dotted key.
+// Reads one TOML table strictly: required keys must exist, every error names the file, line
+// and dotted key, and `refuse_unread_keys` (read_table calls it) refuses what was not read.
 class TableReader {
  public:
-  TableReader(const toml::table& table, std::string source, std::string prefix)
-      : table_(table), source_(std::move(source)), prefix_(std::move(prefix)) {}
+  TableReader(const toml::table& table, const Origin& origin, std::string prefix)
+      : table_(table), origin_(origin), prefix_(std::move(prefix)) {}
 
-  ~TableReader() noexcept(false) {
-    if (std::uncaught_exceptions() > 0) return;
+  void refuse_unread_keys() const {
     for (const auto& [key, node] : table_)
       if (!used_.count(std::string(key.str())))
         fail(node, fmt::format("unknown key '{}'", path(key.str())));
@@ -109,21 +114,21 @@ class TableReader {
   std::string path(std::string_view key) const {
     return prefix_.empty() ? std::string(key) : fmt::format("{}.{}", prefix_, key);
   }
-  const std::string& source() const { return source_; }
+  const Origin& origin() const { return origin_; }
   [[noreturn]] void fail(const toml::node& node, const std::string& message) const {
-    if (const auto* sources = t_override_sources) {
+    if (const auto* sources = origin_.overrides) {
       if (const auto it = sources->find(&node); it != sources->end())
         throw Error(fmt::format("{}: {}", it->second, message));
     }
     const auto line = node.source().begin.line;
-    if (line > 0) throw Error(fmt::format("{}:{}: {}", source_, line, message));
-    throw Error(fmt::format("{}: {}", source_, message));
+    if (line > 0) throw Error(fmt::format("{}:{}: {}", origin_.file, line, message));
+    throw Error(fmt::format("{}: {}", origin_.file, message));
   }
   // An error about several keys together: names the `--set` that gave one of them, else the
   // line of the first one there is, else the table.
   [[noreturn]] void fail_on(std::initializer_list<std::string_view> keys,
                             const std::string& message) const {
-    if (const auto* sources = t_override_sources)
+    if (const auto* sources = origin_.overrides)
       for (const auto key : keys)
         if (const auto* node = table_.get(key); node && sources->contains(node))
           fail(*node, message);
@@ -161,10 +166,18 @@ class TableReader {
   }
 
   const toml::table& table_;
-  std::string source_;
+  const Origin& origin_;
   std::string prefix_;
   std::set<std::string> used_;
 };
+
+// Reads `table` with `body(reader)`, then refuses every key the body did not read.
+template <typename Body>
+void read_table(const toml::table& table, const Origin& origin, std::string prefix, Body&& body) {
+  TableReader reader(table, origin, std::move(prefix));
+  body(reader);
+  reader.refuse_unread_keys();
+}
 
 // `bound = b` (symmetric) or `lower`/`upper`.
 std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
@@ -225,120 +238,120 @@ void read_search(TableReader& r, Task& task) {
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto kind = std::string(to_string(static_cast<ParameterKind>(k)));
     if (!r.has(kind)) continue;
-    TableReader kr(r.table(kind), r.source(), r.path(kind));
-    auto& sched = s.schedule[k];
-    sched.std_low = kr.get_number("std_low", sched.std_low, 0, kMaxSearchStd);
-    sched.std_high = kr.get_number("std_high", sched.std_high, 0, kMaxSearchStd);
-    sched.start = kr.get_at_least("start", sched.start, 0, kMaxCount);
-    sched.floor = kr.get_at_least("floor", sched.floor, 0, kMaxCount);
-    sched.cap = kr.get_at_least("cap", sched.cap, 0, kMaxCount);
-    sched.over_cap = kr.get_at_least("over_cap", sched.over_cap, -1, kMaxCount);
-    auto& sb = s.symmetry_breaking[k];
-    sb.count = kr.get_at_least("symmetry_count", sb.count, 0, kMaxCount);
-    sb.std = kr.get_number("symmetry_std", sb.std, 0, kMaxSearchStd);
-    if (!(sched.std_low <= sched.std_high) || sched.floor > sched.cap ||
-        sched.start < sched.floor || sched.start > sched.cap ||
-        (sched.over_cap != -1 && (sched.over_cap < sched.floor || sched.over_cap > sched.cap)))
-      kr.fail_on({"std_low", "std_high", "start", "floor", "cap", "over_cap"},
-                 fmt::format("[{}]: need std_low <= std_high, floor <= start <= cap, "
-                             "floor <= over_cap <= cap (or -1)",
-                             r.path(kind)));
+    read_table(r.table(kind), r.origin(), r.path(kind), [&](TableReader& kr) {
+      auto& sched = s.schedule[k];
+      sched.std_low = kr.get_number("std_low", sched.std_low, 0, kMaxSearchStd);
+      sched.std_high = kr.get_number("std_high", sched.std_high, 0, kMaxSearchStd);
+      sched.start = kr.get_at_least("start", sched.start, 0, kMaxCount);
+      sched.floor = kr.get_at_least("floor", sched.floor, 0, kMaxCount);
+      sched.cap = kr.get_at_least("cap", sched.cap, 0, kMaxCount);
+      sched.over_cap = kr.get_at_least("over_cap", sched.over_cap, -1, kMaxCount);
+      auto& sb = s.symmetry_breaking[k];
+      sb.count = kr.get_at_least("symmetry_count", sb.count, 0, kMaxCount);
+      sb.std = kr.get_number("symmetry_std", sb.std, 0, kMaxSearchStd);
+      if (!(sched.std_low <= sched.std_high) || sched.floor > sched.cap ||
+          sched.start < sched.floor || sched.start > sched.cap ||
+          (sched.over_cap != -1 && (sched.over_cap < sched.floor || sched.over_cap > sched.cap)))
+        kr.fail_on({"std_low", "std_high", "start", "floor", "cap", "over_cap"},
+                   fmt::format("[{}]: need std_low <= std_high, floor <= start <= cap, "
+                               "floor <= over_cap <= cap (or -1)",
+                               r.path(kind)));
+    });
   }
 }
 
-void read_sensory(const toml::array& entries, const std::string& source, Task& task) {
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    TableReader r(*entries[i].as_table(), source, fmt::format("sensory[{}]", i));
-    SensorySpec spec;
-    spec.observation = r.get_at_least("observation", std::nullopt, 0, kMaxIndex);
-    spec.positive = r.get<std::string>("positive");
-    spec.negative = r.get_or<std::string>("negative", "");
-    std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
-    const auto transform = r.get_or<std::string>("transform", "identity");
-    if (transform == "arcsin")
-      spec.transform = InputTransform::arcsin;
-    else if (transform != "identity")
-      r.fail_on({"transform"}, fmt::format("'{}': unknown transform \"{}\" (identity, arcsin)",
-                                           r.path("transform"), transform));
-    task.sensory.push_back(spec);
-  }
+void read_sensory(TableReader& r, Task& task) {
+  SensorySpec spec;
+  spec.observation = r.get_at_least("observation", std::nullopt, 0, kMaxIndex);
+  spec.positive = r.get<std::string>("positive");
+  spec.negative = r.get_or<std::string>("negative", "");
+  std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
+  const auto transform = r.get_or<std::string>("transform", "identity");
+  if (transform == "arcsin")
+    spec.transform = InputTransform::arcsin;
+  else if (transform != "identity")
+    r.fail_on({"transform"}, fmt::format("'{}': unknown transform \"{}\" (identity, arcsin)",
+                                         r.path("transform"), transform));
+  task.sensory.push_back(spec);
 }
 
-void read_motor(const toml::array& entries, const std::string& source, Task& task) {
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    TableReader r(*entries[i].as_table(), source, fmt::format("motor[{}]", i));
-    MotorSpec spec;
-    spec.action = r.get_at_least("action", std::nullopt, 0, kMaxIndex);
-    spec.positive = r.get<std::string>("positive");
-    spec.negative = r.get_or<std::string>("negative", "");
-    std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
-    task.motor.push_back(spec);
-  }
+void read_motor(TableReader& r, Task& task) {
+  MotorSpec spec;
+  spec.action = r.get_at_least("action", std::nullopt, 0, kMaxIndex);
+  spec.positive = r.get<std::string>("positive");
+  spec.negative = r.get_or<std::string>("negative", "");
+  std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
+  task.motor.push_back(spec);
 }
 
-void read_traps(const toml::array& entries, const std::string& source, Task& task) {
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    TableReader r(*entries[i].as_table(), source, fmt::format("success.trap[{}]", i));
-    TrapSpec trap;
-    trap.mean = r.get_number("mean", std::nullopt, -kMaxReturn, kMaxReturn);
-    trap.tolerance = r.get_number("tolerance", trap.tolerance, 0, kMaxReturn);
-    trap.meaning = r.get<std::string>("meaning");
-    task.success.traps.push_back(trap);
-  }
+void read_trap(TableReader& r, Task& task) {
+  TrapSpec trap;
+  trap.mean = r.get_number("mean", std::nullopt, -kMaxReturn, kMaxReturn);
+  trap.tolerance = r.get_number("tolerance", trap.tolerance, 0, kMaxReturn);
+  trap.meaning = r.get<std::string>("meaning");
+  task.success.traps.push_back(trap);
 }
 
-void read_task(const toml::table& root, const std::string& source, Task& task) {
-  TableReader r(root, source, "");
+// Reads each [[KEY]] table of `r` with `body(reader)`; their errors name KEY[i].
+template <typename Body>
+void read_each(TableReader& r, std::string_view key, Body&& body) {
+  const auto& entries = r.array_of_tables(key);
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    read_table(*entries[i].as_table(), r.origin(), fmt::format("{}[{}]", r.path(key), i), body);
+}
+
+void read_shaping(TableReader& s, Task& task) {
+  const auto kind = s.get<std::string>("kind");
+  if (kind == "centering_bonus")
+    task.shaping.kind = ShapingSpec::Kind::centering_bonus;
+  else if (kind != "none")
+    s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\" or \"centering_bonus\", "
+                                    "got \"{}\"",
+                                    kind));
+  task.shaping.observation = s.get_at_least("observation", 0, 0, kMaxIndex);
+  task.shaping.scale =
+      s.get_number("scale", task.shaping.scale, -kMaxShapingScale, kMaxShapingScale);
+}
+
+void read_objective(TableReader& o, Task& task) {
+  task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1, kMaxEpisodes);
+  task.objective.filter = o.get_at_least("filter", std::nullopt, 1, kMaxEpisodes);
+  if (task.objective.filter > task.objective.rollouts)
+    o.fail_on({"filter", "rollouts"},
+              fmt::format("objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
+                          task.objective.filter, task.objective.rollouts));
+}
+
+void read_success(TableReader& s, Task& task) {
+  task.success.threshold = s.get_number("threshold", std::nullopt, -kMaxReturn, kMaxReturn);
+  task.success.episodes = s.get_at_least("episodes", task.success.episodes, 1, kMaxEpisodes);
+  const auto which = s.get_or<std::string>("return", "training");
+  if (which == "environment")
+    task.success.on_environment_return = true;
+  else if (which != "training")
+    s.fail_on({"return"}, fmt::format("'success.return' must be \"training\" or "
+                                      "\"environment\", got \"{}\"",
+                                      which));
+  if (s.has("trap")) read_each(s, "trap", [&](TableReader& r) { read_trap(r, task); });
+}
+
+void read_task(TableReader& r, Task& task) {
   task.name = r.get<std::string>("name");
   task.description = r.get_or<std::string>("description", "");
   task.environment = r.get<std::string>("environment");
   task.circuit = r.get_or<std::string>("circuit", task.circuit);
   task.horizon = r.get_at_least("horizon", std::nullopt, 1, kMaxHorizon);
-  {
-    TableReader m(r.table("model"), source, "model");
-    read_model(m, task);
-  }
-  read_sensory(r.array_of_tables("sensory"), source, task);
-  read_motor(r.array_of_tables("motor"), source, task);
-  if (r.has("shaping")) {
-    TableReader s(r.table("shaping"), source, "shaping");
-    const auto kind = s.get<std::string>("kind");
-    if (kind == "centering_bonus")
-      task.shaping.kind = ShapingSpec::Kind::centering_bonus;
-    else if (kind != "none")
-      s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\" or \"centering_bonus\", "
-                                      "got \"{}\"",
-                                      kind));
-    task.shaping.observation = s.get_at_least("observation", 0, 0, kMaxIndex);
-    task.shaping.scale =
-        s.get_number("scale", task.shaping.scale, -kMaxShapingScale, kMaxShapingScale);
-  }
-  {
-    TableReader o(r.table("objective"), source, "objective");
-    task.objective.rollouts = o.get_at_least("rollouts", std::nullopt, 1, kMaxEpisodes);
-    task.objective.filter = o.get_at_least("filter", std::nullopt, 1, kMaxEpisodes);
-    if (task.objective.filter > task.objective.rollouts)
-      o.fail_on({"filter", "rollouts"},
-                fmt::format("objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
-                            task.objective.filter, task.objective.rollouts));
-  }
-  if (r.has("search")) {
-    TableReader s(r.table("search"), source, "search");
-    read_search(s, task);
-  }
-  {
-    TableReader s(r.table("success"), source, "success");
-    task.success.threshold = s.get_number("threshold", std::nullopt, -kMaxReturn, kMaxReturn);
-    task.success.episodes = s.get_at_least("episodes", task.success.episodes, 1, kMaxEpisodes);
-    const auto which = s.get_or<std::string>("return", "training");
-    if (which == "environment")
-      task.success.on_environment_return = true;
-    else if (which != "training")
-      s.fail_on({"return"}, fmt::format("'success.return' must be \"training\" or "
-                                        "\"environment\", got \"{}\"",
-                                        which));
-    if (s.has("trap")) read_traps(s.array_of_tables("trap"), source, task);
-  }
+  const auto in = [&](std::string_view key, auto read) {
+    read_table(r.table(key), r.origin(), std::string(key),
+               [&](TableReader& table) { read(table, task); });
+  };
+  in("model", read_model);
+  read_each(r, "sensory", [&](TableReader& s) { read_sensory(s, task); });
+  read_each(r, "motor", [&](TableReader& m) { read_motor(m, task); });
+  if (r.has("shaping")) in("shaping", read_shaping);
+  in("objective", read_objective);
+  if (r.has("search")) in("search", read_search);
+  in("success", read_success);
 }
 
 // Records `node` and everything in it as given by `option`.
@@ -435,13 +448,8 @@ Task parse_task(std::string_view text, std::string_view source,
   for (const auto& o : overrides) apply_override(root, o, sources);
   Task task;
   task.source = std::string(source);
-  struct Scope {
-    explicit Scope(const OverrideSources* s) { t_override_sources = s; }
-    ~Scope() { t_override_sources = nullptr; }
-    Scope(const Scope&) = delete;
-    Scope& operator=(const Scope&) = delete;
-  } scope(&sources);
-  read_task(root, task.source, task);
+  const Origin origin{task.source, &sources};
+  read_table(root, origin, "", [&](TableReader& r) { read_task(r, task); });
   if (!source.starts_with("tasks/")) {
     // A circuit path in a task file is relative to that file.
     const auto dir = std::filesystem::path(source).parent_path();
