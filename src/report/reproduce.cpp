@@ -38,15 +38,19 @@ const PaperRow* paper_row(std::string_view task) {
   return nullptr;
 }
 
-// Iterations of the quick budget, from measured episode costs on this 2-core machine (Box2D's
-// mountain car about 40 ms per episode, Gym's 1.5 ms) so that all of it fits in about 15 minutes
-// (docs/results.md); the paper's budgets are 20,000 to 50,000.
+// Iterations of the quick budget: enough for at least three tasks to meet their success
+// criterion with the paper's method (seed 1, agents 0-3 of the recorded 12-agent runs: Gym
+// mountain car first >= 90 at 750-1750 iterations, the pendulum at 1000 at 7750-8000, parking
+// at 1750-2250 from the original's circuit and 5000-6250 from the untrained one), within 20
+// minutes on 2 cores from measured costs per iteration (pendulum 7.6 ms, cart-pole 6.2 ms, Gym
+// mountain car 2.8 ms, parking 0.4 ms; Box2D's mountain car 40 ms per episode). The paper's
+// budgets are 20,000 to 50,000 (docs/results.md).
 int quick_iterations(std::string_view task) {
-  if (task == "invpend-roboschool") return 100;
-  if (task == "mountaincar-gym") return 1500;
+  if (task == "invpend-roboschool") return 12000;
+  if (task == "mountaincar-gym") return 4000;
   if (task == "mountaincar-rllab") return 80;
-  if (task == "cartpole-rllab") return 200;
-  if (task == "parking") return 3000;
+  if (task == "cartpole-rllab") return 15000;
+  if (task == "parking") return 10000;
   return 200;
 }
 
