@@ -14,6 +14,7 @@
 
 #include "ncp/circuit.hpp"
 #include "ncp/interface.hpp"
+#include "ncp/model.hpp"
 #include "ncp/solver.hpp"
 
 namespace ncp {
@@ -40,7 +41,8 @@ struct CompiledData;
 // instance serves any number of simulators on any number of threads.
 class CompiledCircuit {
  public:
-  // Same arguments and the same validation as ncp::Solver.
+  explicit CompiledCircuit(const Model& model);
+  // Compiles Model(circuit, clamped, options).
   CompiledCircuit(const Circuit& circuit, std::vector<int> clamped, SolverOptions options = {});
 
   int size() const;

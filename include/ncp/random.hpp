@@ -15,7 +15,8 @@ inline constexpr std::uint64_t splitmix64(std::uint64_t x) {
 }
 
 // A seed for the sub-stream named by `path` under `seed` (e.g. agent, iteration, rollout).
-inline constexpr std::uint64_t derive_seed(std::uint64_t seed, std::initializer_list<std::uint64_t> path) {
+inline constexpr std::uint64_t derive_seed(std::uint64_t seed,
+                                           std::initializer_list<std::uint64_t> path) {
   std::uint64_t s = splitmix64(seed);
   for (auto p : path) s = splitmix64(s ^ splitmix64(p + 0x632be59bd9b4e019ULL));
   return s;
@@ -31,7 +32,9 @@ struct RandomState {
 // xoshiro256** with uniform and normal helpers.
 class Random {
  public:
-  RandomState state() const { return {{state_[0], state_[1], state_[2], state_[3]}, spare_, has_spare_}; }
+  RandomState state() const {
+    return {{state_[0], state_[1], state_[2], state_[3]}, spare_, has_spare_};
+  }
   void restore(const RandomState& s) {
     for (int i = 0; i < 4; ++i) state_[i] = s.words[i];
     spare_ = s.spare;

@@ -4,28 +4,16 @@
 #include <vector>
 
 #include "ncp/circuit.hpp"
+#include "ncp/model.hpp"
+#include "ncp/solver_options.hpp"
 
 namespace ncp {
-
-enum class GapJunctionMode {
-  bidirectional,  // the paper: the junction's current flows into both neurons
-  one_sided,      // the original code: only into the synapse's target
-};
-
-// The most solver steps per environment step (`model.unfolds`): more would make one episode
-// run for hours (the paper's tasks use 6 to 10).
-inline constexpr int kMaxUnfolds = 10000;
-
-struct SolverOptions {
-  double dt = 0.01;  // seconds per solver step
-  int unfolds = 10;  // solver steps per environment step, 1..kMaxUnfolds
-  GapJunctionMode gap_junctions = GapJunctionMode::bidirectional;
-};
 
 // A circuit compiled for simulation. Immutable after construction, so one Solver can serve
 // any number of threads; the potentials live with the caller.
 class Solver {
  public:
+  explicit Solver(const Model& model);
   // `clamped` are the neurons whose potential is forced before every solver step (the
   // sensory neurons of a mapping), in the order of the values given to advance().
   Solver(const Circuit& circuit, std::vector<int> clamped, SolverOptions options = {});

@@ -103,61 +103,36 @@ double measure_exp_error(int samples) {
 namespace engine {
 namespace {
 
-struct Incoming {
-  std::vector<std::vector<const Synapse*>> chemical;
-  std::vector<std::vector<std::pair<int, double>>> gap;  // (other neuron, weight)
-};
-
-Incoming bucket_synapses(const Circuit& circuit, GapJunctionMode mode) {
-  Incoming in;
-  in.chemical.resize(static_cast<std::size_t>(circuit.size()));
-  in.gap.resize(static_cast<std::size_t>(circuit.size()));
-  for (const auto& s : circuit.synapses()) {
-    if (s.is_chemical()) {
-      in.chemical[s.target].push_back(&s);
-    } else {
-      in.gap[s.target].emplace_back(s.source, s.weight);
-      if (mode == GapJunctionMode::bidirectional) in.gap[s.source].emplace_back(s.target, s.weight);
-    }
-  }
-  return in;
-}
-
-void validate(const Circuit& circuit, const std::vector<int>& clamped, const SolverOptions& o) {
-  if (!(o.dt > 0) || !std::isfinite(o.dt))
-    throw Error(fmt::format("solver time step must be positive, got {}", o.dt));
-  if (o.unfolds < 1 || o.unfolds > kMaxUnfolds)
-    throw Error(fmt::format("solver unfolds must be in 1..{}, got {}", kMaxUnfolds, o.unfolds));
-  for (int i : clamped)
-    if (i < 0 || i >= circuit.size())
-      throw Error(fmt::format("clamped neuron {} is not in the circuit", i));
-}
-
-void compile_batched(CompiledData& d, const Circuit& circuit, const Incoming& in,
-                     const std::vector<char>& integrated) {
+void compile_batched(CompiledData& d, const Model& model) {
   constexpr double log2e = std::numbers::log2e;
+  const auto& circuit = model.circuit();
   d.chem_begin.push_back(0);
   d.gap_begin.push_back(0);
-  for (int i = 0; i < circuit.size(); ++i) {
-    if (!integrated[i]) continue;
+  for (int i : model.integrated_neurons()) {
     const auto& neuron = circuit.neurons()[i];
     d.integrated.push_back(i);
     d.cm_dt.push_back(neuron.cm / d.options.dt);
     d.leak.push_back(neuron.gleak * neuron.vleak);
     double den0 = neuron.cm / d.options.dt + neuron.gleak;
-    for (const auto& [other, weight] : in.gap[i]) {
-      d.gap_other.push_back(other);
-      d.gap_w.push_back(weight);
-      den0 += weight;
+    std::vector<const Synapse*> chemical;
+    for (const auto& in : model.inputs(i)) {
+      const auto& s = circuit.synapses()[static_cast<std::size_t>(in.synapse)];
+      if (s.is_chemical()) {
+        chemical.push_back(&s);
+        continue;
+      }
+      d.gap_other.push_back(in.other);
+      d.gap_w.push_back(s.weight);
+      den0 += s.weight;
     }
     d.den0.push_back(den0);
     // Synapses from constant sources first (their denominators are computed once per
     // environment step); within each group excitatory ones first (no numerator term).
-    auto chemical = in.chemical[i];
     std::stable_partition(chemical.begin(), chemical.end(),
                           [](const Synapse* s) { return s->kind == SynapseKind::excitatory; });
-    const auto varying = std::stable_partition(
-        chemical.begin(), chemical.end(), [&](const Synapse* s) { return !integrated[s->source]; });
+    const auto varying =
+        std::stable_partition(chemical.begin(), chemical.end(),
+                              [&](const Synapse* s) { return !model.integrated(s->source); });
     d.chem_vary.push_back(static_cast<int>(d.chem_src.size() + (varying - chemical.begin())));
     for (const Synapse* s : chemical) {
       d.chem_src.push_back(s->source);
@@ -267,24 +242,17 @@ void compile_registers(CompiledData& d) {
 }  // namespace engine
 
 CompiledCircuit::CompiledCircuit(const Circuit& circuit, std::vector<int> clamped,
-                                 SolverOptions options) {
-  engine::validate(circuit, clamped, options);
+                                 SolverOptions options)
+    : CompiledCircuit(Model(circuit, std::move(clamped), options)) {}
+
+CompiledCircuit::CompiledCircuit(const Model& model) {
   auto d = std::make_shared<engine::CompiledData>();
-  d->options = options;
-  d->clamped = std::move(clamped);
-  d->neurons = circuit.size();
-  std::vector<char> integrated(static_cast<std::size_t>(circuit.size()), 1);
-  for (int i : d->clamped) integrated[i] = 0;
-  for (int i = 0; i < circuit.size(); ++i) {
-    const auto& held = circuit.neurons()[i].held_potential;
-    if (held && integrated[i]) {
-      d->held.push_back(i);
-      d->held_value.push_back(*held);
-      integrated[i] = 0;
-    }
-  }
-  const auto in = engine::bucket_synapses(circuit, options.gap_junctions);
-  engine::compile_batched(*d, circuit, in, integrated);
+  d->options = model.options();
+  d->clamped = model.clamped();
+  d->neurons = model.size();
+  d->held = model.held();
+  for (int i : d->held) d->held_value.push_back(*model.circuit().neurons()[i].held_potential);
+  engine::compile_batched(*d, model);
   engine::compile_registers(*d);
   data_ = std::move(d);
 }

@@ -14,6 +14,7 @@
 #include "export/c_text.hpp"
 #include "ncp/error.hpp"
 #include "ncp/export.hpp"
+#include "ncp/model.hpp"
 
 namespace ncp {
 namespace {
@@ -42,21 +43,18 @@ std::string describe_counts(const OperationCounts& c) {
                      c.asin, c.multiply, c.add, c.divide, c.compare);
 }
 
-// One incoming contribution to an integrated neuron's update.
-struct Incoming {
-  const Synapse* synapse;
-  int other;  // the neuron whose potential it reads
-};
-
 class Generator {
  public:
   Generator(const Task& task, const Circuit& circuit, const Interface& interface,
             const ExportOptions& options)
-      : task_(task), circuit_(circuit), interface_(interface), options_(options) {
+      : task_(task),
+        circuit_(circuit),
+        interface_(interface),
+        options_(options),
+        model_(circuit, interface.clamped_neurons(), task.solver) {
     check_export_name(options.name);
     name_ = options.name;
     macro_ = upper(options.name);
-    classify_neurons();
   }
 
   ExportedController run() {
@@ -77,24 +75,8 @@ class Generator {
   std::string lit(double value, std::string_view what) const { return float_literal(value, what); }
   std::string v(int i) const { return fmt::format("v[{}]", i); }
 
-  // Same split as Solver: clamped (sensory inputs), held (`const`), the rest integrated.
-  void classify_neurons() {
-    const int n = circuit_.size();
-    clamped_.assign(static_cast<std::size_t>(n), false);
-    for (int i : interface_.clamped_neurons()) clamped_[static_cast<std::size_t>(i)] = true;
-    incoming_.resize(static_cast<std::size_t>(n));
-    for (const auto& s : circuit_.synapses()) {
-      incoming_[static_cast<std::size_t>(s.target)].push_back({&s, s.source});
-      if (!s.is_chemical() && task_.solver.gap_junctions == GapJunctionMode::bidirectional)
-        incoming_[static_cast<std::size_t>(s.source)].push_back({&s, s.target});
-    }
-    for (int i = 0; i < n; ++i) {
-      if (clamped_[static_cast<std::size_t>(i)]) continue;
-      if (neuron(i).held_potential)
-        held_.push_back(i);
-      else
-        integrated_.push_back(i);
-    }
+  const Synapse& synapse(const SynapseInput& in) const {
+    return circuit_.synapses()[static_cast<std::size_t>(in.synapse)];
   }
 
   // ---- NAME.c ----
@@ -189,28 +171,27 @@ class Generator {
     w.line("   next potential from the previous potentials, then all are written (Jacobi). */");
     w.line("static void {}_unfold(float *v) {{", name_);
     w.indent();
-    if (integrated_.empty()) {
+    if (model_.integrated_neurons().empty()) {
       w.line("(void)v;");
     } else {
-      w.line("float next[{}];", integrated_.size());
+      w.line("float next[{}];", model_.integrated_neurons().size());
       w.line("float num, den;");
       if (has_chemical_input()) w.line("float g;");
     }
     const std::string minus_mu = lit(-kSynapseMu, "the synapse midpoint");
-    for (std::size_t k = 0; k < integrated_.size(); ++k) {
-      const int i = integrated_[k];
+    for (std::size_t k = 0; k < model_.integrated_neurons().size(); ++k) {
+      const int i = model_.integrated_neurons()[k];
       const auto& n = neuron(i);
       const double cm_over_dt = n.cm / task_.solver.dt;
       double conductance = n.gleak;
-      for (const auto& in : incoming_[static_cast<std::size_t>(i)])
-        if (!in.synapse->is_chemical()) conductance += in.synapse->weight;
+      for (const auto& in : model_.inputs(i))
+        if (!synapse(in).is_chemical()) conductance += synapse(in).weight;
       const std::string what = fmt::format("neuron {}", n.name);
       w.line("/* {} ({}): C_m {}, G_leak {}, V_leak {} */", comment_text(n.name), to_string(n.role),
              n.cm, n.gleak, n.vleak);
       w.line("num = {}; /* G_leak V_leak */", lit(n.gleak * n.vleak, what));
       w.line("den = {}; /* G_leak + gap junction conductances */", lit(conductance, what));
-      for (const auto& in : incoming_[static_cast<std::size_t>(i)])
-        emit_incoming(w, in, i, minus_mu);
+      for (const auto& in : model_.inputs(i)) emit_incoming(w, in, i, minus_mu);
       // (C_m/dt v + num) / (C_m/dt + den), written as v + (num - den v) / (C_m/dt + den):
       // the same value, but float32 rounding then scales with the small change of v rather
       // than with C_m/dt v, which matters for slow neurons over many steps.
@@ -220,9 +201,9 @@ class Generator {
       unfold_ops_.add += 3;
       unfold_ops_.divide += 1;
     }
-    for (std::size_t k = 0; k < integrated_.size(); ++k)
-      w.line("{} = next[{}]; /* {} */", v(integrated_[k]), k,
-             comment_text(neuron(integrated_[k]).name));
+    for (std::size_t k = 0; k < model_.integrated_neurons().size(); ++k)
+      w.line("{} = next[{}]; /* {} */", v(model_.integrated_neurons()[k]), k,
+             comment_text(neuron(model_.integrated_neurons()[k]).name));
     w.dedent();
     w.line("}}");
     w.blank();
@@ -235,14 +216,15 @@ class Generator {
   }
 
   bool has_chemical_input() const {
-    for (int i : integrated_)
-      for (const auto& in : incoming_[static_cast<std::size_t>(i)])
-        if (in.synapse->is_chemical() && in.synapse->weight != 0.0) return true;
+    for (int i : model_.integrated_neurons())
+      for (const auto& in : model_.inputs(i))
+        if (synapse(in).is_chemical() && synapse(in).weight != 0.0) return true;
     return false;
   }
 
-  void emit_incoming(CodeWriter& w, const Incoming& in, int target, const std::string& minus_mu) {
-    const auto& s = *in.synapse;
+  void emit_incoming(CodeWriter& w, const SynapseInput& in, int target,
+                     const std::string& minus_mu) {
+    const auto& s = synapse(in);
     const std::string label = fmt::format("{} {} {}", neuron(in.other).name,
                                           s.kind == SynapseKind::excitatory   ? "->"
                                           : s.kind == SynapseKind::inhibitory ? "-|"
@@ -339,7 +321,7 @@ class Generator {
     w.line("int i;");
     w.line("for (i = 0; i < {}_NEURONS; ++i) state->v[i] = {};", macro_,
            lit(kRestPotential, "the rest potential"));
-    for (int i : held_)
+    for (int i : model_.held())
       w.line(
           "state->v[{}] = {}; /* {} is held */", i,
           lit(*neuron(i).held_potential, fmt::format("the held potential of {}", neuron(i).name)),
@@ -479,10 +461,8 @@ class Generator {
   const Circuit& circuit_;
   const Interface& interface_;
   const ExportOptions& options_;
+  const Model model_;  // the same clamped / held / integrated split and input order as Solver
   std::string name_, macro_;
-  std::vector<bool> clamped_;
-  std::vector<std::vector<Incoming>> incoming_;
-  std::vector<int> integrated_, held_;
   OperationCounts encode_ops_, unfold_ops_, decode_ops_, per_step_, warmup_;
 };
 

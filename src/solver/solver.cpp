@@ -10,46 +10,31 @@
 namespace ncp {
 
 Solver::Solver(const Circuit& circuit, std::vector<int> clamped, SolverOptions options)
-    : options_(options), clamped_(std::move(clamped)) {
-  if (!(options_.dt > 0) || !std::isfinite(options_.dt))
-    throw Error(fmt::format("solver time step must be positive, got {}", options_.dt));
-  if (options_.unfolds < 1 || options_.unfolds > kMaxUnfolds)
-    throw Error(
-        fmt::format("solver unfolds must be in 1..{}, got {}", kMaxUnfolds, options_.unfolds));
-  const int n = circuit.size();
-  integrated_.assign(n, 1);
-  for (int i : clamped_) {
-    if (i < 0 || i >= n) throw Error(fmt::format("clamped neuron {} is not in the circuit", i));
-    integrated_[i] = 0;
-  }
+    : Solver(Model(circuit, std::move(clamped), options)) {}
+
+Solver::Solver(const Model& model) : options_(model.options()), clamped_(model.clamped()) {
+  const auto& circuit = model.circuit();
+  const int n = model.size();
+  held_ = model.held();
+  for (int i : held_) held_value_.push_back(*circuit.neurons()[i].held_potential);
   for (int i = 0; i < n; ++i) {
     const auto& neuron = circuit.neurons()[i];
+    integrated_.push_back(model.integrated(i) ? 1 : 0);
     cm_over_dt_.push_back(neuron.cm / options_.dt);
     leak_current_.push_back(neuron.gleak * neuron.vleak);
     leak_conductance_.push_back(neuron.gleak);
-    if (neuron.held_potential && integrated_[i]) {
-      held_.push_back(i);
-      held_value_.push_back(*neuron.held_potential);
-      integrated_[i] = 0;
-    }
   }
-  // Bucket the synapses by the neuron whose update they enter.
-  std::vector<std::vector<Chemical>> chemical(n);
-  std::vector<std::vector<Gap>> gap(n);
-  for (const auto& s : circuit.synapses()) {
-    if (s.is_chemical()) {
-      chemical[s.target].push_back({s.source, s.weight, -s.sigma, s.reversal()});
-    } else {
-      gap[s.target].push_back({s.source, s.weight});
-      if (options_.gap_junctions == GapJunctionMode::bidirectional)
-        gap[s.source].push_back({s.target, s.weight});
-    }
-  }
+  // CSR by target neuron, each kind in the Model's order.
   for (int i = 0; i < n; ++i) {
     chemical_begin_.push_back(static_cast<int>(chemical_.size()));
-    chemical_.insert(chemical_.end(), chemical[i].begin(), chemical[i].end());
     gap_begin_.push_back(static_cast<int>(gap_.size()));
-    gap_.insert(gap_.end(), gap[i].begin(), gap[i].end());
+    for (const auto& in : model.inputs(i)) {
+      const auto& s = circuit.synapses()[static_cast<std::size_t>(in.synapse)];
+      if (s.is_chemical())
+        chemical_.push_back({in.other, s.weight, -s.sigma, s.reversal()});
+      else
+        gap_.push_back({in.other, s.weight});
+    }
   }
   chemical_begin_.push_back(static_cast<int>(chemical_.size()));
   gap_begin_.push_back(static_cast<int>(gap_.size()));
