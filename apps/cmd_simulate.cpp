@@ -35,7 +35,8 @@ int simulate(const SimulateOptions& o) {
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   const auto env = make_environment(task.environment);
-  Policy policy(circuit, make_interface(task, circuit, *env), task.solver);
+  Policy policy(circuit, make_interface(task, circuit, *env), task.solver,
+                task.warmup_step && !o.no_warmup);
   const auto rows = read_numeric_csv(o.observations, env->observation_size());
   std::vector<double> action(env->action_size());
   CsvWriter out(o.out);
@@ -43,7 +44,6 @@ int simulate(const SimulateOptions& o) {
   append(header, numbered("action", env->action_size()));
   append(header, neuron_columns(circuit));
   out.header(header);
-  if (task.warmup_step && !o.no_warmup) policy.step(rows.front(), action);
   std::vector<double> values;
   for (std::size_t t = 0; t < rows.size(); ++t) {
     policy.step(rows[t], action);
@@ -98,8 +98,9 @@ void add_simulate_command(CLI::App& app, Action& action) {
   auto* command = app.add_subcommand(
       "simulate", "Run a circuit open loop on recorded observations (one CSV row per step)");
   options->task.add_to(*command);
-  command->add_option("--observations", options->observations,
-                      "CSV of observation vectors, one row per environment step (header allowed)")
+  command
+      ->add_option("--observations", options->observations,
+                   "CSV of observation vectors, one row per environment step (header allowed)")
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("--out", options->out, "Output CSV (default: stdout)");

@@ -20,9 +20,7 @@ print(env, "observations", env.observation_space, "actions", env.action_space)
 
 for seed in ncp.episode_seeds(1, 3):  # the seeds `ncp run --seed 1` uses
     obs, info = env.reset(seed=seed)
-    policy.reset()
-    if policy.warmup_step:  # the task discards one policy step on the first observation
-        policy.step(obs)
+    policy.reset()  # the first step() also runs the task's warm-up step, as the evaluator does
     total, steps = 0.0, 0
     while True:
         obs, reward, terminated, truncated, info = env.step(policy.step(obs))

@@ -135,9 +135,14 @@ class RealtimeSolver {
 // Sensory mapping -> RealtimeSolver -> motor mapping: the fast twin of ncp::Policy.
 class RealtimePolicy {
  public:
-  RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa = best_isa());
+  // `warmup_step` as for ncp::Policy: the first step() after reset() runs a discarded step first.
+  RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa = best_isa(),
+                 bool warmup_step = false);
 
-  void reset() { solver_.reset(); }
+  void reset() {
+    solver_.reset();
+    warmup_pending_ = warmup_step_;
+  }
   // One environment step (model.md): encode, run the unfolds, decode. Allocation-free.
   void step(std::span<const double> observation, std::span<double> action);
   std::span<const double> potentials() const { return solver_.potentials(); }
@@ -147,6 +152,8 @@ class RealtimePolicy {
   Interface interface_;
   RealtimeSolver solver_;
   std::vector<double> clamp_values_;
+  bool warmup_step_;
+  bool warmup_pending_;
 };
 
 }  // namespace ncp

@@ -12,16 +12,15 @@ namespace {
 Policy make_policy(const Task& task, const Circuit& circuit, const py::object& env) {
   auto factory = factory_or_default(env);
   if (!factory) factory = environment_factory(task.environment);
-  return Policy(circuit, make_interface(task, circuit, *factory()), task.solver);
+  return Policy(circuit, make_interface(task, circuit, *factory()), task.solver, task.warmup_step);
 }
 
-// The policy with the task's warm-up choice and a buffer for the action.
+// The policy (which does the task's warm-up step itself) and a buffer for the action.
 class PolicyHandle {
  public:
   PolicyHandle(const Task& task, const std::optional<Circuit>& circuit, const py::object& env)
       : circuit_(circuit ? *circuit : load_task_circuit(task)),
         policy_(make_policy(task, circuit_, env)),
-        warmup_step_(task.warmup_step),
         action_(static_cast<std::size_t>(policy_.interface().action_size())) {}
 
   py::array_t<double> step(const py::object& observation) {
@@ -33,12 +32,10 @@ class PolicyHandle {
 
   Policy& policy() { return policy_; }
   const Circuit& circuit() const { return circuit_; }
-  bool warmup_step() const { return warmup_step_; }
 
  private:
   Circuit circuit_;
   Policy policy_;
-  bool warmup_step_;
   std::vector<double> action_;
 };
 
@@ -63,8 +60,10 @@ void bind_policy(py::module_& m) {
                                for (const auto& n : p.circuit().neurons()) names.push_back(n.name);
                                return names;
                              })
-      .def_property_readonly("warmup_step", &PolicyHandle::warmup_step,
-                             "Whether the task discards one policy step on the first observation")
+      .def_property_readonly(
+          "warmup_step", [](PolicyHandle& p) { return p.policy().warmup_step(); },
+          "Whether the first step after reset first runs one discarded step (the task's "
+          "warm-up; done inside step())")
       .def_property_readonly(
           "observation_size",
           [](PolicyHandle& p) { return p.policy().interface().observation_size(); })

@@ -116,8 +116,9 @@ class Policy(_ncp.Policy):
 
     ``task`` is a :class:`Task`, name or file; ``circuit`` None for the task's own; ``env`` a
     Python environment class (only its spaces are read, to check the mapping).
-    The task's ``warmup_step`` says whether ncp discards one policy step on the first
-    observation of an episode; do the same to reproduce its returns.
+    When the task has ``warmup_step``, the first ``step`` after construction or ``reset()``
+    first runs one discarded step on the same observation, as the evaluator does: stepping
+    by hand gives the evaluator's returns.
     """
 
     def __init__(self, task, circuit=None, env=None, overrides=None):

@@ -385,16 +385,23 @@ void RealtimeSolver::advance(std::span<const double> clamp_values) {
     engine::advance_lane_fma(d.program, potentials_.data(), scratch_.data(), 1);
 }
 
-RealtimePolicy::RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa)
+RealtimePolicy::RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa,
+                               bool warmup_step)
     : interface_(std::move(interface)),
       solver_(std::move(circuit), isa),
-      clamp_values_(interface_.clamped_neurons().size()) {
+      clamp_values_(interface_.clamped_neurons().size()),
+      warmup_step_(warmup_step),
+      warmup_pending_(warmup_step) {
   if (interface_.clamped_neurons() != solver_.circuit().clamped())
     throw Error("the mapping's sensory neurons differ from the compiled circuit's clamped ones");
 }
 
 void RealtimePolicy::step(std::span<const double> observation, std::span<double> action) {
   interface_.encode(observation, clamp_values_);
+  if (warmup_pending_) {  // its action is never used, so it is not decoded
+    warmup_pending_ = false;
+    solver_.advance(clamp_values_);
+  }
   solver_.advance(clamp_values_);
   interface_.decode(solver_.potentials(), action);
 }

@@ -61,6 +61,40 @@ double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const 
   return shaping.scale * (1.0 - std::abs(obs[shaping.observation]));
 }
 
+// The rules of an episode, whichever loop steps it (the single episode or a lane of the
+// batch): what the environment returned is checked, the shaping bonus added, both returns and
+// the step count kept, and the episode ends on termination, truncation or the horizon.
+class EpisodeRules {
+ public:
+  explicit EpisodeRules(const Task& task) : task_(task) {}
+
+  // The action about to be taken at the next step; a nan or inf is an error naming it.
+  void check_action(std::span<const double> action, const Environment& env, std::uint64_t seed,
+                    const EpisodeResult& result) const {
+    require_finite(action, "action", env, seed, result.steps + 1);
+  }
+  // Books the step that gave `outcome` and `observation`; returns the shaped reward.
+  double book(const StepResult& outcome, std::span<const double> observation,
+              const Environment& env, std::uint64_t seed, EpisodeResult& result) const {
+    const int step = result.steps + 1;
+    require_finite(observation, "observation", env, seed, step);
+    require_finite_reward(outcome.reward, env, seed, step);
+    const double training_reward =
+        outcome.reward + shaping_bonus(task_.shaping, outcome.reward, observation);
+    result.steps = step;
+    result.environment_return += outcome.reward;
+    result.training_return += training_reward;
+    if (outcome.terminated || outcome.truncated) result.terminated = outcome.terminated;
+    return training_reward;
+  }
+  bool ended(const StepResult& outcome, const EpisodeResult& result) const {
+    return outcome.terminated || outcome.truncated || result.steps >= task_.horizon;
+  }
+
+ private:
+  const Task& task_;
+};
+
 }  // namespace
 
 ReturnStats summarize(std::span<const double> values) {
@@ -110,29 +144,21 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
   std::vector<double> action(env->action_size());
   env->reset(seed, observation);
   require_finite(observation, "observation", *env, seed, 0);
-  if (task.warmup_step) policy.step(observation, action);
+  policy.reset();  // and, when the task has it, the warm-up step on this first observation
+  const EpisodeRules rules(task);
   EpisodeResult result;
-  const int limit = task.horizon;
-  while (result.steps < limit) {
+  if (task.horizon <= 0) return result;
+  for (;;) {
     policy.step(observation, action);
-    require_finite(action, "action", *env, seed, result.steps + 1);
+    rules.check_action(action, *env, seed, result);
     if (observer) previous = observation;
     const auto outcome = env->step(action, observation);
-    require_finite(observation, "observation", *env, seed, result.steps + 1);
-    require_finite_reward(outcome.reward, *env, seed, result.steps + 1);
-    const double bonus = shaping_bonus(task.shaping, outcome.reward, observation);
-    ++result.steps;
-    result.environment_return += outcome.reward;
-    result.training_return += outcome.reward + bonus;
+    const double training_reward = rules.book(outcome, observation, *env, seed, result);
     if (observer)
-      observer({result.steps, previous, action, outcome.reward, outcome.reward + bonus,
-                policy.potentials()});
-    if (outcome.terminated || outcome.truncated) {
-      result.terminated = outcome.terminated;
-      break;
-    }
+      observer(
+          {result.steps, previous, action, outcome.reward, training_reward, policy.potentials()});
+    if (rules.ended(outcome, result)) return result;
   }
-  return result;
 }
 
 // One worker of episodes(): a batch of SIMD lanes, each running one episode. Episodes are
@@ -145,6 +171,7 @@ class BatchWorker {
   BatchWorker(const Task& task, EnvironmentPool& pool, const Interface& interface,
               const CompiledCircuit& compiled, Isa isa, int lanes)
       : task_(task),
+        rules_(task),
         pool_(pool),
         interface_(interface),
         batch_(compiled, lanes, isa),
@@ -231,23 +258,14 @@ class BatchWorker {
       l.warming_up = false;
       return false;
     }
-    const int step = l.result.steps + 1;
-    require_finite(l.action, "action", *l.env, l.seed, step);
+    rules_.check_action(l.action, *l.env, l.seed, l.result);
     const auto outcome = l.env->step(l.action, l.observation);
-    require_finite(l.observation, "observation", *l.env, l.seed, step);
-    require_finite_reward(outcome.reward, *l.env, l.seed, step);
-    const double bonus = shaping_bonus(task_.shaping, outcome.reward, l.observation);
-    ++l.result.steps;
-    l.result.environment_return += outcome.reward;
-    l.result.training_return += outcome.reward + bonus;
-    if (outcome.terminated || outcome.truncated) {
-      l.result.terminated = outcome.terminated;
-      return true;
-    }
-    return l.result.steps >= task_.horizon;
+    rules_.book(outcome, l.observation, *l.env, l.seed, l.result);
+    return rules_.ended(outcome, l.result);
   }
 
   const Task& task_;
+  const EpisodeRules rules_;
   EnvironmentPool& pool_;
   const Interface& interface_;
   BatchSimulator batch_;
@@ -270,12 +288,12 @@ int available_threads() {
 }
 
 EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
-  RealtimePolicy policy(*compiled_, interface_);
+  RealtimePolicy policy(*compiled_, interface_, best_isa(), task_.warmup_step);
   return run_episode(task_, *pool_, policy, seed, observer);
 }
 
 EpisodeResult Evaluator::reference_episode(std::uint64_t seed, const StepObserver& observer) const {
-  Policy policy(circuit_, interface_, task_.solver);
+  Policy policy(circuit_, interface_, task_.solver, task_.warmup_step);
   return run_episode(task_, *pool_, policy, seed, observer);
 }
 

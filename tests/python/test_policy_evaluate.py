@@ -14,9 +14,7 @@ MOUNTAIN_CAR = "mountaincar_gym_tw_optimized.bnn"
 def python_episode(task, policy, env, seed):
     """One episode the way the C++ evaluator runs it, written out in Python."""
     obs, _ = env.reset(seed=seed)
-    policy.reset()
-    if policy.warmup_step:
-        policy.step(obs)
+    policy.reset()  # the policy does the task's warm-up step inside its first step()
     total = 0.0
     for _ in range(task.horizon):
         obs, reward, terminated, truncated, _ = env.step(policy.step(obs))

@@ -15,8 +15,7 @@ def test_a_python_environment_is_evaluated(pendulum, pendulum_task):
     policy, env = ncp.Policy(task, env=pendulum), pendulum()
     for seed, expected in zip(ncp.episode_seeds(2, 6), result.returns):
         obs, _ = env.reset(seed=seed)
-        policy.reset()
-        policy.step(obs)  # the task's warm-up step
+        policy.reset()  # its first step() also runs the task's warm-up step
         total = 0.0
         for _ in range(task.horizon):
             obs, reward, *_ = env.step(policy.step(obs))
