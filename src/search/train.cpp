@@ -41,8 +41,7 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   if (fs::exists(run_file, ec)) {
     if (!resume)
       throw Error(
-          fmt::format("{} holds another run; pass --resume to continue it or choose a new "
-                      "--out directory",
+          fmt::format("{} holds another run: resume it, or train into another directory",
                       out.string()));
     json previous;
     try {
@@ -62,11 +61,11 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
         list += fmt::format("{}{} ({} then, {} now)", list.empty() ? "" : ", ", key,
                             value_of(previous, key), value_of(identity, key));
       throw Error(
-          fmt::format("--resume: {} was started with different settings: {}", out.string(), list));
+          fmt::format("resume: {} was started with different settings: {}", out.string(), list));
     }
     return;
   }
-  if (resume) throw Error(fmt::format("--resume: {} holds no run to resume", out.string()));
+  if (resume) throw Error(fmt::format("resume: {} holds no run to resume", out.string()));
   fs::create_directories(out, ec);
   if (ec) throw Error(fmt::format("{}: cannot create directory: {}", out.string(), ec.message()));
   write_text_file_atomically(run_file, identity.dump(2) + "\n");
@@ -82,9 +81,9 @@ void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit
 }
 
 void validate(const Task& task, int agents, int iterations) {
-  if (agents < 1) throw Error(fmt::format("--agents must be at least 1, got {}", agents));
+  if (agents < 1) throw Error(fmt::format("agents must be at least 1, got {}", agents));
   if (iterations < 0)
-    throw Error(fmt::format("--iterations must be at least 0, got {}", iterations));
+    throw Error(fmt::format("iterations must be at least 0, got {}", iterations));
   if (task.objective.filter > task.objective.rollouts || task.objective.filter < 1)
     throw Error(fmt::format("objective filter k = {} must be between 1 and N = {}",
                             task.objective.filter, task.objective.rollouts));
