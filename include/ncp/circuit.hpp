@@ -12,18 +12,10 @@
 #include <unordered_set>
 #include <vector>
 
+#include "ncp/types.hpp"
+
 namespace ncp {
 
-enum class Role { sensory, inter, command, motor };
-enum class SynapseKind { excitatory, inhibitory, gap_junction };
-enum class ParameterKind { weight, sigma, vleak, gleak, cm };
-inline constexpr int kParameterKinds = 5;
-
-struct Bounds {
-  double lower;
-  double upper;
-  bool contains(double v) const { return v >= lower && v <= upper; }
-};
 
 // Supplementary Tables S2/S4.
 struct ParameterBounds {

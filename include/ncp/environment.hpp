@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "ncp/circuit.hpp"
+#include "ncp/types.hpp"
 
 namespace ncp {
 

@@ -5,7 +5,7 @@
 #include <optional>
 #include <string_view>
 
-#include "ncp/circuit.hpp"
+#include "ncp/types.hpp"
 
 namespace ncp {
 

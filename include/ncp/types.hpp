@@ -1,0 +1,19 @@
+#pragma once
+// The few types shared across modules: a closed interval, and the names of a circuit's
+// neuron roles, synapse kinds and parameter kinds. A leaf header, so that an environment
+// (which knows nothing of circuits) or a search setting can use them without the circuit.
+
+namespace ncp {
+
+enum class Role { sensory, inter, command, motor };
+enum class SynapseKind { excitatory, inhibitory, gap_junction };
+enum class ParameterKind { weight, sigma, vleak, gleak, cm };
+inline constexpr int kParameterKinds = 5;
+
+struct Bounds {
+  double lower;
+  double upper;
+  bool contains(double v) const { return v >= lower && v <= upper; }
+};
+
+}  // namespace ncp
