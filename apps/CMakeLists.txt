@@ -1,5 +1,17 @@
-file(GLOB ncp_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(ncp_cli ${ncp_cli_sources})
+# The `ncp` command line: main.cpp, one cmd_*.cpp per subcommand, and their shared helpers.
+add_executable(ncp_cli
+  cmd_bench.cpp
+  cmd_circuit.cpp
+  cmd_export.cpp
+  cmd_plot.cpp
+  cmd_reproduce.cpp
+  cmd_run.cpp
+  cmd_simulate.cpp
+  cmd_tasks.cpp
+  cmd_train.cpp
+  csv.cpp
+  main.cpp
+  task_options.cpp)
 set_target_properties(ncp_cli PROPERTIES OUTPUT_NAME ncp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(ncp_cli PRIVATE ncp ncp_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(ncp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

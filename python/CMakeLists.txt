@@ -20,7 +20,15 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
 endif()
 
 set(ncp_python_dir ${CMAKE_BINARY_DIR}/python/ncp)
-file(GLOB ncp_binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
+set(ncp_binding_sources
+  bindings/bind_circuit.cpp
+  bindings/bind_environment.cpp
+  bindings/bind_evaluate.cpp
+  bindings/bind_policy.cpp
+  bindings/bind_task.cpp
+  bindings/bind_train.cpp
+  bindings/module.cpp
+  bindings/python_environment.cpp)
 # NO_EXTRAS: no LTO, which made every link take minutes here; the work is done in libncp,
 # not in this glue.
 pybind11_add_module(ncp_python MODULE NO_EXTRAS ${ncp_binding_sources})
@@ -28,8 +36,11 @@ target_include_directories(ncp_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindin
 target_link_libraries(ncp_python PRIVATE ncp ncp_warnings)
 set_target_properties(ncp_python PROPERTIES OUTPUT_NAME _ncp LIBRARY_OUTPUT_DIRECTORY ${ncp_python_dir})
 
-# The pure-Python part of the package, copied beside the extension on every build.
-file(GLOB ncp_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ncp/*.py)
+# The pure-Python part of the package (every module listed), copied beside the extension on
+# every build.
+set(ncp_python_sources
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/__init__.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/spaces.py)
 set(ncp_python_copies)
 foreach(source IN LISTS ncp_python_sources)
   get_filename_component(name ${source} NAME)

@@ -1,10 +1,57 @@
-# One library, one folder per module (circuit, solver, interface, env, task, rollout, search,
-# report, util). New sources in these folders are picked up automatically.
+# One library, one folder per module. Every source is listed here (no globbing): a new file
+# is added to its module's group below. distributed/ is not in the core: it is its own library.
 # Compiled-in copies of circuits/ and tasks/, so build/ncp works from any directory.
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
   ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models)
-file(GLOB_RECURSE ncp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER ncp_sources EXCLUDE REGEX "/distributed/")  # MPI: its own library, below
+set(ncp_sources
+  # circuit: the Circuit type and its .ncp/.bnn readers and writers
+  circuit/circuit.cpp
+  circuit/circuit_io.cpp
+  # engine: the compiled circuit and its SIMD kernels (options below)
+  engine/engine.cpp
+  engine/kernels_avx2.cpp
+  engine/kernels_avx512.cpp
+  engine/kernels_scalar.cpp
+  # env: the environments, their registry and pool, the embedded data
+  env/embedded_data.cpp
+  env/inverted_pendulum.cpp
+  env/mountain_car.cpp
+  env/mujoco_model.cpp
+  env/parking.cpp
+  env/pool.cpp
+  env/registry.cpp
+  env/rllab_box2d.cpp
+  # export: the C code generator
+  export/c_text.cpp
+  export/export_c.cpp
+  export/stack_usage.cpp
+  # interface: the sensory and motor mappings between environment vectors and neurons
+  interface/interface.cpp
+  # report: analysis, figures, traces, `ncp reproduce`
+  report/analysis.cpp
+  report/animation.cpp
+  report/circuit_figures.cpp
+  report/figures.cpp
+  report/html.cpp
+  report/reproduce.cpp
+  report/tools.cpp
+  report/trace.cpp
+  report/trace_record.cpp
+  # rollout: episodes of a policy and the objective estimate
+  rollout/rollout.cpp
+  # search: the random-search agents, checkpoints, train()
+  search/agent.cpp
+  search/checkpoint.cpp
+  search/run_identity.cpp
+  search/train.cpp
+  # solver: the reference solver (model.md) and the circuit policy
+  solver/policy.cpp
+  solver/solver.cpp
+  # task: task files
+  task/task.cpp
+  # util: line-oriented parsing helpers of the file readers
+  util/text.cpp
+)
 add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
 target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -28,8 +75,7 @@ endif()
 
 # Distributed training over MPI (docs/distributed.md), kept out of the core library.
 if(NCP_WITH_MPI)
-  file(GLOB ncp_distributed_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/distributed/*.cpp)
-  add_library(ncp_distributed STATIC ${ncp_distributed_sources})
+  add_library(ncp_distributed STATIC distributed/cluster.cpp distributed/session.cpp)
   target_link_libraries(ncp_distributed PUBLIC ncp PRIVATE ncp_warnings MPI::MPI_CXX)
   target_compile_definitions(ncp_distributed INTERFACE NCP_WITH_MPI=1
                                              PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)  # C API only
