@@ -69,5 +69,5 @@ if(NCP_BUILD_TESTS)
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
   set_tests_properties(python_tests PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;NCP_CLI=$<TARGET_FILE:ncp_cli>;NCP_REFERENCE_DIR=${NCP_REFERENCE_DIR}"
-    TIMEOUT 300)
+    TIMEOUT 300 LABELS python)
 endif()

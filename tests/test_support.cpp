@@ -58,4 +58,18 @@ CommandResult run_cli(const std::string& args) {
   return {code, slurp(out), slurp(err)};
 }
 
+Task small_task(std::vector<std::string> extra) {
+  std::vector<std::string> set{"horizon=150",
+                               "objective.rollouts=6",
+                               "objective.filter=3",
+                               "search.eval_interval=10",
+                               "search.eval_episodes=4",
+                               "search.stall_limit=5",
+                               "success.episodes=8",
+                               "sensory[1].bound=0.05",
+                               "search.method=paper"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  return load_task("mountaincar-gym", set);
+}
+
 }  // namespace ncp::test

@@ -1,6 +1,6 @@
 #pragma once
-// Helpers shared by the tests: paths of the reference data, temporary directories, and
-// running the real `ncp` binary.
+// Helpers shared by the tests (unit/, cli/, training/): paths of the reference data,
+// temporary directories, running the real `ncp` binary, small tasks and test environments.
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -8,13 +8,16 @@
 #include <vector>
 
 #include "ncp/environment.hpp"
+#include "ncp/task.hpp"
 
 namespace ncp::test {
 
 inline std::filesystem::path reference(const std::string& file) {
   return std::filesystem::path(NCP_REFERENCE_DIR) / file;
 }
-inline std::filesystem::path source_dir() { return NCP_SOURCE_DIR; }
+inline std::filesystem::path source_dir() {
+  return NCP_SOURCE_DIR;
+}
 
 // A fresh directory under the system temp dir, removed when the object goes.
 class TempDir {
@@ -42,6 +45,10 @@ struct CommandResult {
 };
 // Runs `build/ncp ARGS` through the shell (args are shell words; quote them yourself).
 CommandResult run_cli(const std::string& args);
+
+// A small budget on the real mountain car: short episodes, few rollouts; Algorithm 1 exactly.
+// `extra` settings (KEY=VALUE, as `--set` takes them) are appended to these.
+Task small_task(std::vector<std::string> extra = {});
 
 // A test environment of mountain car's shape (2 observations and 1 action, each in [-1, 1]),
 // without a time limit of its own; tests write reset() and step().

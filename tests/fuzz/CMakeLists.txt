@@ -22,7 +22,7 @@ foreach(name IN LISTS ncp_fuzz_harnesses)
   # -runs=0: run every seed once (and nothing else); any failed check or sanitizer report fails.
   add_test(NAME fuzz_${name}_corpus
            COMMAND fuzz_${name} -runs=0 ${ncp_fuzz_seeds_${name}})
-  set_tests_properties(fuzz_${name}_corpus PROPERTIES TIMEOUT 300)
+  set_tests_properties(fuzz_${name}_corpus PROPERTIES TIMEOUT 300 LABELS fuzz)
 endforeach()
 # The observation table reader lives in the CLI's sources.
 target_sources(fuzz_observations PRIVATE ${PROJECT_SOURCE_DIR}/apps/csv.cpp)

@@ -1,16 +1,11 @@
 // MountainCarContinuous-v0 against the closed form of tasks.md section 2, and the reference
 // circuit's measured performance.
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <nlohmann/json.hpp>
 
 #include "env/mountain_car.hpp"
 #include "ncp/circuit_io.hpp"
 #include "ncp/rollout.hpp"
 #include "test_support.hpp"
-
-using ::testing::HasSubstr;
 
 namespace ncp {
 namespace {
@@ -112,35 +107,6 @@ TEST(MountainCar, SaturatingInputsBreakTheReferenceCircuit) {
   const Circuit c = load_circuit(test::reference("mountaincar_gym_tw_optimized.bnn").string());
   const auto stats = summarize(training_returns(Evaluator(task, c).episodes(episode_seeds(3, 40))));
   EXPECT_LT(stats.mean, 0.0);  // an independent implementation measures -1.2
-}
-
-TEST(CliRun, JsonOnTheReferenceCircuit) {
-  const auto r = test::run_cli("run mountaincar-gym --circuit " +
-                               test::reference("mountaincar_gym_tw_optimized.bnn").string() +
-                               " --episodes 100 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_GE(j["mean"].get<double>(), 99.0);
-  EXPECT_EQ(j["returns"].size(), 100u);
-  EXPECT_EQ(j["terminated"].get<int>(), 100);
-  for (const char* key : {"std", "min", "max"}) EXPECT_TRUE(j.contains(key)) << key;
-}
-
-TEST(CliRun, BadInputGivesOneLineAndNonzeroExit) {
-  struct Case {
-    std::string args, expected;
-  } cases[] = {
-      {"run no-such-task", "no such task file or built-in task"},
-      {"run mountaincar-gym --circuit /nonexistent.bnn", "no such circuit file"},
-      {"run mountaincar-gym --episodes 0", "--episodes"},
-      {"run mountaincar-gym --set objective.filter=99", "cannot exceed"},
-      {"circuit show /etc/hostname", "the first statement must be 'ncp-circuit 1'"},
-  };
-  for (const auto& c : cases) {
-    const auto r = test::run_cli(c.args);
-    EXPECT_NE(r.exit_code, 0) << c.args;
-    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args << ": " << r.err;
-  }
 }
 
 }  // namespace

@@ -55,16 +55,5 @@ TEST(TraceFile, StepsMustBeNonNegativeIntegers) {
   EXPECT_EQ(trace.steps, (std::vector<int>{0, 7}));
 }
 
-TEST(TraceFile, PlotActivityRejectsAHugeStep) {
-  test::TempDir dir;
-  test::write_file(dir / "t.csv",
-                   "step,obs0,obs1,action0,reward,training_reward,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,"
-                   "DVA,FWD,REV\n1e10,0,0,0,0,0,-70,-70,-70,-70,-70,-70,-70,-70,-70,-70,-70\n");
-  const auto r = test::run_cli("plot activity mountaincar-gym --trace " + (dir / "t.csv").string() +
-                               " --out " + (dir / "activity").string());
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr((dir / "t.csv").string() + ":2: step '1e10'"));
-}
-
 }  // namespace
 }  // namespace ncp

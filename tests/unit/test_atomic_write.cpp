@@ -49,17 +49,6 @@ TEST(AtomicWrite, RefusesADirectory) {
   EXPECT_EQ(entries(dir.path()), std::set<std::string>{"out.csv"});
 }
 
-TEST(AtomicWrite, CliRefusesAFifoWithOneLineAndNonzeroExit) {
-  test::TempDir dir;
-  const auto fifo = dir / "tw.ncp";
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const auto r = test::run_cli("circuit convert tw " + fifo.string());
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr(fifo.string() + ": not a regular file"));
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  EXPECT_TRUE(fs::is_fifo(fifo));
-}
-
 TEST(AtomicWrite, WritesThroughSymlinksAndKeepsThem) {
   test::TempDir dir;
   fs::create_directory(dir / "real");

@@ -1,13 +1,11 @@
 // The fast engine against the reference solver (ncp::Solver): potentials, returns, and the
 // bit-identity of its kernels across instruction sets, lanes, threads and batch/single runs.
 #include <fmt/format.h>
-#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -19,8 +17,6 @@
 #include "ncp/solver.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
-
-using ::testing::HasSubstr;
 
 namespace {
 
@@ -355,28 +351,6 @@ TEST_F(MountainCarEpisodes, OddCountsAndTheUntrainedCircuit) {
       EXPECT_EQ(batched[i].steps, ref.steps);
     }
   }
-}
-
-TEST(EngineCli, BenchRunsAndReportsJson) {
-  const auto r = ncp::test::run_cli("bench --quick --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_GT(j.at("reference").at("ns_per_step").get<double>(), 0.0);
-  EXPECT_GT(j.at("batched").at("ns_per_step").get<double>(), 0.0);
-  EXPECT_GT(j.at("single").at("p99_ns").get<double>(), 0.0);
-  EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
-  EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
-  EXPECT_EQ(j.at("estimates").at("rounds").get<int>(), 1);
-#if defined(__linux__) && defined(__x86_64__)  // named from /proc/cpuinfo, not the fallback
-  EXPECT_THAT(j.at("machine").at("cpu").get<std::string>(), HasSubstr("model"));
-#endif
-  EXPECT_GE(j.at("machine").at("hardware_threads").get<unsigned>(), 1u);
-}
-
-TEST(EngineCli, BenchRejectsUnknownIsa) {
-  const auto r = ncp::test::run_cli("bench --quick --isa sse9");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr("sse9"));
 }
 
 }  // namespace

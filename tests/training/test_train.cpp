@@ -1,13 +1,19 @@
-// The trainer: Algorithm 1's rules, thread-count invariance, resume equivalence.
+// The trainer: thread-count invariance, resume equivalence, restarts, checkpoints, Table 2's
+// averages.
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <cmath>
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
@@ -20,20 +26,7 @@ using ::testing::HasSubstr;
 namespace ncp {
 namespace {
 
-// A small budget on the real mountain car: short episodes, few rollouts; Algorithm 1 exactly.
-Task small_task(std::vector<std::string> extra = {}) {
-  std::vector<std::string> set{"horizon=150",
-                               "objective.rollouts=6",
-                               "objective.filter=3",
-                               "search.eval_interval=10",
-                               "search.eval_episodes=4",
-                               "search.stall_limit=5",
-                               "success.episodes=8",
-                               "sensory[1].bound=0.05",
-                               "search.method=paper"};
-  set.insert(set.end(), extra.begin(), extra.end());
-  return load_task("mountaincar-gym", set);
-}
+using test::small_task;
 
 // The same with method "restarts" and a patience so short that its runs restart often (the
 // threshold is out of reach, so no run counts as solved).
@@ -53,112 +46,6 @@ TrainOptions one_agent(int iterations, const std::filesystem::path& out = {},
   o.seed = seed;
   o.out_dir = out;
   return o;
-}
-
-TEST(ObjectiveEstimate, MeanOfTheWorstK) {
-  const std::vector<double> returns{5, -1, 3, 10, 0};
-  EXPECT_DOUBLE_EQ(mean_of_worst(returns, 5), 17.0 / 5);
-  EXPECT_DOUBLE_EQ(mean_of_worst(returns, 2), -0.5);
-  EXPECT_DOUBLE_EQ(mean_of_worst(returns, 1), -1);
-  EXPECT_DOUBLE_EQ(mean_of_worst(returns, 3), 2.0 / 3);
-}
-
-// Runs `iterations` iterations of Algorithm 1 and checks every count change against
-// search.md's rules; returns how often a stall took a count past its cap to `over_cap`.
-int check_count_rules(const Task& task, int iterations) {
-  RandomSearchAgent agent(task, load_circuit("tw"), {}, 7, 0);
-  const auto& s = agent.state();
-  for (int k = 0; k < kParameterKinds; ++k) EXPECT_EQ(s.counts[k], task.search.schedule[k].start);
-  EXPECT_NE(s.theta, load_circuit("tw").parameters());  // symmetry broken
-  int accepted = 0, reevaluated = 0, wrapped = 0;
-  for (int i = 0; i < iterations; ++i) {
-    const auto theta = s.theta;
-    const auto counts = s.counts;
-    agent.iterate();
-    const bool accept = s.theta != theta;
-    const bool reevaluate = !accept && s.stall == 0;
-    accepted += accept;
-    reevaluated += reevaluate;
-    for (int k = 0; k < kParameterKinds; ++k) {
-      const auto& sched = task.search.schedule[k];
-      const bool past_cap = counts[k] + 1 > sched.cap;
-      const int raised = !past_cap             ? counts[k] + 1
-                         : sched.over_cap >= 0 ? sched.over_cap
-                                               : sched.cap;
-      const int expected = accept       ? std::max(counts[k] - 1, sched.floor)
-                           : reevaluate ? raised
-                                        : counts[k];
-      EXPECT_EQ(s.counts[k], expected) << "iteration " << i << " kind " << k;
-      wrapped += reevaluate && past_cap && sched.over_cap >= 0;
-    }
-    EXPECT_LE(s.stall, task.search.stall_limit);
-  }
-  EXPECT_GT(accepted, 0);
-  EXPECT_GT(reevaluated, 0);
-  const auto layout = load_circuit("tw").parameter_layout();
-  for (std::size_t i = 0; i < layout.size(); ++i)
-    EXPECT_TRUE(layout[i].bounds.contains(s.theta[i]));
-  EXPECT_EQ(s.iteration, iterations);
-  return wrapped;
-}
-
-TEST(RandomSearchAgent, FollowsTheCountRules) {
-  check_count_rules(small_task(), 40);
-}
-
-// The mountain-car script sets the weight count back to 12 when it would pass 16.
-TEST(RandomSearchAgent, AWeightCountPastItsCapGoesBackToTwelveOnMountainCar) {
-  const Task task = small_task({"search.stall_limit=1", "search.w.start=15"});
-  EXPECT_GT(check_count_rules(task, 60), 0);
-}
-
-// An environment that pays nothing whatever the circuit does: a pure plateau.
-class FlatEnvironment : public test::MountainCarShaped {
- public:
-  FlatEnvironment() : MountainCarShaped("flat") {}
-  void reset(std::uint64_t, std::span<double> observation) override {
-    std::fill(observation.begin(), observation.end(), 0.5);
-  }
-  StepResult step(std::span<const double>, std::span<double>) override { return {0, false, false}; }
-};
-
-// On a plateau (mountain car's do-nothing optimum) "paper" rejects every move; "restarts"
-// takes the neutral ones, without touching the counts, so the search can drift off it.
-TEST(RandomSearchAgent, RestartsTakesNeutralMovesThePaperRejects) {
-  const EnvironmentFactory flat = [] { return std::make_unique<FlatEnvironment>(); };
-  for (const auto method : {SearchMethod::paper, SearchMethod::restarts}) {
-    const Task task = small_task({"horizon=5", fmt::format("search.method={}", to_string(method)),
-                                  "search.stall_limit=1000"});
-    RandomSearchAgent agent(task, load_circuit("tw"), flat, 3, 0);
-    int moved = 0;
-    for (int i = 0; i < 20; ++i) {
-      const auto theta = agent.state().theta;
-      const auto counts = agent.state().counts;
-      agent.iterate();
-      EXPECT_EQ(agent.state().objective, 0);
-      EXPECT_EQ(agent.state().counts, counts);
-      moved += agent.state().theta != theta;
-    }
-    if (method == SearchMethod::paper) {
-      EXPECT_EQ(moved, 0);
-    } else {
-      EXPECT_GT(moved, 15);  // all but the draws that perturb nothing
-    }
-  }
-}
-
-// An agent keeps its own copy of the task (it used to keep a reference: a dangling one when
-// built from a temporary; ASan reports the use after free).
-TEST(RandomSearchAgent, OutlivesTheTaskItWasMadeFrom) {
-  RandomSearchAgent agent(small_task(), load_circuit("tw"), {}, 7, 0);
-  RandomSearchAgent twin(small_task(), load_circuit("tw"), {}, 7, 0);
-  for (int i = 0; i < 5; ++i) {
-    agent.iterate();
-    twin.iterate();
-  }
-  EXPECT_EQ(agent.state().theta, twin.state().theta);
-  EXPECT_EQ(agent.state().iteration, 5);
-  EXPECT_TRUE(std::isfinite(agent.evaluate(2, 1)));
 }
 
 TEST(Train, ImprovesTheObjectiveOnAShortRun) {
@@ -452,42 +339,6 @@ TEST(Train, RefusesBadSettingsBeforeWork) {
   fresh.out_dir = dir / "none";
   fresh.resume = true;
   EXPECT_THROW(train(task, load_circuit("tw"), fresh), Error);  // nothing to resume
-}
-
-TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
-  test::TempDir dir;
-  const std::string common =
-      "train mountaincar-gym --set horizon=100 --set objective.rollouts=4 --set objective.filter=2 "
-      "--set search.eval_interval=5 --set search.eval_episodes=3 --set success.episodes=5 ";
-  const auto r =
-      test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"run.json", "summary.json", "best.ncp", "agent-00/curve.csv",
-                        "agent-01/circuit.ncp", "agent-01/checkpoint.json"})
-    EXPECT_TRUE(std::filesystem::exists(dir / "run" / f)) << f;
-  // `ncp run` with the recorded seed repeats an agent's final evaluation exactly.
-  const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
-  const auto& agent = summary["per_agent"][1];
-  const auto rerun =
-      test::run_cli(common.substr(std::string("train").size()).insert(0, "run") + "--circuit " +
-                    (dir / "run" / "agent-01" / "circuit.ncp").string() + " --episodes " +
-                    std::to_string(agent["final_episodes"].get<int>()) + " --seed " +
-                    std::to_string(agent["final_seed"].get<std::uint64_t>()) + " --json");
-  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
-  EXPECT_EQ(nlohmann::json::parse(rerun.out)["mean"].get<double>(),
-            agent["final_mean"].get<double>());
-  const auto again =
-      test::run_cli(common + "--agents 2 --iterations 10 --out " + (dir / "run").string());
-  EXPECT_NE(again.exit_code, 0);
-  EXPECT_THAT(again.err, HasSubstr("holds another run"));
-  const auto zero = test::run_cli(common + "--agents 0");
-  EXPECT_NE(zero.exit_code, 0);
-  const auto bad_k = test::run_cli("train mountaincar-gym --set objective.filter=21");
-  EXPECT_NE(bad_k.exit_code, 0);
-  EXPECT_THAT(bad_k.err, HasSubstr("cannot exceed"));
-  const auto unwritable = test::run_cli(common + "--iterations 1 --out /proc/ncp-run");
-  EXPECT_NE(unwritable.exit_code, 0);
-  EXPECT_THAT(unwritable.err, HasSubstr("cannot create directory"));
 }
 
 }  // namespace

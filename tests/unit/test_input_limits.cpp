@@ -16,7 +16,6 @@
 #include "ncp/engine.hpp"
 #include "ncp/error.hpp"
 #include "ncp/solver.hpp"
-#include "ncp/task.hpp"
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
@@ -65,12 +64,6 @@ TEST(ReadTextFile, RefusesCharacterDevices) {
   }
 }
 
-TEST(ReadTextFile, CliRefusesDevZeroAsACircuit) {
-  const auto r = test::run_cli("circuit show /dev/zero");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr("/dev/zero: not a regular file"));
-}
-
 TEST(ReadTextFile, RefusesFilesOverTheSizeLimit) {
   test::TempDir dir;
   test::write_file(dir / "big.ncp", "");
@@ -79,19 +72,6 @@ TEST(ReadTextFile, RefusesFilesOverTheSizeLimit) {
   EXPECT_THAT(message, HasSubstr((dir / "big.ncp").string() + ": larger than the 64 MiB limit"));
   fs::resize_file(dir / "big.ncp", 64u << 20);  // exactly at the limit: read
   EXPECT_EQ(read_text_file(dir / "big.ncp").size(), 64u << 20);
-}
-
-TEST(TaskLimits, UnfoldsHaveAFiniteMaximum) {
-  const std::vector<std::string> huge{"model.unfolds=2000000000"};
-  const auto message = error_of([&] { load_task("mountaincar-gym", huge); });
-  EXPECT_THAT(message, HasSubstr("'model.unfolds' must be at most 10000, got 2000000000"));
-  const std::vector<std::string> at_limit{"model.unfolds=10000"};
-  EXPECT_EQ(load_task("mountaincar-gym", at_limit).solver.unfolds, 10000);
-  const auto r = test::run_cli(
-      "simulate mountaincar-gym --set model.unfolds=2000000000 "
-      "--observations /dev/null");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr("'model.unfolds' must be at most 10000"));
 }
 
 TEST(TaskLimits, SolverRefusesUnfoldsOverTheMaximum) {

@@ -2,8 +2,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -173,20 +171,6 @@ TEST(EnvInvpendRoboschool, ReferenceCircuitBalancesEveryEpisode) {
   const auto shaped = ncp::summarize(ncp::training_returns(results));
   EXPECT_GE(shaped.mean, 1180.0);
   EXPECT_LE(shaped.max, 1200.0);
-}
-
-// The acceptance command, through the real binary (the model is compiled in).
-TEST(EnvInvpendRoboschool, CliRunReportsBothReturns) {
-  const auto r =
-      ncp::test::run_cli("run invpend-roboschool --circuit " +
-                         ncp::test::reference("invpend_roboschool_tw_optimized.bnn").string() +
-                         " --episodes 50 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  for (const auto& steps : j["steps"]) EXPECT_EQ(steps.get<int>(), 1000);
-  EXPECT_GE(j["mean"].get<double>(), 1180.0);
-  EXPECT_EQ(j["environment_return"]["mean"].get<double>(), 1000.0);
-  EXPECT_TRUE(j["success"].get<bool>());
 }
 
 TEST(EnvInvpendRoboschool, UntrainedCircuitDoesNotBalance) {

@@ -2,8 +2,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -189,17 +187,6 @@ TEST(EnvParking, ReferenceCircuitReproducesThePublishedReturn) {
   const auto result = evaluator.episode(1);
   EXPECT_EQ(result.steps, 320);
   EXPECT_DOUBLE_EQ(result.training_return, total);
-}
-
-TEST(EnvParking, CliRunOnTheReferenceCircuit) {
-  const auto r = ncp::test::run_cli("run parking --circuit " +
-                                    ncp::test::reference("parking_tw_13neurons.bnn").string() +
-                                    " --episodes 2 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  EXPECT_NEAR(j["mean"].get<double>(), -8.34, 0.1);
-  EXPECT_EQ(j["std"].get<double>(), 0.0);
-  EXPECT_EQ(j["steps"][0].get<int>(), 320);
 }
 
 TEST(EnvParking, BuiltInCircuitsHaveTheExtraMotorNeurons) {

@@ -1,0 +1,71 @@
+// `ncp run` through the real binary: the reference circuits' returns as JSON on mountain car,
+// parking and the Roboschool pendulum, and bad input refused with one line.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "test_support.hpp"
+
+using ::testing::HasSubstr;
+
+namespace ncp {
+namespace {
+
+TEST(CliRun, JsonOnTheReferenceCircuit) {
+  const auto r = test::run_cli("run mountaincar-gym --circuit " +
+                               test::reference("mountaincar_gym_tw_optimized.bnn").string() +
+                               " --episodes 100 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["mean"].get<double>(), 99.0);
+  EXPECT_EQ(j["returns"].size(), 100u);
+  EXPECT_EQ(j["terminated"].get<int>(), 100);
+  for (const char* key : {"std", "min", "max"}) EXPECT_TRUE(j.contains(key)) << key;
+}
+
+TEST(CliRun, BadInputGivesOneLineAndNonzeroExit) {
+  struct Case {
+    std::string args, expected;
+  } cases[] = {
+      {"run no-such-task", "no such task file or built-in task"},
+      {"run mountaincar-gym --circuit /nonexistent.bnn", "no such circuit file"},
+      {"run mountaincar-gym --episodes 0", "--episodes"},
+      {"run mountaincar-gym --set objective.filter=99", "cannot exceed"},
+      {"circuit show /etc/hostname", "the first statement must be 'ncp-circuit 1'"},
+  };
+  for (const auto& c : cases) {
+    const auto r = test::run_cli(c.args);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_THAT(r.err, HasSubstr(c.expected)) << c.args << ": " << r.err;
+  }
+}
+
+TEST(EnvParking, CliRunOnTheReferenceCircuit) {
+  const auto r = ncp::test::run_cli("run parking --circuit " +
+                                    ncp::test::reference("parking_tw_13neurons.bnn").string() +
+                                    " --episodes 2 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mean"].get<double>(), -8.34, 0.1);
+  EXPECT_EQ(j["std"].get<double>(), 0.0);
+  EXPECT_EQ(j["steps"][0].get<int>(), 320);
+}
+
+// The acceptance command, through the real binary (the model is compiled in).
+TEST(EnvInvpendRoboschool, CliRunReportsBothReturns) {
+  const auto r =
+      ncp::test::run_cli("run invpend-roboschool --circuit " +
+                         ncp::test::reference("invpend_roboschool_tw_optimized.bnn").string() +
+                         " --episodes 50 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const auto& steps : j["steps"]) EXPECT_EQ(steps.get<int>(), 1000);
+  EXPECT_GE(j["mean"].get<double>(), 1180.0);
+  EXPECT_EQ(j["environment_return"]["mean"].get<double>(), 1000.0);
+  EXPECT_TRUE(j["success"].get<bool>());
+}
+
+}  // namespace
+}  // namespace ncp
