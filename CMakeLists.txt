@@ -67,6 +67,7 @@ if(NCP_FUZZ)
 endif()
 
 include(cmake/EmbedFiles.cmake)
+include(cmake/CheckListed.cmake)
 
 add_subdirectory(src)
 add_subdirectory(apps)

@@ -1,5 +1,5 @@
 # The `ncp` command line: main.cpp, one cmd_*.cpp per subcommand, and their shared helpers.
-add_executable(ncp_cli
+set(ncp_cli_sources
   cmd_bench.cpp
   cmd_circuit.cpp
   cmd_export.cpp
@@ -12,6 +12,8 @@ add_executable(ncp_cli
   csv.cpp
   main.cpp
   task_options.cpp)
+ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_cli_sources}")
+add_executable(ncp_cli ${ncp_cli_sources})
 set_target_properties(ncp_cli PROPERTIES OUTPUT_NAME ncp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(ncp_cli PRIVATE ncp ncp_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(ncp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -31,6 +31,7 @@ set(ncp_binding_sources
   bindings/python_environment.cpp)
 # NO_EXTRAS: no LTO, which made every link take minutes here; the work is done in libncp,
 # not in this glue.
+ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_binding_sources}")
 pybind11_add_module(ncp_python MODULE NO_EXTRAS ${ncp_binding_sources})
 target_include_directories(ncp_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bindings)
 target_link_libraries(ncp_python PRIVATE ncp ncp_warnings)

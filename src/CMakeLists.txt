@@ -27,6 +27,8 @@ set(ncp_sources
   export/stack_usage.cpp
   # interface: the sensory and motor mappings between environment vectors and neurons
   interface/interface.cpp
+  # model: a circuit compiled once for every back end (solver, engine, exporter)
+  model/model.cpp
   # report: analysis, figures, traces, `ncp reproduce`
   report/analysis.cpp
   report/animation.cpp
@@ -52,6 +54,7 @@ set(ncp_sources
   # util: line-oriented parsing helpers of the file readers
   util/text.cpp
 )
+ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_sources}" distributed/)
 add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
 target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

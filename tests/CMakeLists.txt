@@ -36,8 +36,10 @@ set(ncp_unit_test_sources
   unit/test_interface.cpp
   unit/test_large_circuits.cpp
   unit/test_messages.cpp
+  unit/test_model.cpp
   unit/test_mountain_car.cpp
   unit/test_nonfinite_steps.cpp
+  unit/test_policy.cpp
   unit/test_report.cpp
   unit/test_search.cpp
   unit/test_solver.cpp
@@ -60,6 +62,9 @@ set(ncp_training_test_sources
   training/test_train_interrupt.cpp
   training/test_train_tasks.cpp)
 
+ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR}
+                 "test_support.cpp;${ncp_unit_test_sources};${ncp_cli_test_sources};${ncp_training_test_sources}"
+                 fuzz/)
 foreach(kind IN ITEMS unit cli training)
   add_executable(ncp_${kind}_tests ${ncp_${kind}_test_sources})
   target_link_libraries(ncp_${kind}_tests PRIVATE ncp_test_support ncp ncp_warnings GTest::gmock

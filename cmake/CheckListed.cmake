@@ -1,0 +1,22 @@
+# ncp_check_listed(DIR "LISTED" [EXCLUDED_PREFIX...]): every *.cpp under DIR must be in LISTED
+# (paths relative to DIR), so a file added without its list entry stops the configure step
+# instead of silently never being built or run. Files under an excluded prefix are skipped.
+function(ncp_check_listed dir listed)
+  file(GLOB_RECURSE present RELATIVE ${dir} CONFIGURE_DEPENDS ${dir}/*.cpp)
+  set(missing "")
+  foreach(file IN LISTS present)
+    set(skip FALSE)
+    foreach(prefix IN LISTS ARGN)
+      string(FIND "${file}" "${prefix}" at)
+      if(at EQUAL 0)
+        set(skip TRUE)
+      endif()
+    endforeach()
+    if(NOT skip AND NOT file IN_LIST listed)
+      list(APPEND missing ${file})
+    endif()
+  endforeach()
+  if(missing)
+    message(FATAL_ERROR "${dir}: not in its CMakeLists.txt source list: ${missing}")
+  endif()
+endfunction()
