@@ -28,6 +28,7 @@ set(ncp_unit_test_sources
   unit/test_env_invpend_v5.cpp
   unit/test_env_mountaincar_rllab.cpp
   unit/test_env_parking.cpp
+  unit/test_environment_contract.cpp
   unit/test_environment_pool.cpp
   unit/test_export_text.cpp
   unit/test_fuzz_findings.cpp

@@ -126,19 +126,6 @@ TEST(EnvCartPoleRllab, ResetDistribution) {
   }
 }
 
-TEST(EnvCartPoleRllab, Deterministic) {
-  CartPoleRllab a, b;
-  std::vector<double> oa(4), ob(4);
-  a.reset(9, oa);
-  b.reset(9, ob);
-  for (int i = 0; i < 200; ++i) {
-    const double act[1] = {balance(oa)};
-    a.step(act, oa);
-    b.step(act, ob);
-    ASSERT_EQ(oa, ob);
-  }
-}
-
 TEST(EnvCartPoleRllab, TaskRunsWithinTheHorizon) {
   const auto task = ncp::load_task("cartpole-rllab");
   EXPECT_EQ(task.horizon, 500);

@@ -112,19 +112,6 @@ TEST(EnvInvpendV5, UnstableSimulationTerminates) {
   EXPECT_TRUE(env.step(zero, o).terminated);
 }
 
-TEST(EnvInvpendV5, Deterministic) {
-  InvertedPendulumV5 a, b;
-  std::vector<double> oa(4), ob(4);
-  a.reset(11, oa);
-  b.reset(11, ob);
-  for (int i = 0; i < 100; ++i) {
-    const double act[1] = {balance(oa)};
-    a.step(act, oa);
-    b.step(act, ob);
-    ASSERT_EQ(oa, ob);
-  }
-}
-
 TEST(EnvInvpendV5, TaskLoadsAndRuns) {
   const auto task = ncp::load_task("invpend-v5");
   const ncp::Evaluator evaluator(task, ncp::load_task_circuit(task));

@@ -116,20 +116,6 @@ TEST(EnvMountainCarRllab, ResetDistribution) {
   EXPECT_GT(hi, 0.95);
 }
 
-TEST(EnvMountainCarRllab, Deterministic) {
-  MountainCarRllab a, b;
-  std::vector<double> oa(2), ob(2);
-  a.reset(5, oa);
-  b.reset(5, ob);
-  for (int i = 0; i < 300; ++i) {
-    const double act[1] = {std::sin(0.05 * i)};
-    const auto ra = a.step(act, oa);
-    b.step(act, ob);
-    ASSERT_EQ(oa, ob);
-    if (ra.terminated) break;
-  }
-}
-
 TEST(EnvMountainCarRllab, TaskRunsTheHorizon) {
   const auto task = ncp::load_task("mountaincar-rllab");
   EXPECT_EQ(task.horizon, 500);
