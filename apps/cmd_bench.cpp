@@ -266,98 +266,78 @@ Timer reference_estimates_timer(const Task& task, const Circuit& circuit) {
   };
 }
 
-int bench(BenchOptions o) {
-  if (o.quick) {
-    o.steps = 200;
-    o.estimates = 1;
-    o.repeats = 1;
-  }
-  const Isa isa = o.isa.empty() ? best_isa() : parse_isa(o.isa);
+// Per-step timings of the kernels: the reference, batched (best kernels), a single rollout,
+// then batched per kernel set, timed in turn on one thread.
+nlohmann::json kernel_timings(const Circuit& circuit, const std::vector<int>& clamped,
+                              const Task& task, const CompiledCircuit& compiled, Isa isa, int lanes,
+                              const BenchOptions& o) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   const auto isas = supported_isas();
-  if (std::find(isas.begin(), isas.end(), isa) == isas.end())
-    throw Error(fmt::format("--isa {}: this CPU cannot run it", o.isa));
-  const Task task = o.task.load_task();
-  const Circuit circuit = o.task.load_circuit(task);
-  const auto env = make_environment(task.environment);
-  const auto clamped = make_interface(task, circuit, *env).clamped_neurons();
-  const CompiledCircuit compiled(circuit, clamped, task.solver);
-  const int lanes = o.lanes > 0 ? o.lanes : task.objective.rollouts;
-  const int threads = std::max(2, static_cast<int>(tbb::global_control::active_value(
-                                      tbb::global_control::max_allowed_parallelism)));
-
+  std::vector<Timer> timers{reference_timer(circuit, clamped, task.solver, o),
+                            batched_timer(compiled, isa, lanes, o), single_timer(compiled, isa, o)};
+  for (Isa each : isas) timers.push_back(batched_timer(compiled, each, lanes, o));
+  const auto t = interleave(o.repeats, timers);
   nlohmann::json j;
-  j["task"] = task.name;
-  j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
-  j["isa"] = to_string(isa);
-  j["unfolds"] = task.solver.unfolds;
-  j["machine"] = machine();
-  {
-    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    // Timer 0: the reference, 1: batched (best kernels), 2: single rollout, then batched per
-    // kernel set.
-    std::vector<Timer> timers{reference_timer(circuit, clamped, task.solver, o),
-                              batched_timer(compiled, isa, lanes, o),
-                              single_timer(compiled, isa, o)};
-    for (Isa each : isas) timers.push_back(batched_timer(compiled, each, lanes, o));
-    const auto t = interleave(o.repeats, timers);
-    j["reference"] = {{"ns_per_step", t.median_ns(0)}};
-    j["batched"] = {
-        {"lanes", lanes}, {"ns_per_step", t.median_ns(1)}, {"speedup", t.median_ratio(0, 1)}};
-    for (std::size_t i = 0; i < isas.size(); ++i)
-      j["batched_by_isa"][std::string(to_string(isas[i]))] = {
-          {"ns_per_step", t.median_ns(3 + i)}, {"speedup", t.median_ratio(0, 3 + i)}};
-    const auto single = single_stats(compiled, isa, o);
-    j["single"] = {{"ns_per_step", t.median_ns(2)},
-                   {"p50_ns", single.p50_ns},
-                   {"p99_ns", single.p99_ns},
-                   {"max_ns", single.max_ns},
-                   {"clock_ns", single.clock_ns},
-                   {"speedup", t.median_ratio(0, 2)},
-                   {"register_kernel", single.register_kernel}};
-  }
-  {
-    // Timer 0: the reference, 1: engine on 1 thread, 2: on all, 3 and 4: 4 agents likewise.
-    double mean_return = 0;
-    const std::vector<Timer> timers{reference_estimates_timer(task, circuit),
-                                    estimates_timer(task, circuit, isa, 1, o, &mean_return),
-                                    estimates_timer(task, circuit, isa, threads, o),
-                                    agents_timer(task, circuit, isa, 1, o),
-                                    agents_timer(task, circuit, isa, threads, o)};
-    const int rounds = (o.repeats + 1) / 2;  // each round times a reference estimate
-    const auto t = interleave(rounds, timers);
-    const auto rate = [&t](std::size_t timer) { return 1e9 / t.median_ns(timer); };
-    j["estimates"] = {{"rollouts", task.objective.rollouts},
-                      {"mean_return", mean_return},
-                      {"steps_per_second", rate(1)},
-                      {"reference_steps_per_second", rate(0)},
-                      {"speedup", t.median_ratio(0, 1)},
-                      {"threads", threads},
-                      {"threads_steps_per_second", rate(2)},
-                      {"thread_scaling", t.median_ratio(1, 2)},
-                      {"agents_steps_per_second_1", rate(3)},
-                      {"agents_steps_per_second_n", rate(4)},
-                      {"agents_thread_scaling", t.median_ratio(3, 4)},
-                      {"rounds", rounds}};
-  }
-  j["repeats"] = o.repeats;
-  if (o.json) {
-    fmt::print("{}\n", j.dump());
-    return 0;
-  }
+  j["reference"] = {{"ns_per_step", t.median_ns(0)}};
+  j["batched"] = {
+      {"lanes", lanes}, {"ns_per_step", t.median_ns(1)}, {"speedup", t.median_ratio(0, 1)}};
+  for (std::size_t i = 0; i < isas.size(); ++i)
+    j["batched_by_isa"][std::string(to_string(isas[i]))] = {{"ns_per_step", t.median_ns(3 + i)},
+                                                            {"speedup", t.median_ratio(0, 3 + i)}};
+  const auto single = single_stats(compiled, isa, o);
+  j["single"] = {{"ns_per_step", t.median_ns(2)},
+                 {"p50_ns", single.p50_ns},
+                 {"p99_ns", single.p99_ns},
+                 {"max_ns", single.max_ns},
+                 {"clock_ns", single.clock_ns},
+                 {"speedup", t.median_ratio(0, 2)},
+                 {"register_kernel", single.register_kernel}};
+  return j;
+}
+
+// Environment steps per second of whole objective estimates: the reference, the engine on 1
+// thread and on all, and 4 agents likewise.
+nlohmann::json estimate_timings(const Task& task, const Circuit& circuit, Isa isa, int threads,
+                                const BenchOptions& o) {
+  double mean_return = 0;
+  const std::vector<Timer> timers{reference_estimates_timer(task, circuit),
+                                  estimates_timer(task, circuit, isa, 1, o, &mean_return),
+                                  estimates_timer(task, circuit, isa, threads, o),
+                                  agents_timer(task, circuit, isa, 1, o),
+                                  agents_timer(task, circuit, isa, threads, o)};
+  const int rounds = (o.repeats + 1) / 2;  // each round times a reference estimate
+  const auto t = interleave(rounds, timers);
+  const auto rate = [&t](std::size_t timer) { return 1e9 / t.median_ns(timer); };
+  return {{"rollouts", task.objective.rollouts},
+          {"mean_return", mean_return},
+          {"steps_per_second", rate(1)},
+          {"reference_steps_per_second", rate(0)},
+          {"speedup", t.median_ratio(0, 1)},
+          {"threads", threads},
+          {"threads_steps_per_second", rate(2)},
+          {"thread_scaling", t.median_ratio(1, 2)},
+          {"agents_steps_per_second_1", rate(3)},
+          {"agents_steps_per_second_n", rate(4)},
+          {"agents_thread_scaling", t.median_ratio(3, 4)},
+          {"rounds", rounds}};
+}
+
+void print_bench(const nlohmann::json& j, const Task& task, Isa isa, int lanes, int threads,
+                 int repeats) {
   const auto& b = j["batched"];
   const auto& s = j["single"];
   const auto& e = j["estimates"];
   fmt::print(
       "ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats "
       "(ratios: median of ratios of timings taken in turn)\n",
-      task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds, o.repeats);
+      task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds, repeats);
   fmt::print("  machine: {}, {} hardware threads\n", j["machine"]["cpu"].get<std::string>(),
              j["machine"]["hardware_threads"].get<unsigned>());
   fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n",
              j["reference"]["ns_per_step"].get<double>());
   fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x\n", lanes,
              b["ns_per_step"].get<double>(), b["speedup"].get<double>());
-  for (Isa each : isas) {
+  for (Isa each : supported_isas()) {
     const auto& k = j["batched_by_isa"][std::string(to_string(each))];
     fmt::print("    {:<8}                      {:9.1f} ns per step   {:6.1f}x\n", to_string(each),
                k["ns_per_step"].get<double>(), k["speedup"].get<double>());
@@ -379,6 +359,39 @@ int bench(BenchOptions o) {
   fmt::print("    4 agents in parallel, {} thr.  {:9.3g}   {:6.2f}x the 1-thread rate\n", threads,
              e["agents_steps_per_second_n"].get<double>(),
              e["agents_thread_scaling"].get<double>());
+}
+
+int bench(BenchOptions o) {
+  if (o.quick) {
+    o.steps = 200;
+    o.estimates = 1;
+    o.repeats = 1;
+  }
+  const Isa isa = o.isa.empty() ? best_isa() : parse_isa(o.isa);
+  const auto isas = supported_isas();
+  if (std::find(isas.begin(), isas.end(), isa) == isas.end())
+    throw Error(fmt::format("--isa {}: this CPU cannot run it", o.isa));
+  const Task task = o.task.load_task();
+  const Circuit circuit = o.task.load_circuit(task);
+  const auto env = make_environment(task.environment);
+  const auto clamped = make_interface(task, circuit, *env).clamped_neurons();
+  const CompiledCircuit compiled(circuit, clamped, task.solver);
+  const int lanes = o.lanes > 0 ? o.lanes : task.objective.rollouts;
+  const int threads = std::max(2, static_cast<int>(tbb::global_control::active_value(
+                                      tbb::global_control::max_allowed_parallelism)));
+
+  nlohmann::json j = kernel_timings(circuit, clamped, task, compiled, isa, lanes, o);
+  j["task"] = task.name;
+  j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
+  j["isa"] = to_string(isa);
+  j["unfolds"] = task.solver.unfolds;
+  j["machine"] = machine();
+  j["estimates"] = estimate_timings(task, circuit, isa, threads, o);
+  j["repeats"] = o.repeats;
+  if (o.json)
+    fmt::print("{}\n", j.dump());
+  else
+    print_bench(j, task, isa, lanes, threads, o.repeats);
   return 0;
 }
 
