@@ -50,6 +50,7 @@ set(ncp_sources
   solver/policy.cpp
   solver/solver.cpp
   # task: task files
+  task/overrides.cpp
   task/task.cpp
   # util: line-oriented parsing helpers of the file readers
   util/text.cpp
@@ -67,7 +68,7 @@ set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # so that a fuzz build takes a minute, not ten.
 if(NCP_FUZZ)
   add_library(ncp_fuzz_core STATIC
-    circuit/circuit.cpp circuit/circuit_io.cpp util/text.cpp task/task.cpp
+    circuit/circuit.cpp circuit/circuit_io.cpp util/text.cpp task/overrides.cpp task/task.cpp
     interface/interface.cpp search/checkpoint.cpp report/trace.cpp ${NCP_EMBEDDED_SOURCE})
   target_include_directories(ncp_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                   ${CMAKE_CURRENT_SOURCE_DIR})

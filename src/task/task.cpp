@@ -10,174 +10,14 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/embedded.hpp"
 #include "ncp/error.hpp"
+#include "task/overrides.hpp"
+#include "task/table_reader.hpp"
 #include "util/text.hpp"
 
 namespace ncp {
 namespace {
 
-// The nodes `--set KEY=VALUE` put into the document, by the "--set KEY" that put them there:
-// an error in such a value names the option, not the task file (which does not hold it).
-using OverrideSources = std::unordered_map<const toml::node*, std::string>;
-
-// Where the values being read came from: the file, and the `--set` options that replaced some
-// of its nodes (an error about such a node names the option, not the file).
-struct Origin {
-  std::string file;
-  const OverrideSources* overrides = nullptr;
-};
-
-// Limits of the task's numbers (docs/task-format.md "Ranges"): wide enough for every sensible
-// task, narrow enough that no value overflows or makes a run hang.
-constexpr double kMaxDt = 1.0;                 // seconds per solver step
-constexpr double kMaxPotential = 1e4;          // mV, as kHeldPotentialBounds
-constexpr double kMaxMappingBound = 1e9;       // |observation or action| mapped to a neuron
-constexpr double kMaxShapingScale = 1e6;       // |shaping.scale|
-constexpr double kMaxReturn = 1e12;            // |success.threshold|, trap mean and tolerance
-constexpr double kMaxSearchStd = 1e3;          // perturbation and symmetry-breaking stds
-constexpr int kMaxHorizon = 10'000'000;        // environment steps per episode
-constexpr int kMaxIndex = 1'000'000;           // observation and action indices
-constexpr int kMaxEpisodes = 1'000'000;        // rollouts, eval_episodes, success.episodes
-constexpr int kMaxAgents = 10'000;             // search.agents
-constexpr int kMaxIterations = 1'000'000'000;  // iterations, stall_limit, intervals
-constexpr int kMaxCount = 100'000;             // perturbation counts per kind
-
-// Reads one TOML table strictly: required keys must exist, every error names the file, line
-// and dotted key, and `refuse_unread_keys` (read_table calls it) refuses what was not read.
-class TableReader {
- public:
-  TableReader(const toml::table& table, const Origin& origin, std::string prefix)
-      : table_(table), origin_(origin), prefix_(std::move(prefix)) {}
-
-  void refuse_unread_keys() const {
-    for (const auto& [key, node] : table_)
-      if (!used_.count(std::string(key.str())))
-        fail(node, fmt::format("unknown key '{}'", path(key.str())));
-  }
-  TableReader(const TableReader&) = delete;
-  TableReader& operator=(const TableReader&) = delete;
-
-  bool has(std::string_view key) const { return table_.contains(key); }
-
-  template <typename T>
-  T get(std::string_view key) {
-    const auto* node = table_.get(key);
-    if (!node) fail(table_, fmt::format("missing key '{}'", path(key)));
-    return convert<T>(*node, key);
-  }
-  template <typename T>
-  T get_or(std::string_view key, T fallback) {
-    return has(key) ? get<T>(key) : fallback;
-  }
-  // A number in [lowest, highest] (above `lowest` when `above`); required when `fallback` is
-  // empty.
-  double get_number(std::string_view key, std::optional<double> fallback, double lowest,
-                    double highest, bool above = false) {
-    const double v = fallback ? get_or(key, *fallback) : get<double>(key);
-    if (above && !(v > lowest))
-      fail(node_or_table(key), fmt::format("'{}' must be above {}, got {}", path(key), lowest, v));
-    if (v < lowest || v > highest)
-      fail(node_or_table(key),
-           fmt::format("'{}' must be between {} and {}, got {}", path(key), lowest, highest, v));
-    return v;
-  }
-  // An integer in [minimum, maximum]; required when `fallback` is empty.
-  int get_at_least(std::string_view key, std::optional<int> fallback, int minimum,
-                   int maximum = kMaxIterations) {
-    const int v = fallback ? get_or(key, *fallback) : get<int>(key);
-    if (v < minimum)
-      fail(node_or_table(key),
-           fmt::format("'{}' must be at least {}, got {}", path(key), minimum, v));
-    if (v > maximum)
-      fail(node_or_table(key),
-           fmt::format("'{}' must be at most {}, got {}", path(key), maximum, v));
-    return v;
-  }
-  const toml::node& node_or_table(std::string_view key) const {
-    const auto* node = table_.get(key);
-    return node ? *node : static_cast<const toml::node&>(table_);
-  }
-  const toml::table& table(std::string_view key) {
-    const auto* node = table_.get(key);
-    if (!node) fail(table_, fmt::format("missing table [{}]", path(key)));
-    used_.insert(std::string(key));
-    if (!node->is_table()) fail(*node, fmt::format("'{}' must be a table", path(key)));
-    return *node->as_table();
-  }
-  const toml::array& array_of_tables(std::string_view key) {
-    const auto* node = table_.get(key);
-    if (!node) fail(table_, fmt::format("missing [[{}]] entries", path(key)));
-    used_.insert(std::string(key));
-    if (!node->is_array_of_tables() || node->as_array()->empty())
-      fail(*node, fmt::format("'{}' must be one or more [[{}]] tables", path(key), path(key)));
-    return *node->as_array();
-  }
-  std::string path(std::string_view key) const {
-    return prefix_.empty() ? std::string(key) : fmt::format("{}.{}", prefix_, key);
-  }
-  const Origin& origin() const { return origin_; }
-  [[noreturn]] void fail(const toml::node& node, const std::string& message) const {
-    if (const auto* sources = origin_.overrides) {
-      if (const auto it = sources->find(&node); it != sources->end())
-        throw Error(fmt::format("{}: {}", it->second, message));
-    }
-    const auto line = node.source().begin.line;
-    if (line > 0) throw Error(fmt::format("{}:{}: {}", origin_.file, line, message));
-    throw Error(fmt::format("{}: {}", origin_.file, message));
-  }
-  // An error about several keys together: names the `--set` that gave one of them, else the
-  // line of the first one there is, else the table.
-  [[noreturn]] void fail_on(std::initializer_list<std::string_view> keys,
-                            const std::string& message) const {
-    if (const auto* sources = origin_.overrides)
-      for (const auto key : keys)
-        if (const auto* node = table_.get(key); node && sources->contains(node))
-          fail(*node, message);
-    for (const auto key : keys)
-      if (const auto* node = table_.get(key)) fail(*node, message);
-    fail(table_, message);
-  }
-
- private:
-  template <typename T>
-  T convert(const toml::node& node, std::string_view key) {
-    used_.insert(std::string(key));
-    if constexpr (std::is_same_v<T, double>) {
-      if (auto v = node.value<double>(); v && node.is_number()) {
-        // nan and inf are TOML numbers, but no setting means anything with them (they used to
-        // reach circuit files that could not be read back).
-        if (!std::isfinite(*v)) fail(node, fmt::format("'{}' must be a finite number", path(key)));
-        return *v;
-      }
-      fail(node, fmt::format("'{}' must be a number", path(key)));
-    } else if constexpr (std::is_same_v<T, int>) {
-      if (auto v = node.value_exact<int64_t>()) {
-        if (*v < -(1LL << 31) || *v >= (1LL << 31))
-          fail(node, fmt::format("'{}' is out of range", path(key)));
-        return static_cast<int>(*v);
-      }
-      fail(node, fmt::format("'{}' must be an integer", path(key)));
-    } else if constexpr (std::is_same_v<T, bool>) {
-      if (auto v = node.value_exact<bool>()) return *v;
-      fail(node, fmt::format("'{}' must be true or false", path(key)));
-    } else {
-      if (auto v = node.value_exact<std::string>()) return *v;
-      fail(node, fmt::format("'{}' must be a string", path(key)));
-    }
-  }
-
-  const toml::table& table_;
-  const Origin& origin_;
-  std::string prefix_;
-  std::set<std::string> used_;
-};
-
-// Reads `table` with `body(reader)`, then refuses every key the body did not read.
-template <typename Body>
-void read_table(const toml::table& table, const Origin& origin, std::string prefix, Body&& body) {
-  TableReader reader(table, origin, std::move(prefix));
-  body(reader);
-  reader.refuse_unread_keys();
-}
+using namespace task_file;
 
 // `bound = b` (symmetric) or `lower`/`upper`.
 std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
@@ -292,14 +132,6 @@ void read_trap(TableReader& r, Task& task) {
   task.success.traps.push_back(trap);
 }
 
-// Reads each [[KEY]] table of `r` with `body(reader)`; their errors name KEY[i].
-template <typename Body>
-void read_each(TableReader& r, std::string_view key, Body&& body) {
-  const auto& entries = r.array_of_tables(key);
-  for (std::size_t i = 0; i < entries.size(); ++i)
-    read_table(*entries[i].as_table(), r.origin(), fmt::format("{}[{}]", r.path(key), i), body);
-}
-
 void read_shaping(TableReader& s, Task& task) {
   const auto kind = s.get<std::string>("kind");
   if (kind == "centering_bonus")
@@ -352,72 +184,6 @@ void read_task(TableReader& r, Task& task) {
   in("objective", read_objective);
   if (r.has("search")) in("search", read_search);
   in("success", read_success);
-}
-
-// Records `node` and everything in it as given by `option`.
-void record_override(const toml::node& node, const std::string& option, OverrideSources& sources) {
-  sources[&node] = option;
-  if (const auto* t = node.as_table())
-    for (const auto& [key, child] : *t) record_override(child, option, sources);
-  if (const auto* a = node.as_array())
-    for (const auto& child : *a) record_override(child, option, sources);
-}
-
-// "a.b[2].c=value": sets that key, parsing the value as TOML (or as a string if it is not).
-void apply_override(toml::table& root, const std::string& assignment, OverrideSources& sources) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw Error(fmt::format("--set '{}': expected KEY=VALUE", assignment));
-  const auto key_path = assignment.substr(0, eq);
-  const auto value_text = assignment.substr(eq + 1);
-  const std::string option = fmt::format("--set {}", key_path);
-  // "v = 1\nhorizon = 5" would parse, and quietly drop the second line.
-  if (value_text.find_first_of("\n\r") != std::string::npos)
-    throw Error(fmt::format("{}: the value must be one line", option));
-  toml::table parsed;
-  try {
-    parsed = toml::parse("v = " + value_text);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{};
-    parsed.insert("v", value_text);  // a bare word: take it as a string
-  }
-  const toml::node& value = *parsed.get("v");
-  toml::table* table = &root;
-  const auto parts = detail::split(key_path, '.');
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    std::string_view part = parts[i];
-    std::optional<std::size_t> index;
-    if (const auto open = part.find('['); open != std::string_view::npos && part.back() == ']') {
-      const auto n = detail::parse_integer(part.substr(open + 1, part.size() - open - 2));
-      if (!n || *n < 0) throw Error(fmt::format("--set '{}': bad index in '{}'", assignment, part));
-      index = static_cast<std::size_t>(*n);
-      part = part.substr(0, open);
-    }
-    const bool last = i + 1 == parts.size();
-    if (last && !index) {
-      record_override(table->insert_or_assign(part, value).first->second, option, sources);
-      return;
-    }
-    toml::node* node = table->get(part);
-    if (index) {
-      auto* array = node ? node->as_array() : nullptr;
-      if (!array || *index >= array->size() || !(*array)[*index].is_table())
-        throw Error(
-            fmt::format("--set '{}': the task has no table '{}[{}]'", assignment, part, *index));
-      table = (*array)[*index].as_table();
-      if (last)
-        throw Error(
-            fmt::format("--set '{}': a key must follow '{}[{}]'", assignment, part, *index));
-      continue;
-    }
-    if (!node) {  // a table the task does not have: made by this option
-      node = table->insert_or_assign(part, toml::table{}).first->second.as_table();
-      record_override(*node, option, sources);
-    }
-    if (!node->is_table())
-      throw Error(fmt::format("--set '{}': '{}' is not a table", assignment, part));
-    table = node->as_table();
-  }
 }
 
 const detail::EmbeddedFile* builtin_task(std::string_view name) {
