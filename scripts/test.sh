@@ -20,9 +20,9 @@ ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 1800
 
 # The fuzz harnesses (tests/fuzz/README.md): built with clang 14 + ASan/UBSan + libFuzzer, run
-# once over their seeds, then fuzzed briefly each (NCP_FUZZ_SECONDS, default 10; long
+# once over their seeds, then fuzzed briefly each (NCP_FUZZ_SECONDS, default 20; long
 # campaigns: scripts/fuzz.sh 600).
 echo "== fuzz harnesses (clang 14, libFuzzer, ASan + UBSan) =="
 NCP_JOBS=$jobs scripts/fuzz.sh 0
 ctest --test-dir build-fuzz -j "$jobs" --output-on-failure --timeout 300
-NCP_JOBS=$jobs scripts/fuzz.sh "${NCP_FUZZ_SECONDS:-10}"
+NCP_JOBS=$jobs scripts/fuzz.sh "${NCP_FUZZ_SECONDS:-20}"
