@@ -67,13 +67,15 @@ int run(RunOptions o) {
     fmt::print("{}\n", j.dump());
     return 0;
   }
-  fmt::print("{}: {} episodes (seed {})\n", task.name, o.episodes, o.seed);
+  fmt::print("{}: {} episode{} (seed {})\n", task.name, o.episodes, o.episodes == 1 ? "" : "s",
+             o.seed);
   fmt::print("  return       mean {:.4f}  std {:.4f}  min {:.4f}  max {:.4f}\n", stats.mean,
              stats.std, stats.min, stats.max);
   if (task.shaping.kind != ShapingSpec::Kind::none)
     fmt::print("  env return   mean {:.4f}  std {:.4f}  min {:.4f}  max {:.4f}\n", env_stats.mean,
                env_stats.std, env_stats.min, env_stats.max);
-  fmt::print("  terminated   {}/{} episodes ended by the environment\n", terminated, o.episodes);
+  fmt::print("  terminated   {}/{} {} by the environment\n", terminated, o.episodes,
+             o.episodes == 1 ? "episode ended" : "episodes ended");
   fmt::print("  success      {} (mean {} return {:.4f} vs threshold {})\n", success ? "yes" : "no",
              task.success.on_environment_return ? "environment" : "training", criterion,
              task.success.threshold);

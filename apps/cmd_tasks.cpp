@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
+#include <vector>
 
 #include "commands.hpp"
 #include "ncp/error.hpp"
@@ -19,10 +21,20 @@ void add_tasks_command(CLI::App& app, Action& action) {
         fmt::print("{}", text);
         return 0;
       }
+      // Columns as wide as their longest entry, two spaces apart (an environment id of 29
+      // characters once ran into the description).
+      std::vector<Task> tasks;
+      std::size_t name_width = 4, environment_width = 11;
       for (const auto& name : builtin_task_names()) {
-        const Task t = load_task(name);
-        fmt::print("{:<20} {:<28} {}\n", t.name, t.environment, t.description);
+        tasks.push_back(load_task(name));
+        name_width = std::max(name_width, tasks.back().name.size());
+        environment_width = std::max(environment_width, tasks.back().environment.size());
       }
+      fmt::print("{:<{}}  {:<{}}  {}\n", "task", name_width, "environment", environment_width,
+                 "description");
+      for (const auto& t : tasks)
+        fmt::print("{:<{}}  {:<{}}  {}\n", t.name, name_width, t.environment, environment_width,
+                   t.description);
       return 0;
     };
   });

@@ -23,6 +23,9 @@ TEST(CliRun, JsonOnTheReferenceCircuit) {
   EXPECT_EQ(j["returns"].size(), 100u);
   EXPECT_EQ(j["terminated"].get<int>(), 100);
   for (const char* key : {"std", "min", "max"}) EXPECT_TRUE(j.contains(key)) << key;
+  const auto one = test::run_cli("run mountaincar-gym --episodes 1");
+  EXPECT_THAT(one.out, HasSubstr("mountaincar-gym: 1 episode (seed 1)"));
+  EXPECT_THAT(one.out, HasSubstr("0/1 episode ended by the environment"));
 }
 
 TEST(CliRun, BadInputGivesOneLineAndNonzeroExit) {

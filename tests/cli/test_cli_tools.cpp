@@ -106,6 +106,8 @@ TEST(CliCircuit, ShowAndConvert) {
             load_circuit(kCircuit).parameters());
   const auto tasks = test::run_cli("tasks");
   EXPECT_THAT(tasks.out, HasSubstr("mountaincar-gym"));
+  // Columns never run together, whatever the longest environment id.
+  EXPECT_THAT(tasks.out, HasSubstr("RoboschoolInvertedPendulum-v1  Roboschool"));
   const auto template_text = test::run_cli("tasks --show mountaincar-gym");
   EXPECT_THAT(template_text.out, HasSubstr("[objective]"));
 }
