@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   cmake ninja-build g++ pkg-config
-  libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libspdlog-dev libtbb-dev
+  libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libqhull-dev libbox2d-dev
   libopenmpi-dev openmpi-bin
