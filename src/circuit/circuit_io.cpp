@@ -14,8 +14,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "ncp/embedded.hpp"
 #include "ncp/error.hpp"
+#include "util/embedded.hpp"
 #include "util/text.hpp"
 
 namespace ncp {

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include "ncp/embedded.hpp"
 #include "ncp/error.hpp"
+#include "util/embedded.hpp"
 
 namespace ncp::env {
 

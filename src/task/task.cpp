@@ -8,10 +8,10 @@
 #include <unordered_map>
 
 #include "ncp/circuit_io.hpp"
-#include "ncp/embedded.hpp"
 #include "ncp/error.hpp"
 #include "task/overrides.hpp"
 #include "task/table_reader.hpp"
+#include "util/embedded.hpp"
 #include "util/text.hpp"
 
 namespace ncp {

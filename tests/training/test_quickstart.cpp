@@ -22,7 +22,7 @@ TEST(Quickstart, DemoTrainsAndShowsTheResult) {
   std::ifstream in(log);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(text, HasSubstr("success rate"));
-  EXPECT_THAT(text, HasSubstr("parking: 1 episodes"));
+  EXPECT_THAT(text, HasSubstr("parking: 1 episode (seed 1)"));
   EXPECT_THAT(text, HasSubstr("== what was learned =="));
   EXPECT_THAT(text, HasSubstr("Untrained, the circuit's mean return is -47.058"));
   // Three iterations cannot solve it, and the demo says so in plain words.
