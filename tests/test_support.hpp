@@ -37,6 +37,8 @@ class TempDir {
 std::string error_of(const std::function<void()>& f);
 
 void write_file(const std::filesystem::path& path, const std::string& text);
+// A file's bytes ("" when it cannot be read).
+std::string slurp(const std::filesystem::path& path);
 
 struct CommandResult {
   int exit_code;

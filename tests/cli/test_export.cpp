@@ -37,12 +37,7 @@ std::string quote(const fs::path& path) {
   return std::string("'").append(path.string()).append("'");
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using ncp::test::slurp;
 
 // Runs a shell command; its output goes to `log`.
 int shell(const std::string& command, const fs::path& log) {

@@ -42,12 +42,7 @@ const std::string kRun =
     "--method restarts --set search.restart_patience=10 --set success.threshold=1e9 "
     "--agents 3 --iterations 60 --threads 1 --seed 7 ";
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 struct Shell {
   int exit_code;
