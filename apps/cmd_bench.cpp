@@ -273,17 +273,27 @@ nlohmann::json kernel_timings(const Circuit& circuit, const std::vector<int>& cl
                               const BenchOptions& o) {
   const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
   const auto isas = supported_isas();
+  // The other precision's batched kernels, for comparison in the same run.
+  SolverOptions other = task.solver;
+  other.precision = other.precision == Precision::float32 ? Precision::float64 : Precision::float32;
+  const CompiledCircuit compiled_other(circuit, clamped, other);
   std::vector<Timer> timers{reference_timer(circuit, clamped, task.solver, o),
-                            batched_timer(compiled, isa, lanes, o), single_timer(compiled, isa, o)};
+                            batched_timer(compiled, isa, lanes, o), single_timer(compiled, isa, o),
+                            batched_timer(compiled_other, isa, lanes, o)};
   for (Isa each : isas) timers.push_back(batched_timer(compiled, each, lanes, o));
   const auto t = interleave(o.repeats, timers);
   nlohmann::json j;
   j["reference"] = {{"ns_per_step", t.median_ns(0)}};
-  j["batched"] = {
-      {"lanes", lanes}, {"ns_per_step", t.median_ns(1)}, {"speedup", t.median_ratio(0, 1)}};
+  j["batched"] = {{"lanes", lanes},
+                  {"precision", to_string(task.solver.precision)},
+                  {"ns_per_step", t.median_ns(1)},
+                  {"speedup", t.median_ratio(0, 1)}};
+  j["batched_other_precision"] = {{"precision", to_string(other.precision)},
+                                  {"ns_per_step", t.median_ns(3)},
+                                  {"speedup", t.median_ratio(0, 3)}};
   for (std::size_t i = 0; i < isas.size(); ++i)
-    j["batched_by_isa"][std::string(to_string(isas[i]))] = {{"ns_per_step", t.median_ns(3 + i)},
-                                                            {"speedup", t.median_ratio(0, 3 + i)}};
+    j["batched_by_isa"][std::string(to_string(isas[i]))] = {{"ns_per_step", t.median_ns(4 + i)},
+                                                            {"speedup", t.median_ratio(0, 4 + i)}};
   const auto single = single_stats(compiled, isa, o);
   j["single"] = {{"ns_per_step", t.median_ns(2)},
                  {"p50_ns", single.p50_ns},
@@ -328,20 +338,26 @@ void print_bench(const nlohmann::json& j, const Task& task, Isa isa, int lanes, 
   const auto& s = j["single"];
   const auto& e = j["estimates"];
   fmt::print(
-      "ncp bench: task {}, circuit {}, kernels {}, {} unfolds; medians of {} repeats "
+      "ncp bench: task {}, circuit {}, kernels {}, {}, {} unfolds; medians of {} repeats "
       "(ratios: median of ratios of timings taken in turn)\n",
-      task.name, j["circuit"].get<std::string>(), to_string(isa), task.solver.unfolds, repeats);
+      task.name, j["circuit"].get<std::string>(), to_string(isa), to_string(task.solver.precision),
+      task.solver.unfolds, repeats);
   fmt::print("  machine: {}, {} hardware threads\n", j["machine"]["cpu"].get<std::string>(),
              j["machine"]["hardware_threads"].get<unsigned>());
   fmt::print("  scalar reference (ncp::Solver)  {:9.1f} ns per step\n",
              j["reference"]["ns_per_step"].get<double>());
-  fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x\n", lanes,
-             b["ns_per_step"].get<double>(), b["speedup"].get<double>());
+  fmt::print("  batched, {:3d} lanes, 1 core     {:9.1f} ns per step   {:6.1f}x  ({})\n", lanes,
+             b["ns_per_step"].get<double>(), b["speedup"].get<double>(),
+             b["precision"].get<std::string>());
   for (Isa each : supported_isas()) {
     const auto& k = j["batched_by_isa"][std::string(to_string(each))];
     fmt::print("    {:<8}                      {:9.1f} ns per step   {:6.1f}x\n", to_string(each),
                k["ns_per_step"].get<double>(), k["speedup"].get<double>());
   }
+  const auto& other = j["batched_other_precision"];
+  fmt::print("    {:<16}              {:9.1f} ns per step   {:6.1f}x\n",
+             fmt::format("{}, {}", other["precision"].get<std::string>(), to_string(isa)),
+             other["ns_per_step"].get<double>(), other["speedup"].get<double>());
   fmt::print(
       "  single rollout{}      {:9.1f} ns per step   {:6.1f}x  (timed one by one: p50 {:.0f}, "
       "p99 {:.0f}, max {:.0f} ns, incl. ~{:.0f} ns clock)\n",
@@ -385,6 +401,7 @@ int bench(BenchOptions o) {
   j["circuit"] = o.task.circuit.empty() ? task.circuit : o.task.circuit;
   j["isa"] = to_string(isa);
   j["unfolds"] = task.solver.unfolds;
+  j["precision"] = to_string(task.solver.precision);
   j["machine"] = machine();
   j["estimates"] = estimate_timings(task, circuit, isa, threads, o);
   j["repeats"] = o.repeats;

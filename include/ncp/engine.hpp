@@ -2,12 +2,16 @@
 // The fast simulation engine: the solver of model.md compiled into flat arrays and run by
 // SIMD kernels chosen at run time (AVX-512, AVX2 or portable scalar code).
 //
-// Every lane of every kernel performs the same IEEE operations in the same order (same exp
-// polynomial, same FMAs, same summation order), so results are bit-identical whichever kernel
-// ran them, whichever lane a rollout sat in and whether it ran batched or alone. They agree with
-// the reference ncp::Solver to rounding (docs/performance.md gives the measured differences).
+// Two precisions (SolverOptions::precision, chosen when the circuit is compiled): float32 (the
+// default: twice the lanes per vector) and float64. Within one precision every lane of every
+// kernel performs the same IEEE operations in the same order (same exp polynomial, same FMAs,
+// same summation order), so results are bit-identical whichever kernel set ran them, whichever
+// lane a rollout sat in and whether it ran batched or alone. Both agree with the reference
+// ncp::Solver within 1e-3 mV (docs/performance.md gives the measured differences).
+#include <algorithm>
 #include <cstddef>
 #include <memory>
+#include <new>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -26,12 +30,16 @@ Isa parse_isa(std::string_view text);  // "scalar", "avx2", "avx512"; throws ncp
 std::vector<Isa> supported_isas();
 // The widest kernel set this CPU can run.
 Isa best_isa();
-// Lanes of one SIMD block of that kernel set (8 doubles for AVX-512, 4 for AVX2, 1 scalar).
-int block_lanes(Isa isa);
+// Lanes of one SIMD block of that kernel set: for float64 8 on AVX-512, 4 on AVX2, for
+// float32 16 and 8; 1 on the scalar kernels.
+int block_lanes(Isa isa, Precision precision);
+std::string_view to_string(Precision precision);   // "float32", "float64"
+Precision parse_precision(std::string_view text);  // throws ncp::Error
 
-// Largest |relative error| of the engine's 2^t against exp2l over [-60, 60] (the range the
-// kernels evaluate), measured on a dense grid (for docs and tests).
-double measure_exp_error(int samples = 1'000'000);
+// Largest |relative error| of the engine's 2^t against exp2l over the range the kernels of
+// that precision evaluate ([-60, 60] for float64, [-30, 30] for float32), measured on a dense
+// grid (for docs and tests).
+double measure_exp_error(Precision precision, int samples = 1'000'000);
 
 namespace engine {
 struct CompiledData;
@@ -54,20 +62,22 @@ class CompiledCircuit {
   std::shared_ptr<const engine::CompiledData> data_;
 };
 
-// 64-byte aligned doubles (one AVX-512 vector per cache line).
-class AlignedDoubles {
+// 64-byte aligned numbers, zeroed (one AVX-512 vector per cache line).
+template <class T>
+class AlignedArray {
  public:
-  AlignedDoubles() = default;
-  explicit AlignedDoubles(std::size_t count);
-  double* data() { return values_.get(); }
-  const double* data() const { return values_.get(); }
+  AlignedArray() = default;
+  explicit AlignedArray(std::size_t count)
+      : values_(new (std::align_val_t{64}) T[std::max<std::size_t>(count, 1)]()), size_(count) {}
+  T* data() { return values_.get(); }
+  const T* data() const { return values_.get(); }
   std::size_t size() const { return size_; }
 
  private:
   struct Free {
-    void operator()(double* p) const;
+    void operator()(T* p) const { ::operator delete[](p, std::align_val_t{64}); }
   };
-  std::unique_ptr<double[], Free> values_;
+  std::unique_ptr<T[], Free> values_;
   std::size_t size_ = 0;
 };
 
@@ -102,10 +112,13 @@ class BatchSimulator {
            static_cast<std::size_t>(lane & ((1 << shift_) - 1));
   }
 
+  void advance_blocks(int blocks);
+
   CompiledCircuit circuit_;
   Isa isa_;
   int lanes_, neurons_, shift_;  // block width = 1 << shift_
-  AlignedDoubles state_, scratch_;
+  AlignedArray<double> state_, scratch_;
+  AlignedArray<float> scratch_f32_;
 };
 
 // One rollout, for a real-time controller: nothing is allocated after construction and every
@@ -120,8 +133,8 @@ class RealtimeSolver {
   std::span<const double> potentials() const { return {potentials_.data(), size_}; }
   Isa isa() const { return isa_; }
   const CompiledCircuit& circuit() const { return circuit_; }
-  // Whether the AVX-512 register-resident kernel runs (circuits of <= 16 neurons with <= 8
-  // integrated ones); otherwise a one-lane kernel of the same arithmetic.
+  // Whether the AVX-512 register-resident kernel runs (float64, circuits of <= 16 neurons with
+  // <= 8 integrated ones); otherwise a one-lane kernel of the same arithmetic.
   bool uses_register_kernel() const { return register_kernel_; }
 
  private:
@@ -129,7 +142,8 @@ class RealtimeSolver {
   Isa isa_;
   bool register_kernel_;
   std::size_t size_;
-  AlignedDoubles potentials_, scratch_;
+  AlignedArray<double> potentials_, scratch_;
+  AlignedArray<float> scratch_f32_;
 };
 
 // Sensory mapping -> RealtimeSolver -> motor mapping: the fast twin of ncp::Policy.
@@ -147,6 +161,7 @@ class RealtimePolicy {
   void step(std::span<const double> observation, std::span<double> action);
   std::span<const double> potentials() const { return solver_.potentials(); }
   const Interface& interface() const { return interface_; }
+  bool warmup_step() const { return warmup_step_; }
 
  private:
   Interface interface_;

@@ -12,10 +12,17 @@ enum class GapJunctionMode {
 // run for hours (the paper's tasks use 6 to 10).
 inline constexpr int kMaxUnfolds = 10000;
 
+// The arithmetic of the fast engine (`model.precision`). The reference ncp::Solver and the C
+// export always compute in double. float32: the synapses and sums in 32-bit floats (twice the
+// SIMD lanes), each step's change added to potentials kept in double (docs/performance.md
+// gives the measured difference from the reference); float64: double throughout.
+enum class Precision { float32, float64 };
+
 struct SolverOptions {
   double dt = 0.01;  // seconds per solver step
   int unfolds = 10;  // solver steps per environment step, 1..kMaxUnfolds
   GapJunctionMode gap_junctions = GapJunctionMode::bidirectional;
+  Precision precision = Precision::float32;
 };
 
 }  // namespace ncp

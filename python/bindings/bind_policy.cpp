@@ -2,17 +2,21 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "ncp/policy.hpp"
+#include "ncp/engine.hpp"
 #include "ncp/task.hpp"
 #include "python_environment.hpp"
 
 namespace ncp::python {
 namespace {
 
-Policy make_policy(const Task& task, const Circuit& circuit, const py::object& env) {
+// The engine at the task's precision, as ncp.evaluate runs it: episodes stepped from Python
+// equal evaluate()'s exactly.
+RealtimePolicy make_policy(const Task& task, const Circuit& circuit, const py::object& env) {
   auto factory = factory_or_default(env);
   if (!factory) factory = environment_factory(task.environment);
-  return Policy(circuit, make_interface(task, circuit, *factory()), task.solver, task.warmup_step);
+  auto interface = make_interface(task, circuit, *factory());
+  CompiledCircuit compiled(circuit, interface.clamped_neurons(), task.solver);
+  return RealtimePolicy(std::move(compiled), std::move(interface), best_isa(), task.warmup_step);
 }
 
 // The policy (which does the task's warm-up step itself) and a buffer for the action.
@@ -30,12 +34,12 @@ class PolicyHandle {
     return to_numpy(action_);
   }
 
-  Policy& policy() { return policy_; }
+  RealtimePolicy& policy() { return policy_; }
   const Circuit& circuit() const { return circuit_; }
 
  private:
   Circuit circuit_;
-  Policy policy_;
+  RealtimePolicy policy_;
   std::vector<double> action_;
 };
 

@@ -36,12 +36,14 @@ void require_supported(Isa isa) {
     throw Error(fmt::format("this CPU cannot run the {} kernels", to_string(isa)));
 }
 
-int lane_shift(Isa isa) {
+// Lanes of a block, as a power of two: a 512-bit vector holds 8 doubles or 16 floats.
+int lane_shift(Isa isa, Precision precision) {
+  const int narrow = precision == Precision::float32 ? 1 : 0;
   switch (isa) {
     case Isa::avx512:
-      return 3;
+      return 3 + narrow;
     case Isa::avx2:
-      return 2;
+      return 2 + narrow;
     case Isa::scalar:
       break;
   }
@@ -79,19 +81,32 @@ Isa best_isa() {
   return supported_isas().back();
 }
 
-int block_lanes(Isa isa) {
-  return 1 << lane_shift(isa);
+int block_lanes(Isa isa, Precision precision) {
+  return 1 << lane_shift(isa, precision);
 }
 
-double measure_exp_error(int samples) {
-  // 2^t over the range the kernels evaluate (they clamp the argument to [-60, 60], see
-  // kernel_impl.hpp; beyond it a synapse's conductance is unchanged to within rounding).
-  const double lo = -60.0, hi = 60.0;
+std::string_view to_string(Precision precision) {
+  return precision == Precision::float32 ? "float32" : "float64";
+}
+
+Precision parse_precision(std::string_view text) {
+  for (Precision p : {Precision::float32, Precision::float64})
+    if (text == to_string(p)) return p;
+  throw Error(fmt::format("unknown precision '{}' (known: float32, float64)", text));
+}
+
+double measure_exp_error(Precision precision, int samples) {
+  // 2^t over the range the kernels evaluate (they clamp the argument, see kernel_impl.hpp and
+  // kernel_f32.hpp; beyond it a synapse's conductance is unchanged to within rounding).
+  const bool f32 = precision == Precision::float32;
+  const double lo = f32 ? -30.0 : -60.0, hi = -lo;
   double worst = 0;
   for (int i = 0; i <= samples; ++i) {
-    const double t = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(samples);
+    double t = lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(samples);
+    if (f32) t = static_cast<float>(t);  // the argument as the kernels see it
     const long double exact = std::exp2(static_cast<long double>(t));
-    const long double got = engine::engine_exp2(t);
+    const long double got =
+        f32 ? engine::engine_exp2_f32(static_cast<float>(t)) : engine::engine_exp2(t);
     worst = std::max(worst, static_cast<double>(std::fabs(got / exact - 1.0L)));
   }
   return worst;
@@ -163,6 +178,41 @@ void compile_batched(CompiledData& d, const Model& model) {
   p.gap_begin = d.gap_begin.data();
   p.gap_other = d.gap_other.data();
   p.gap_w = d.gap_w.data();
+}
+
+// The float32 kernels' numbers, from the batched ones (rounded once each).
+void compile_f32(CompiledData& d) {
+  const auto to_float = [](const std::vector<double>& from, std::vector<float>& to) {
+    to.assign(from.begin(), from.end());
+  };
+  to_float(d.leak, d.f_leak);
+  to_float(d.den0, d.f_den0);
+  to_float(d.chem_a, d.f_a);
+  to_float(d.chem_b, d.f_b);
+  to_float(d.chem_w, d.f_w);
+  to_float(d.chem_we, d.f_we);
+  to_float(d.gap_w, d.f_gap_w);
+  d.f_lin.clear();
+  for (std::size_t j = 0; j < d.den0.size(); ++j)
+    d.f_lin.push_back(static_cast<float>(d.den0[j] - d.cm_dt[j]));
+  auto& p = d.program_f32;
+  p.neurons = d.program.neurons;
+  p.integrated_count = d.program.integrated_count;
+  p.unfolds = d.program.unfolds;
+  p.integrated = d.program.integrated;
+  p.leak = d.f_leak.data();
+  p.den0 = d.f_den0.data();
+  p.lin = d.f_lin.data();
+  p.chem_begin = d.program.chem_begin;
+  p.chem_vary = d.program.chem_vary;
+  p.chem_src = d.program.chem_src;
+  p.chem_a = d.f_a.data();
+  p.chem_b = d.f_b.data();
+  p.chem_w = d.f_w.data();
+  p.chem_we = d.f_we.data();
+  p.gap_begin = d.program.gap_begin;
+  p.gap_other = d.program.gap_other;
+  p.gap_w = d.f_gap_w.data();
 }
 
 // The neuron-per-lane tables of the AVX-512 single-rollout kernel, from the batched ones.
@@ -253,6 +303,7 @@ CompiledCircuit::CompiledCircuit(const Model& model) {
   d->held = model.held();
   for (int i : d->held) d->held_value.push_back(*model.circuit().neurons()[i].held_potential);
   engine::compile_batched(*d, model);
+  engine::compile_f32(*d);
   engine::compile_registers(*d);
   data_ = std::move(d);
 }
@@ -270,18 +321,11 @@ const SolverOptions& CompiledCircuit::options() const {
 // ---------------------------------------------------------------------------------------
 // Storage
 
-AlignedDoubles::AlignedDoubles(std::size_t count)
-    : values_(static_cast<double*>(::operator new[](
-          std::max<std::size_t>(count, 1) * sizeof(double), std::align_val_t{64}))),
-      size_(count) {
-  std::fill(values_.get(), values_.get() + count, 0.0);
-}
-
-void AlignedDoubles::Free::operator()(double* p) const {
-  ::operator delete[](p, std::align_val_t{64});
-}
-
 namespace {
+
+bool is_f32(const CompiledCircuit& circuit) {
+  return circuit.options().precision == Precision::float32;
+}
 
 void reset_potentials(const engine::CompiledData& d, double* potentials, std::size_t stride) {
   for (int i = 0; i < d.neurons; ++i)
@@ -306,14 +350,21 @@ BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
       isa_(isa),
       lanes_(lanes),
       neurons_(circuit_.size()),
-      shift_(lane_shift(isa)) {
+      shift_(lane_shift(isa, circuit_.options().precision)) {
   require_supported(isa);
   if (lanes < 1) throw Error(fmt::format("a batch needs at least one lane, got {}", lanes));
-  const auto width = static_cast<std::size_t>(block_lanes(isa));
-  const auto blocks = (static_cast<std::size_t>(lanes) + width - 1) / width;
-  state_ = AlignedDoubles(blocks * width * static_cast<std::size_t>(neurons_));
-  scratch_ = AlignedDoubles(engine::scratch_doubles(circuit_.data().program, block_lanes(isa)));
-  for (std::size_t lane = 0; lane < blocks * width; ++lane) reset(static_cast<int>(lane));
+  const int width = 1 << shift_;
+  const auto blocks = (static_cast<std::size_t>(lanes) + static_cast<std::size_t>(width) - 1) >>
+                      static_cast<unsigned>(shift_);
+  state_ = AlignedArray<double>(blocks * static_cast<std::size_t>(width) *
+                                static_cast<std::size_t>(neurons_));
+  const auto& d = circuit_.data();
+  if (is_f32(circuit_))
+    scratch_f32_ = AlignedArray<float>(engine::scratch_floats(d.program_f32, width));
+  else
+    scratch_ = AlignedArray<double>(engine::scratch_doubles(d.program, width));
+  for (std::size_t lane = 0; lane < blocks * static_cast<std::size_t>(width); ++lane)
+    reset(static_cast<int>(lane));
 }
 
 void BatchSimulator::reset(int lane) {
@@ -330,7 +381,23 @@ void BatchSimulator::set_inputs(int lane, std::span<const double> clamp_values) 
 
 void BatchSimulator::advance(int active) {
   if (active <= 0) return;
-  const int blocks = (std::min(active, lanes_) + (1 << shift_) - 1) >> shift_;
+  advance_blocks((std::min(active, lanes_) + (1 << shift_) - 1) >> shift_);
+}
+
+void BatchSimulator::advance_blocks(int blocks) {
+  if (is_f32(circuit_)) {
+    const auto& program = circuit_.data().program_f32;
+    float* scratch = scratch_f32_.data();
+    switch (isa_) {
+      case Isa::avx512:
+        return engine::advance_f32_avx512(program, state_.data(), scratch, blocks);
+      case Isa::avx2:
+        return engine::advance_f32_avx2(program, state_.data(), scratch, blocks);
+      case Isa::scalar:
+        return engine::advance_f32_scalar(program, state_.data(), scratch, blocks);
+    }
+    return;
+  }
   const auto& program = circuit_.data().program;
   switch (isa_) {
     case Isa::avx512:
@@ -359,12 +426,15 @@ void BatchSimulator::potentials(int lane, std::span<double> out) const {
 RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
     : circuit_(std::move(circuit)),
       isa_(isa),
-      register_kernel_(isa == Isa::avx512 && circuit_.data().fits_registers),
+      register_kernel_(isa == Isa::avx512 && !is_f32(circuit_) && circuit_.data().fits_registers),
       size_(static_cast<std::size_t>(circuit_.size())) {
   require_supported(isa);
-  potentials_ =
-      AlignedDoubles(register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
-  scratch_ = AlignedDoubles(engine::scratch_doubles(circuit_.data().program, 1));
+  potentials_ = AlignedArray<double>(
+      register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
+  if (is_f32(circuit_))
+    scratch_f32_ = AlignedArray<float>(engine::scratch_floats(circuit_.data().program_f32, 1));
+  else
+    scratch_ = AlignedArray<double>(engine::scratch_doubles(circuit_.data().program, 1));
   reset();
 }
 
@@ -377,7 +447,12 @@ void RealtimeSolver::advance(std::span<const double> clamp_values) {
   check_inputs(d, clamp_values);
   for (std::size_t c = 0; c < clamp_values.size(); ++c)
     potentials_.data()[d.clamped[c]] = clamp_values[c];
-  if (register_kernel_)
+  if (is_f32(circuit_)) {
+    if (isa_ == Isa::scalar)
+      engine::advance_f32_scalar(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
+    else
+      engine::advance_f32_lane_fma(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
+  } else if (register_kernel_)
     engine::advance_registers_avx512(d.registers, potentials_.data());
   else if (isa_ == Isa::scalar)
     engine::advance_scalar(d.program, potentials_.data(), scratch_.data(), 1);

@@ -1,7 +1,7 @@
 // AVX-512 kernels (compiled with -mavx512f; called only after the CPU check).
 #include <immintrin.h>
 
-#include "engine/kernel_impl.hpp"
+#include "engine/kernel_f32.hpp"
 
 namespace ncp::engine {
 namespace {
@@ -41,6 +41,53 @@ struct V512 {
   }
 };
 
+// Sixteen floats.
+struct V512F {
+  static constexpr int lanes = 16;
+  __m512 x;
+  static V512F set(float a) { return {_mm512_set1_ps(a)}; }
+  static V512F load(const float* p) { return {_mm512_loadu_ps(p)}; }
+  static void store(float* p, V512F a) { _mm512_storeu_ps(p, a.x); }
+  friend V512F operator+(V512F a, V512F b) { return {_mm512_add_ps(a.x, b.x)}; }
+  friend V512F operator*(V512F a, V512F b) { return {_mm512_mul_ps(a.x, b.x)}; }
+  friend V512F operator/(V512F a, V512F b) { return {_mm512_div_ps(a.x, b.x)}; }
+  static V512F fma(V512F a, V512F b, V512F c) { return {_mm512_fmadd_ps(a.x, b.x, c.x)}; }
+  static V512F fnma(V512F a, V512F b, V512F c) { return {_mm512_fnmadd_ps(a.x, b.x, c.x)}; }
+  static V512F clamp(V512F t, float c) {  // as V512::clamp
+    constexpr int kMinAbsoluteSignOfFirst = 0b0010;
+    return {_mm512_range_ps(t.x, _mm512_set1_ps(c), kMinAbsoluteSignOfFirst)};
+  }
+  static V512F fraction(V512F a) {
+    return {_mm512_reduce_ps(a.x, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC)};
+  }
+  static V512F table_power(V512F kd) {
+    const __m512i n = _mm512_castps_si512(kd.x);
+    // vpermd picks by the low 4 bits of each index: n & 15.
+    const __m512i table = _mm512_permutexvar_epi32(n, _mm512_load_si512(kExpTableBitsF32.bits));
+    return {_mm512_castsi512_ps(_mm512_add_epi32(table, _mm512_slli_epi32(n, 19)))};
+  }
+  static V512F inverse_power_of_two(V512F q) {
+    const __m512i exponent =
+        _mm512_and_si512(_mm512_castps_si512(q.x), _mm512_set1_epi32(0x7f800000));
+    return {_mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(0x7f000000), exponent))};
+  }
+  static V512F load_double(const double* p) {
+    const __m256 low = _mm512_cvtpd_ps(_mm512_loadu_pd(p));
+    const __m256 high = _mm512_cvtpd_ps(_mm512_loadu_pd(p + 8));
+    return {_mm512_insertf32x8(_mm512_castps256_ps512(low), high, 1)};
+  }
+  static V512F add_to_double(double* p, V512F change) {
+    const __m512d low =
+        _mm512_add_pd(_mm512_loadu_pd(p), _mm512_cvtps_pd(_mm512_castps512_ps256(change.x)));
+    const __m512d high =
+        _mm512_add_pd(_mm512_loadu_pd(p + 8), _mm512_cvtps_pd(_mm512_extractf32x8_ps(change.x, 1)));
+    _mm512_storeu_pd(p, low);
+    _mm512_storeu_pd(p + 8, high);
+    return {
+        _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(low)), _mm512_cvtpd_ps(high), 1)};
+  }
+};
+
 __m512i load_index(const std::int64_t* p) {
   return _mm512_loadu_si512(p);
 }
@@ -51,6 +98,10 @@ V512 pick(__m512d low, const std::int64_t* index, __m512d high) {
 }
 
 }  // namespace
+
+void advance_f32_avx512(const ProgramF32& program, double* state, float* scratch, int blocks) {
+  advance_f32<V512F>(program, state, scratch, blocks);
+}
 
 void advance_avx512(const Program& program, double* state, double* scratch, int blocks) {
   advance<V512>(program, state, scratch, blocks);

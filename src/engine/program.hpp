@@ -40,6 +40,29 @@ struct Program {
   const double* gap_w = nullptr;
 };
 
+// The float32 kernels' view (kernel_f32.hpp): the Program's structure with its numbers in
+// float (a, b, w, we as there), and per integrated neuron lin = G_leak + sum of its gap-junction
+// weights, the part of den0 that multiplies v in the change of potential.
+struct ProgramF32 {
+  int neurons = 0;
+  int integrated_count = 0;
+  int unfolds = 0;
+  const int* integrated = nullptr;
+  const float* leak = nullptr;
+  const float* den0 = nullptr;
+  const float* lin = nullptr;
+  const int* chem_begin = nullptr;
+  const int* chem_vary = nullptr;
+  const int* chem_src = nullptr;
+  const float* chem_a = nullptr;
+  const float* chem_b = nullptr;
+  const float* chem_w = nullptr;
+  const float* chem_we = nullptr;
+  const int* gap_begin = nullptr;
+  const int* gap_other = nullptr;
+  const float* gap_w = nullptr;
+};
+
 // The AVX-512 single-rollout kernel's view: one vector lane per integrated neuron (at most
 // 8), the potentials of at most 16 neurons held in two registers. Slot s of lane j is the
 // s-th incoming synapse of integrated neuron j (padding: weight 0 and a denominator of exactly
@@ -83,6 +106,9 @@ struct CompiledData {
   std::vector<double> gap_w;
   Program program;
 
+  std::vector<float> f_leak, f_den0, f_lin, f_a, f_b, f_w, f_we, f_gap_w;
+  ProgramF32 program_f32;
+
   bool fits_registers = false;
   std::vector<std::int64_t> reg_self, reg_chem_index, reg_gap_index, reg_back;
   std::vector<double> reg_cm_dt, reg_leak, reg_den0, reg_a, reg_b, reg_w, reg_we, reg_gap_w;
@@ -107,7 +133,21 @@ void advance_lane_fma(const Program& program, double* state, double* scratch, in
 // The single-rollout register kernel; `potentials` holds 16 doubles, 64-byte aligned.
 void advance_registers_avx512(const RegisterProgram& program, double* potentials);
 
+// The float32 kernels (kernel_f32.hpp), over the same blocked double state; `scratch` holds
+// scratch_floats(program, L) floats. L = 1 (scalar), 8 (avx2), 16 (avx512).
+inline std::size_t scratch_floats(const ProgramF32& p, int lanes) {
+  return static_cast<std::size_t>(kMaxGroup) *
+         static_cast<std::size_t>(p.neurons + 4 * p.integrated_count +
+                                  p.chem_begin[p.integrated_count]) *
+         static_cast<std::size_t>(lanes);
+}
+void advance_f32_scalar(const ProgramF32& program, double* state, float* scratch, int blocks);
+void advance_f32_avx2(const ProgramF32& program, double* state, float* scratch, int blocks);
+void advance_f32_avx512(const ProgramF32& program, double* state, float* scratch, int blocks);
+void advance_f32_lane_fma(const ProgramF32& program, double* state, float* scratch, int blocks);
+
 // The engine's 2^t in scalar form: the same operations every kernel lane performs.
 double engine_exp2(double t);
+float engine_exp2_f32(float t);
 
 }  // namespace ncp::engine

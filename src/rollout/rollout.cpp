@@ -307,7 +307,7 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   if (seeds.empty()) return results;
   // Enough workers for the threads, each with about an equal share of the episodes; a
   // worker's share is its number of lanes (rounded up to whole SIMD blocks).
-  const std::size_t width = static_cast<std::size_t>(block_lanes(isa));
+  const std::size_t width = static_cast<std::size_t>(block_lanes(isa, task_.solver.precision));
   const std::size_t blocks = (seeds.size() + width - 1) / width;
   const int threads =
       max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();

@@ -64,6 +64,7 @@ json resolved_task(const Task& t) {
          {"model.unfolds", t.solver.unfolds},
          {"model.gap_junctions",
           t.solver.gap_junctions == GapJunctionMode::one_sided ? "one-sided" : "bidirectional"},
+         {"model.precision", t.solver.precision == Precision::float64 ? "float64" : "float32"},
          {"model.sensory_saturation", t.mapping.saturate},
          {"model.motor_v_lo", t.mapping.motor_v_lo},
          {"model.motor_v_hi", t.mapping.motor_v_hi},

@@ -45,6 +45,14 @@ void read_model(TableReader& r, Task& task) {
     r.fail_on({"gap_junctions"},
               fmt::format("'{}' must be \"bidirectional\" or \"one-sided\", got \"{}\"",
                           r.path("gap_junctions"), gap));
+  const auto precision = r.get_or<std::string>("precision", "float32");
+  if (precision == "float32")
+    task.solver.precision = Precision::float32;
+  else if (precision == "float64")
+    task.solver.precision = Precision::float64;
+  else
+    r.fail_on({"precision"}, fmt::format("'{}' must be \"float32\" or \"float64\", got \"{}\"",
+                                         r.path("precision"), precision));
   task.mapping.saturate = r.get<bool>("sensory_saturation");
   task.mapping.motor_v_lo = r.get_number("motor_v_lo", std::nullopt, -kMaxPotential, kMaxPotential);
   task.mapping.motor_v_hi =

@@ -25,6 +25,13 @@ using ncp::Circuit;
 // The sensory neurons of the TW circuit (PVD, PLM, AVM, ALM).
 const std::vector<int> kTwSensory{0, 1, 6, 7};
 
+const ncp::Precision kPrecisions[] = {ncp::Precision::float32, ncp::Precision::float64};
+
+ncp::SolverOptions with_precision(ncp::Precision precision, ncp::SolverOptions options = {}) {
+  options.precision = precision;
+  return options;
+}
+
 Circuit reference_circuit(const std::string& file) {
   return ncp::load_circuit(ncp::test::reference(file).string());
 }
@@ -129,23 +136,33 @@ Agreement compare(const Circuit& circuit, const std::vector<int>& clamped,
 }
 
 TEST(Engine, ExpIsAccurate) {
-  const double error = ncp::measure_exp_error(200'000);
+  const double error = ncp::measure_exp_error(ncp::Precision::float64, 200'000);
   RecordProperty("max_relative_error", fmt::format("{:.3e}", error));
   EXPECT_LT(error, 1e-14);  // the table exp: polynomial 4.5e-15, plus table and rounding
   EXPECT_GT(error, 0.0);    // measured, not assumed
+  // float32: polynomial 2.3e-9, table entries and four float roundings (2^-24 = 6e-8 each)
+  const double error_f32 = ncp::measure_exp_error(ncp::Precision::float32, 200'000);
+  RecordProperty("max_relative_error_float32", fmt::format("{:.3e}", error_f32));
+  EXPECT_LT(error_f32, 3e-7);
+  EXPECT_GT(error_f32, 1e-9);
 }
 
+// The accuracy contract (issue #16): within 1e-3 mV of the reference solver after 10,000
+// environment steps, for every precision and kernel set.
 TEST(Engine, TwCircuitsAgreeWithReferenceSolver) {
   for (const char* file :
        {"tw_pure.bnn", "mountaincar_gym_tw_optimized.bnn", "invpend_roboschool_tw_optimized.bnn"}) {
     const Circuit circuit = reference_circuit(file);
-    for (const ncp::Isa isa : ncp::supported_isas()) {
-      SCOPED_TRACE(fmt::format("{} {}", file, ncp::to_string(isa)));
-      const auto a = compare(circuit, kTwSensory, {}, isa, 5, 10'000);
-      EXPECT_LE(a.max_difference, 1e-3);
-      RecordProperty(fmt::format("max_mv_{}_{}", file, ncp::to_string(isa)),
-                     fmt::format("{:.3e}", a.max_difference));
-      EXPECT_TRUE(a.batched_equals_single);
+    for (const ncp::Precision precision : kPrecisions) {
+      for (const ncp::Isa isa : ncp::supported_isas()) {
+        const auto name =
+            fmt::format("{}_{}_{}", file, ncp::to_string(precision), ncp::to_string(isa));
+        SCOPED_TRACE(name);
+        const auto a = compare(circuit, kTwSensory, with_precision(precision), isa, 5, 10'000);
+        EXPECT_LE(a.max_difference, 1e-3);
+        RecordProperty("max_mv_" + name, fmt::format("{:.3e}", a.max_difference));
+        EXPECT_TRUE(a.batched_equals_single);
+      }
     }
   }
 }
@@ -155,13 +172,38 @@ TEST(Engine, RandomCircuitsAgreeWithReferenceSolver) {
     const Circuit circuit = random_circuit(seed, 11, 4, 28);
     ncp::SolverOptions options;
     if (seed % 2 == 0) options.gap_junctions = ncp::GapJunctionMode::one_sided;
+    for (const ncp::Precision precision : kPrecisions) {
+      for (const ncp::Isa isa : ncp::supported_isas()) {
+        const auto name =
+            fmt::format("seed{}_{}_{}", seed, ncp::to_string(precision), ncp::to_string(isa));
+        SCOPED_TRACE(name);
+        const auto a =
+            compare(circuit, {0, 1, 2, 3}, with_precision(precision, options), isa, 3, 10'000);
+        EXPECT_LE(a.max_difference, 1e-3);
+        RecordProperty("max_mv_" + name, fmt::format("{:.3e}", a.max_difference));
+        EXPECT_TRUE(a.batched_equals_single);
+      }
+    }
+  }
+}
+
+// Slow neurons (C_m/D = 100 against G_leak = 0.05: 0.05% of the way to the fixed point per
+// solver step) are where float32 potentials would stall 1.2e-2 mV short of it (measured: the
+// update of model.md iterated in float32 for one neuron, V_leak -60 mV); the
+// float32 kernels add each step's change to potentials kept in double, and must agree too.
+TEST(Engine, SlowNeuronsAgreeInFloat32) {
+  for (const std::uint64_t seed : {21, 22}) {
+    Circuit circuit = random_circuit(seed, 11, 4, 20);
+    for (int i = 4; i < circuit.size(); ++i) {
+      circuit.set_neuron_value(i, &ncp::Neuron::cm, i % 2 ? 1.0 : 0.5);
+      circuit.set_neuron_value(i, &ncp::Neuron::gleak, 0.05);
+    }
     for (const ncp::Isa isa : ncp::supported_isas()) {
-      SCOPED_TRACE(fmt::format("seed {} {}", seed, ncp::to_string(isa)));
-      const auto a = compare(circuit, {0, 1, 2, 3}, options, isa, 3, 10'000);
-      EXPECT_LE(a.max_difference, 1e-3);
+      const auto a =
+          compare(circuit, {0, 1, 2, 3}, with_precision(ncp::Precision::float32), isa, 2, 10'000);
+      EXPECT_LE(a.max_difference, 1e-3) << seed << " " << ncp::to_string(isa);
       RecordProperty(fmt::format("max_mv_seed{}_{}", seed, ncp::to_string(isa)),
                      fmt::format("{:.3e}", a.max_difference));
-      EXPECT_TRUE(a.batched_equals_single);
     }
   }
 }
@@ -195,12 +237,15 @@ TEST(Engine, HeldNeuronsStayHeld) {
 
 TEST(Engine, ResultsAreBitIdenticalAcrossInstructionSets) {
   const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
-  std::vector<std::vector<double>> first;
-  compare(circuit, kTwSensory, {}, ncp::Isa::scalar, 11, 1'000, &first);
-  for (const ncp::Isa isa : ncp::supported_isas()) {
-    std::vector<std::vector<double>> got;
-    compare(circuit, kTwSensory, {}, isa, 11, 1'000, &got);
-    EXPECT_EQ(got, first) << ncp::to_string(isa);  // exact equality, every lane and neuron
+  for (const ncp::Precision precision : kPrecisions) {
+    std::vector<std::vector<double>> first;
+    // 37 lanes: 2 whole AVX-512 float32 blocks and a partial one, 4 float64 blocks and more.
+    compare(circuit, kTwSensory, with_precision(precision), ncp::Isa::scalar, 37, 1'000, &first);
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      std::vector<std::vector<double>> got;
+      compare(circuit, kTwSensory, with_precision(precision), isa, 37, 1'000, &got);
+      EXPECT_EQ(got, first) << ncp::to_string(isa);  // exact equality, every lane and neuron
+    }
   }
 }
 
@@ -209,13 +254,16 @@ TEST(Engine, ResultsAreBitIdenticalAcrossInstructionSets) {
 TEST(Engine, SteepSynapsesGiveBitIdenticalResultsAcrossInstructionSets) {
   for (const std::uint64_t seed : {3, 4}) {
     const Circuit circuit = random_circuit(seed, 11, 4, 28, 40.0);
-    std::vector<std::vector<double>> first;
-    const auto a = compare(circuit, {0, 1, 2, 3}, {}, ncp::Isa::scalar, 9, 300, &first);
-    EXPECT_LE(a.max_difference, 1e-3);
-    for (const ncp::Isa isa : ncp::supported_isas()) {
-      std::vector<std::vector<double>> got;
-      compare(circuit, {0, 1, 2, 3}, {}, isa, 9, 300, &got);
-      EXPECT_EQ(got, first) << ncp::to_string(isa);
+    for (const ncp::Precision precision : kPrecisions) {
+      const auto options = with_precision(precision);
+      std::vector<std::vector<double>> first;
+      const auto a = compare(circuit, {0, 1, 2, 3}, options, ncp::Isa::scalar, 9, 300, &first);
+      EXPECT_LE(a.max_difference, 1e-3);
+      for (const ncp::Isa isa : ncp::supported_isas()) {
+        std::vector<std::vector<double>> got;
+        compare(circuit, {0, 1, 2, 3}, options, isa, 9, 300, &got);
+        EXPECT_EQ(got, first) << ncp::to_string(isa) << " " << ncp::to_string(precision);
+      }
     }
   }
 }
@@ -223,47 +271,51 @@ TEST(Engine, SteepSynapsesGiveBitIdenticalResultsAcrossInstructionSets) {
 // A NaN input (a broken environment) must not give different numbers on different machines.
 TEST(Engine, NanInputsGiveTheSameResultsOnEveryInstructionSet) {
   const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
-  const ncp::CompiledCircuit compiled(circuit, kTwSensory);
-  const std::vector<double> in = {-40.0, std::nan(""), -60.0, -20.0};
-  std::vector<std::string> first;
-  for (const ncp::Isa isa : ncp::supported_isas()) {
-    ncp::BatchSimulator batch(compiled, 1, isa);
-    batch.reset(0);
-    for (int t = 0; t < 5; ++t) {
-      batch.set_inputs(0, in);
-      batch.advance(1);
+  for (const ncp::Precision precision : kPrecisions) {
+    const ncp::CompiledCircuit compiled(circuit, kTwSensory, with_precision(precision));
+    const std::vector<double> in = {-40.0, std::nan(""), -60.0, -20.0};
+    std::vector<std::string> first;
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      ncp::BatchSimulator batch(compiled, 1, isa);
+      batch.reset(0);
+      for (int t = 0; t < 5; ++t) {
+        batch.set_inputs(0, in);
+        batch.advance(1);
+      }
+      std::vector<std::string> got;  // as text: NaN != NaN
+      for (int i = 0; i < circuit.size(); ++i)
+        got.push_back(fmt::format("{}", batch.potential(0, i)));
+      if (first.empty()) first = got;
+      EXPECT_EQ(got, first) << ncp::to_string(isa);
     }
-    std::vector<std::string> got;  // as text: NaN != NaN
-    for (int i = 0; i < circuit.size(); ++i)
-      got.push_back(fmt::format("{}", batch.potential(0, i)));
-    if (first.empty()) first = got;
-    EXPECT_EQ(got, first) << ncp::to_string(isa);
   }
 }
 
 TEST(Engine, PartialBatchesAndMovedLanes) {
   const Circuit circuit = reference_circuit("mountaincar_gym_tw_optimized.bnn");
-  const ncp::CompiledCircuit compiled(circuit, kTwSensory);
-  for (const ncp::Isa isa : ncp::supported_isas()) {
-    ncp::BatchSimulator batch(compiled, 13, isa);
-    ncp::RealtimeSolver single(compiled, isa);
-    for (int lane = 0; lane < 13; ++lane) batch.reset(lane);
-    // Lane 12 runs 50 steps, then moves to lane 0 and continues as the only active lane.
-    for (int t = 0; t < 50; ++t) {
-      const auto in = inputs(4, 0, t);
-      batch.set_inputs(12, in);
-      single.advance(in);
-      batch.advance(13);
+  for (const ncp::Precision precision : kPrecisions) {
+    const ncp::CompiledCircuit compiled(circuit, kTwSensory, with_precision(precision));
+    for (const ncp::Isa isa : ncp::supported_isas()) {
+      ncp::BatchSimulator batch(compiled, 21, isa);
+      ncp::RealtimeSolver single(compiled, isa);
+      for (int lane = 0; lane < 21; ++lane) batch.reset(lane);
+      // Lane 20 runs 50 steps, then moves to lane 0 and continues as the only active lane.
+      for (int t = 0; t < 50; ++t) {
+        const auto in = inputs(4, 0, t);
+        batch.set_inputs(20, in);
+        single.advance(in);
+        batch.advance(21);
+      }
+      batch.move_lane(20, 0);
+      for (int t = 50; t < 100; ++t) {
+        const auto in = inputs(4, 0, t);
+        batch.set_inputs(0, in);
+        single.advance(in);
+        batch.advance(1);
+      }
+      for (int i = 0; i < circuit.size(); ++i)
+        EXPECT_EQ(batch.potential(0, i), single.potentials()[i]) << ncp::to_string(isa);
     }
-    batch.move_lane(12, 0);
-    for (int t = 50; t < 100; ++t) {
-      const auto in = inputs(4, 0, t);
-      batch.set_inputs(0, in);
-      single.advance(in);
-      batch.advance(1);
-    }
-    for (int i = 0; i < circuit.size(); ++i)
-      EXPECT_EQ(batch.potential(0, i), single.potentials()[i]) << ncp::to_string(isa);
   }
 }
 
@@ -281,6 +333,8 @@ TEST(Engine, RejectsBadInput) {
   EXPECT_THROW(single.advance(std::vector<double>(5)), ncp::Error);
   EXPECT_THROW(ncp::parse_isa("sse9"), ncp::Error);
   EXPECT_EQ(ncp::parse_isa("avx2"), ncp::Isa::avx2);
+  EXPECT_THROW(ncp::parse_precision("float16"), ncp::Error);
+  EXPECT_EQ(ncp::parse_precision("float64"), ncp::Precision::float64);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -8,6 +8,7 @@
 
 #include "env/parking.hpp"
 #include "ncp/circuit_io.hpp"
+#include "ncp/engine.hpp"
 #include "ncp/error.hpp"
 #include "ncp/policy.hpp"
 #include "ncp/rollout.hpp"
@@ -183,10 +184,15 @@ TEST(EnvParking, ReferenceCircuitReproducesThePublishedReturn) {
   EXPECT_NEAR(env.rover().y, 0.167, 0.005);
   EXPECT_NEAR(env.rover().theta, 0.805, 0.005);
 
-  const ncp::Evaluator evaluator(task, circuit);
-  const auto result = evaluator.episode(1);
-  EXPECT_EQ(result.steps, 320);
-  EXPECT_DOUBLE_EQ(result.training_return, total);
+  // The engine: to rounding in float64, within the accuracy contract (1e-3) in float32.
+  for (const auto& [precision, tolerance] :
+       {std::pair{ncp::Precision::float64, 1e-12}, std::pair{ncp::Precision::float32, 1e-3}}) {
+    ncp::Task at = task;
+    at.solver.precision = precision;
+    const auto result = ncp::Evaluator(at, circuit).episode(1);
+    EXPECT_EQ(result.steps, 320);
+    EXPECT_NEAR(result.training_return, total, tolerance) << ncp::to_string(precision);
+  }
 }
 
 TEST(EnvParking, BuiltInCircuitsHaveTheExtraMotorNeurons) {

@@ -57,15 +57,20 @@ TEST(Policy, TheFirstStepAfterResetRunsTheWarmupStep) {
   Policy cold(c, interface, task.solver);
   EXPECT_NE(stepped(cold, rows), expected);
 
-  RealtimePolicy fast(CompiledCircuit(c, interface.clamped_neurons(), task.solver), interface,
-                      best_isa(), /*warmup_step=*/true);
-  const auto fast_actions = stepped(fast, rows);
-  fast.reset();
-  EXPECT_EQ(stepped(fast, rows), fast_actions);
-  ASSERT_EQ(fast_actions.size(), expected.size());
-  for (std::size_t t = 0; t < expected.size(); ++t)
-    EXPECT_NEAR(fast_actions[t], expected[t], 1e-9)
-        << "step " << t;  // the engine agrees to rounding
+  // The engine agrees to rounding in float64, to float32's accuracy in float32.
+  for (const auto& [precision, tolerance] :
+       {std::pair{Precision::float64, 1e-9}, std::pair{Precision::float32, 1e-5}}) {
+    SolverOptions options = task.solver;
+    options.precision = precision;
+    RealtimePolicy fast(CompiledCircuit(c, interface.clamped_neurons(), options), interface,
+                        best_isa(), /*warmup_step=*/true);
+    const auto fast_actions = stepped(fast, rows);
+    fast.reset();
+    EXPECT_EQ(stepped(fast, rows), fast_actions);
+    ASSERT_EQ(fast_actions.size(), expected.size());
+    for (std::size_t t = 0; t < expected.size(); ++t)
+      EXPECT_NEAR(fast_actions[t], expected[t], tolerance) << "step " << t;
+  }
 }
 
 }  // namespace
