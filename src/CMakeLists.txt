@@ -8,6 +8,7 @@ set(ncp_sources
   circuit/circuit.cpp
   circuit/circuit_io.cpp
   # engine: the compiled circuit and its SIMD kernels (options below)
+  engine/compile_registers.cpp
   engine/engine.cpp
   engine/kernels_avx2.cpp
   engine/kernels_avx512.cpp

@@ -215,79 +215,6 @@ void compile_f32(CompiledData& d) {
   p.gap_w = d.f_gap_w.data();
 }
 
-// The neuron-per-lane tables of the AVX-512 single-rollout kernel, from the batched ones.
-void compile_registers(CompiledData& d) {
-  const int m = static_cast<int>(d.integrated.size());
-  d.fits_registers = d.neurons <= kRegisterNeurons && m <= kRegisterLanes;
-  if (!d.fits_registers) return;
-  // Slots [0, fixed_slots) hold each lane's constant-source synapses, the rest its others.
-  int fixed_slots = 0, varying_slots = 0, gap_slots = 0;
-  for (int j = 0; j < m; ++j) {
-    fixed_slots = std::max(fixed_slots, d.chem_vary[j] - d.chem_begin[j]);
-    varying_slots = std::max(varying_slots, d.chem_begin[j + 1] - d.chem_vary[j]);
-    gap_slots = std::max(gap_slots, d.gap_begin[j + 1] - d.gap_begin[j]);
-  }
-  const int chem_slots = fixed_slots + varying_slots;
-  constexpr auto lanes = static_cast<std::size_t>(kRegisterLanes);
-  const auto chem_size = static_cast<std::size_t>(chem_slots) * lanes;
-  const auto gap_size = static_cast<std::size_t>(gap_slots) * lanes;
-  d.reg_self.assign(lanes, 0);
-  d.reg_cm_dt.assign(lanes, 0.0);
-  d.reg_leak.assign(lanes, 0.0);
-  d.reg_den0.assign(lanes, 1.0);  // unused lanes compute 0 / 1 and are never written back
-  d.reg_chem_index.assign(chem_size, 0);
-  d.reg_a.assign(chem_size, 0.0);
-  // Padding: a = 0 and b = -1000 give a denominator of exactly 1 (16 x is clamped to -960,
-  // and 1 + 2^-60 rounds to 1), w = 0: the sums stay unchanged bit for bit.
-  d.reg_b.assign(chem_size, -1000.0);
-  d.reg_w.assign(chem_size, 0.0);
-  d.reg_we.assign(chem_size, 0.0);
-  d.reg_gap_index.assign(gap_size, 0);
-  d.reg_gap_w.assign(gap_size, 0.0);
-  d.reg_back.assign(static_cast<std::size_t>(kRegisterNeurons), 0);
-  d.registers.back_mask = 0;
-  for (int j = 0; j < m; ++j) {
-    const auto lane = static_cast<std::size_t>(j);
-    d.reg_self[lane] = d.integrated[lane];
-    d.reg_cm_dt[lane] = d.cm_dt[lane];
-    d.reg_leak[lane] = d.leak[lane];
-    d.reg_den0[lane] = d.den0[lane];
-    for (int k = d.chem_begin[j]; k < d.chem_begin[j + 1]; ++k) {
-      const int slot = k < d.chem_vary[j] ? k - d.chem_begin[j] : fixed_slots + k - d.chem_vary[j];
-      const auto at = static_cast<std::size_t>(slot) * lanes + lane;
-      d.reg_chem_index[at] = d.chem_src[k];
-      d.reg_a[at] = d.chem_a[k];
-      d.reg_b[at] = d.chem_b[k];
-      d.reg_w[at] = d.chem_w[k];
-      d.reg_we[at] = d.chem_we[k];
-    }
-    for (int k = d.gap_begin[j]; k < d.gap_begin[j + 1]; ++k) {
-      const auto at = static_cast<std::size_t>(k - d.gap_begin[j]) * lanes + lane;
-      d.reg_gap_index[at] = d.gap_other[k];
-      d.reg_gap_w[at] = d.gap_w[k];
-    }
-    d.reg_back[static_cast<std::size_t>(d.integrated[lane])] = j;
-    d.registers.back_mask |= 1u << d.integrated[lane];
-  }
-  auto& r = d.registers;
-  r.unfolds = d.options.unfolds;
-  r.fixed_slots = fixed_slots;
-  r.chem_slots = chem_slots;
-  r.gap_slots = gap_slots;
-  r.self_index = d.reg_self.data();
-  r.cm_dt = d.reg_cm_dt.data();
-  r.leak = d.reg_leak.data();
-  r.den0 = d.reg_den0.data();
-  r.chem_index = d.reg_chem_index.data();
-  r.chem_a = d.reg_a.data();
-  r.chem_b = d.reg_b.data();
-  r.chem_w = d.reg_w.data();
-  r.chem_we = d.reg_we.data();
-  r.gap_index = d.reg_gap_index.data();
-  r.gap_w = d.reg_gap_w.data();
-  r.back_index = d.reg_back.data();
-}
-
 }  // namespace
 }  // namespace engine
 
@@ -426,11 +353,14 @@ void BatchSimulator::potentials(int lane, std::span<double> out) const {
 RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
     : circuit_(std::move(circuit)),
       isa_(isa),
-      register_kernel_(isa == Isa::avx512 && !is_f32(circuit_) && circuit_.data().fits_registers),
+      register_kernel_(isa == Isa::avx512 && (is_f32(circuit_) ? circuit_.data().registers_f32.fits
+                                                               : circuit_.data().registers.fits)),
       size_(static_cast<std::size_t>(circuit_.size())) {
   require_supported(isa);
-  potentials_ = AlignedArray<double>(
-      register_kernel_ ? static_cast<std::size_t>(engine::kRegisterNeurons) : size_);
+  const int register_neurons =
+      is_f32(circuit_) ? engine::kRegisterNeuronsF32 : engine::kRegisterNeurons;
+  potentials_ =
+      AlignedArray<double>(register_kernel_ ? static_cast<std::size_t>(register_neurons) : size_);
   if (is_f32(circuit_))
     scratch_f32_ = AlignedArray<float>(engine::scratch_floats(circuit_.data().program_f32, 1));
   else
@@ -447,13 +377,14 @@ void RealtimeSolver::advance(std::span<const double> clamp_values) {
   check_inputs(d, clamp_values);
   for (std::size_t c = 0; c < clamp_values.size(); ++c)
     potentials_.data()[d.clamped[c]] = clamp_values[c];
-  if (is_f32(circuit_)) {
-    if (isa_ == Isa::scalar)
-      engine::advance_f32_scalar(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
-    else
-      engine::advance_f32_lane_fma(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
-  } else if (register_kernel_)
-    engine::advance_registers_avx512(d.registers, potentials_.data());
+  if (register_kernel_ && is_f32(circuit_))
+    engine::advance_registers_f32_avx512(d.registers_f32.program, potentials_.data());
+  else if (register_kernel_)
+    engine::advance_registers_avx512(d.registers.program, potentials_.data());
+  else if (is_f32(circuit_) && isa_ == Isa::scalar)
+    engine::advance_f32_scalar(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
+  else if (is_f32(circuit_))
+    engine::advance_f32_lane_fma(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
   else if (isa_ == Isa::scalar)
     engine::advance_scalar(d.program, potentials_.data(), scratch_.data(), 1);
   else

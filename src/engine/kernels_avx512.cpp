@@ -41,6 +41,12 @@ struct V512 {
   }
 };
 
+// The zero-masked conversion: the plain intrinsic's undefined pass-through trips GCC 12's
+// -Wuninitialized.
+__m256 cvtpd_ps(__m512d a) {
+  return _mm512_maskz_cvtpd_ps(0xff, a);
+}
+
 // Sixteen floats.
 struct V512F {
   static constexpr int lanes = 16;
@@ -72,8 +78,8 @@ struct V512F {
     return {_mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(0x7f000000), exponent))};
   }
   static V512F load_double(const double* p) {
-    const __m256 low = _mm512_cvtpd_ps(_mm512_loadu_pd(p));
-    const __m256 high = _mm512_cvtpd_ps(_mm512_loadu_pd(p + 8));
+    const __m256 low = cvtpd_ps(_mm512_loadu_pd(p));
+    const __m256 high = cvtpd_ps(_mm512_loadu_pd(p + 8));
     return {_mm512_insertf32x8(_mm512_castps256_ps512(low), high, 1)};
   }
   static V512F add_to_double(double* p, V512F change) {
@@ -83,8 +89,7 @@ struct V512F {
         _mm512_add_pd(_mm512_loadu_pd(p + 8), _mm512_cvtps_pd(_mm512_extractf32x8_ps(change.x, 1)));
     _mm512_storeu_pd(p, low);
     _mm512_storeu_pd(p + 8, high);
-    return {
-        _mm512_insertf32x8(_mm512_castps256_ps512(_mm512_cvtpd_ps(low)), _mm512_cvtpd_ps(high), 1)};
+    return {_mm512_insertf32x8(_mm512_castps256_ps512(cvtpd_ps(low)), cvtpd_ps(high), 1)};
   }
 };
 
@@ -111,7 +116,8 @@ void advance_avx512(const Program& program, double* state, double* scratch, int 
 // in the same order, so the result is bit-identical to the batched kernels.
 void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   __m512d low = _mm512_load_pd(potentials), high = _mm512_load_pd(potentials + 8);
-  const V512 cm_dt = V512::load(r.cm_dt), leak = V512::load(r.leak), den0 = V512::load(r.den0);
+  const V512 cm_dt = V512::load(r.self_weight), leak = V512::load(r.leak),
+             den0 = V512::load(r.den0);
   const __m512i back_low = load_index(r.back_index), back_high = load_index(r.back_index + 8);
   const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
   const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
@@ -143,6 +149,68 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   }
   _mm512_store_pd(potentials, low);
   _mm512_store_pd(potentials + 8, high);
+}
+
+// Potentials (as floats) of neurons 0-15 in `low`, 16-31 in `high`; picks one per lane.
+V512F pick_f32(__m512 low, const std::int32_t* index, __m512 high) {
+  return {_mm512_permutex2var_ps(low, _mm512_loadu_si512(index), high)};
+}
+
+V512F to_floats(__m512d low, __m512d high) {
+  return {_mm512_insertf32x8(_mm512_castps256_ps512(cvtpd_ps(low)), cvtpd_ps(high), 1)};
+}
+
+// Lane j is integrated neuron j; its operations are those of step_blocks_f32() for that neuron,
+// in the same order (kernel_f32.hpp), so the result is bit-identical to the batched kernels.
+// The lanes' own potentials are kept in double in two registers (lanes 0-7, 8-15).
+void advance_registers_f32_avx512(const RegisterProgramF32& r, double* potentials) {
+  __m512 low = to_floats(_mm512_load_pd(potentials), _mm512_load_pd(potentials + 8)).x;
+  __m512 high = to_floats(_mm512_load_pd(potentials + 16), _mm512_load_pd(potentials + 24)).x;
+  const __m256i self_low = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.self_index));
+  const __m256i self_high = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.self_index + 8));
+  __m512d own_low = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, self_low, potentials, 8);
+  __m512d own_high = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, self_high, potentials, 8);
+  const V512F lin = V512F::load(r.self_weight), leak = V512F::load(r.leak),
+              den0 = V512F::load(r.den0);
+  const __m512i back_low = _mm512_loadu_si512(r.back_index);
+  const __m512i back_high = _mm512_loadu_si512(r.back_index + 16);
+  const auto mask_low = static_cast<__mmask16>(r.back_mask & 0xffffu);
+  const auto mask_high = static_cast<__mmask16>(r.back_mask >> 16);
+  const auto add_slots = [&](NeuronSums<V512F>& sums, int begin, int end) {
+    for (int s = begin; s < end; ++s) {
+      const long at = static_cast<long>(s) * kRegisterLanesF32;
+      V512F t[1] = {V512F::fma(V512F::load(r.chem_a + at), pick_f32(low, r.chem_index + at, high),
+                               V512F::load(r.chem_b + at))};
+      denominators_f32<V512F, 1>(t);
+      add_synapse(sums, t[0], V512F::load(r.chem_w + at), V512F::load(r.chem_we + at), false);
+      if ((s - begin) % kRescaleEveryF32 == kRescaleEveryF32 - 1) rescale(sums);
+    }
+  };
+  NeuronSums<V512F> fixed{V512F::set(0.0f), V512F::set(0.0f), V512F::set(1.0f)};
+  add_slots(fixed, 0, r.fixed_slots);
+  rescale(fixed);
+  for (int u = 0; u < r.unfolds; ++u) {
+    const V512F v = pick_f32(low, r.self_index, high);
+    V512F rest = leak;
+    for (int g = 0; g < r.gap_slots; ++g) {
+      const long at = static_cast<long>(g) * kRegisterLanesF32;
+      rest = V512F::fma(V512F::load(r.gap_w + at), pick_f32(low, r.gap_index + at, high), rest);
+    }
+    rest = V512F::fnma(lin, v, rest);
+    NeuronSums<V512F> sums = fixed;
+    add_slots(sums, r.fixed_slots, r.chem_slots);
+    const V512F numerator = V512F::fma(sums.common, rest, V512F::fnma(v, sums.den, sums.num));
+    const V512F change = numerator / V512F::fma(den0, sums.common, sums.den);
+    own_low = _mm512_add_pd(own_low, _mm512_cvtps_pd(_mm512_castps512_ps256(change.x)));
+    own_high = _mm512_add_pd(own_high, _mm512_cvtps_pd(_mm512_extractf32x8_ps(change.x, 1)));
+    const __m512 next = to_floats(own_low, own_high).x;
+    low = _mm512_mask_permutexvar_ps(low, mask_low, back_low, next);
+    high = _mm512_mask_permutexvar_ps(high, mask_high, back_high, next);
+  }
+  const auto lanes_low = static_cast<__mmask8>(r.lane_mask & 0xffu);
+  const auto lanes_high = static_cast<__mmask8>((r.lane_mask >> 8) & 0xffu);
+  _mm512_mask_i32scatter_pd(potentials, lanes_low, self_low, own_low, 8);
+  _mm512_mask_i32scatter_pd(potentials, lanes_high, self_high, own_high, 8);
 }
 
 }  // namespace ncp::engine

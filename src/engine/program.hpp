@@ -63,31 +63,45 @@ struct ProgramF32 {
   const float* gap_w = nullptr;
 };
 
-// The AVX-512 single-rollout kernel's view: one vector lane per integrated neuron (at most
-// 8), the potentials of at most 16 neurons held in two registers. Slot s of lane j is the
-// s-th incoming synapse of integrated neuron j (padding: weight 0 and a denominator of exactly
-// 1, which leaves the sums unchanged),
-// so each lane performs exactly the operations of the batched kernel for that neuron.
+// The AVX-512 single-rollout kernels' view: one vector lane per integrated neuron (at most 8
+// for float64, 16 for float32), the potentials of at most 16 (float64) or 32 (float32) neurons
+// held in two registers. Slot s of lane j is the s-th incoming synapse of integrated neuron j
+// (padding: weight 0 and a denominator of exactly 1, which leaves the sums unchanged), so each
+// lane performs exactly the operations of the batched kernel for that neuron.
 inline constexpr int kRegisterLanes = 8;
 inline constexpr int kRegisterNeurons = 16;
-struct RegisterProgram {
+inline constexpr int kRegisterLanesF32 = 16;
+inline constexpr int kRegisterNeuronsF32 = 32;
+template <class T, class Index>
+struct BasicRegisterProgram {
   int unfolds = 0;
   int fixed_slots = 0;  // slots [0, fixed_slots): synapses from constant sources
   int chem_slots = 0;   // all slots, fixed ones included
   int gap_slots = 0;
-  const std::int64_t* self_index = nullptr;  // [8]: potential index of each lane's neuron
-  const double* cm_dt = nullptr;             // [8]
-  const double* leak = nullptr;              // [8]
-  const double* den0 = nullptr;              // [8]
-  const std::int64_t* chem_index = nullptr;  // [chem_slots][8]: source potential index
-  const double* chem_a = nullptr;            // [chem_slots][8]
-  const double* chem_b = nullptr;
-  const double* chem_w = nullptr;
-  const double* chem_we = nullptr;
-  const std::int64_t* gap_index = nullptr;   // [gap_slots][8]
-  const double* gap_w = nullptr;             // [gap_slots][8]
-  const std::int64_t* back_index = nullptr;  // [16]: lane whose result neuron p takes
-  std::uint32_t back_mask = 0;               // bit p: neuron p is integrated
+  const Index* self_index = nullptr;  // [lanes]: potential index of each lane's neuron
+  const T* self_weight = nullptr;     // [lanes]: C_m/D (float64) or lin (float32)
+  const T* leak = nullptr;            // [lanes]
+  const T* den0 = nullptr;            // [lanes]
+  const Index* chem_index = nullptr;  // [chem_slots][lanes]: source potential index
+  const T* chem_a = nullptr;          // [chem_slots][lanes]
+  const T* chem_b = nullptr;
+  const T* chem_w = nullptr;
+  const T* chem_we = nullptr;
+  const Index* gap_index = nullptr;   // [gap_slots][lanes]
+  const T* gap_w = nullptr;           // [gap_slots][lanes]
+  const Index* back_index = nullptr;  // [neurons]: lane whose result neuron p takes
+  std::uint32_t back_mask = 0;        // bit p: neuron p is integrated
+  std::uint32_t lane_mask = 0;        // bit j: lane j holds an integrated neuron
+};
+using RegisterProgram = BasicRegisterProgram<double, std::int64_t>;
+using RegisterProgramF32 = BasicRegisterProgram<float, std::int32_t>;
+
+template <class T, class Index>
+struct RegisterTables {
+  bool fits = false;
+  std::vector<Index> self, chem_index, gap_index, back;
+  std::vector<T> self_weight, leak, den0, a, b, w, we, gap_w;
+  BasicRegisterProgram<T, Index> program;
 };
 
 // Everything compiled from a circuit. Built once, never moved (the views point into it).
@@ -109,10 +123,8 @@ struct CompiledData {
   std::vector<float> f_leak, f_den0, f_lin, f_a, f_b, f_w, f_we, f_gap_w;
   ProgramF32 program_f32;
 
-  bool fits_registers = false;
-  std::vector<std::int64_t> reg_self, reg_chem_index, reg_gap_index, reg_back;
-  std::vector<double> reg_cm_dt, reg_leak, reg_den0, reg_a, reg_b, reg_w, reg_we, reg_gap_w;
-  RegisterProgram registers;
+  RegisterTables<double, std::int64_t> registers;
+  RegisterTables<float, std::int32_t> registers_f32;
 };
 
 // Batched kernels. `state` holds `blocks` blocks of neurons x L doubles (lane fastest);
@@ -130,8 +142,13 @@ void advance_avx2(const Program& program, double* state, double* scratch, int bl
 void advance_avx512(const Program& program, double* state, double* scratch, int blocks);
 // One lane (L = 1) with hardware FMA; needs AVX2 + FMA.
 void advance_lane_fma(const Program& program, double* state, double* scratch, int blocks);
-// The single-rollout register kernel; `potentials` holds 16 doubles, 64-byte aligned.
+// The single-rollout register kernels; `potentials` holds 16 (float64) or 32 (float32)
+// doubles, 64-byte aligned.
 void advance_registers_avx512(const RegisterProgram& program, double* potentials);
+void advance_registers_f32_avx512(const RegisterProgramF32& program, double* potentials);
+
+// Fills d.registers and d.registers_f32 from the batched tables (compile_registers.cpp).
+void compile_registers(CompiledData& d);
 
 // The float32 kernels (kernel_f32.hpp), over the same blocked double state; `scratch` holds
 // scratch_floats(program, L) floats. L = 1 (scalar), 8 (avx2), 16 (avx512).

@@ -224,6 +224,27 @@ TEST(Engine, LargeCircuitsUseTheOneLaneKernelAndAgree) {
   }
 }
 
+// 24 neurons of which 10 are sensory leave 14 integrated: the float32 register kernel (at most 32
+// neurons, 16 integrated) holds them, the float64 one not.
+TEST(Engine, MidSizeCircuitsUseTheFloat32RegisterKernelAndAgree) {
+  const Circuit circuit = random_circuit(41, 24, 10, 90);
+  std::vector<int> sensory(10);
+  for (int i = 0; i < 10; ++i) sensory[static_cast<std::size_t>(i)] = i;
+  const auto f32 = with_precision(ncp::Precision::float32);
+  if (ncp::best_isa() == ncp::Isa::avx512) {
+    EXPECT_TRUE(
+        ncp::RealtimeSolver(ncp::CompiledCircuit(circuit, sensory, f32)).uses_register_kernel());
+    EXPECT_FALSE(ncp::RealtimeSolver(ncp::CompiledCircuit(circuit, sensory,
+                                                          with_precision(ncp::Precision::float64)))
+                     .uses_register_kernel());
+  }
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    const auto a = compare(circuit, sensory, f32, isa, 3, 2'000);
+    EXPECT_LE(a.max_difference, 1e-3) << ncp::to_string(isa);
+    EXPECT_TRUE(a.batched_equals_single) << ncp::to_string(isa);
+  }
+}
+
 TEST(Engine, HeldNeuronsStayHeld) {
   Circuit circuit = reference_circuit("tw_pure.bnn");
   circuit.set_held_potential(8, -33.0);  // DVA
