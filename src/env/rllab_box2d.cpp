@@ -33,6 +33,18 @@ b2Body* add_body(b2World& world, b2BodyType type, b2Vec2 position) {
   return world.CreateBody(&def);
 }
 
+// The track's 201 points, right to left (see MountainCarRllab::build_world), computed once.
+const std::vector<b2Vec2>& track_points() {
+  static const std::vector<b2Vec2> points = [] {
+    std::vector<b2Vec2> p;
+    for (int i = 100; i >= -100; --i)
+      p.emplace_back(0.02f * static_cast<float>(i),
+                     static_cast<float>(std::sin((i / 100.0 - 0.5) * kPi)));
+    return p;
+  }();
+  return points;
+}
+
 }  // namespace
 
 Box2dWorld::Box2dWorld() : world_(std::make_unique<b2World>(b2Vec2(0.0f, -10.0f))) {
@@ -65,10 +77,7 @@ void MountainCarRllab::build_world() {
   // rllab lists the track points left to right; Box2D 2.4 chains collide only on the right
   // of each edge, so the points go right to left to face upwards (the cart would fall
   // through otherwise). Ghost vertices continue the end segments.
-  std::vector<b2Vec2> points;
-  for (int i = 100; i >= -100; --i)
-    points.emplace_back(0.02f * static_cast<float>(i),
-                        static_cast<float>(std::sin((i / 100.0 - 0.5) * kPi)));
+  const std::vector<b2Vec2>& points = track_points();
   const b2Vec2 before = points.front() + (points.front() - points[1]);
   const b2Vec2 after = points.back() + (points.back() - points[points.size() - 2]);
   b2ChainShape chain;
@@ -211,3 +220,19 @@ StepResult CartPoleRllab::step(std::span<const double> action, std::span<double>
 }
 
 }  // namespace ncp::env
+
+// ---- Box2D's step profiling, switched off ---------------------------------------------------
+// Debian's libbox2d 2.4.1 times every b2World::Step phase and every b2TimeOfImpact call with
+// b2Timer (two gettimeofday calls each, about 100 per mountain-car step: 14% of its time in a
+// `perf` profile). The timings only feed b2World::GetProfile() and the b2_toiTime/b2_toiMaxTime
+// counters, which nothing in ncp reads; they never touch the physics. The library calls b2Timer
+// through its PLT, so these definitions in the executable take the place of the library's
+// (ELF symbol interposition; the library stays Debian's). GetProfile() then reads zero, which
+// the unit test Box2dWorld.StepTimersAreOff checks. Where the definitions are not exported
+// (e.g. a module built with hidden visibility) the library's own timers run: slower, same
+// results.
+b2Timer::b2Timer() = default;
+void b2Timer::Reset() {}
+float b2Timer::GetMilliseconds() const {
+  return 0.0f;
+}

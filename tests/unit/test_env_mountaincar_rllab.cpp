@@ -116,6 +116,50 @@ TEST(EnvMountainCarRllab, ResetDistribution) {
   EXPECT_GT(hi, 0.95);
 }
 
+// An environment reset many times (as EnvironmentPool reuses them) steps exactly like a new
+// one: every observation and reward bit-equal over many episodes (real Box2D).
+TEST(EnvMountainCarRllab, ReusedEnvironmentStepsLikeAFreshOne) {
+  MountainCarRllab reused;
+  std::vector<double> o_reused(2), o_fresh(2);
+  long compared = 0;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    MountainCarRllab fresh;
+    reused.reset(seed, o_reused);
+    fresh.reset(seed, o_fresh);
+    ASSERT_EQ(o_reused, o_fresh);
+    std::uint64_t state = seed + 1;  // a fixed pseudo-random policy per seed
+    for (int step = 0; step < 500; ++step) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      const double pumping = o_fresh[1] >= 0 ? 1.0 : -1.0;
+      const double noise = static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0;
+      const double a[1] = {seed % 3 == 0 ? noise : seed % 3 == 1 ? pumping : 0.0};
+      const auto r_reused = reused.step(a, o_reused);
+      const auto r_fresh = fresh.step(a, o_fresh);
+      ASSERT_EQ(o_reused, o_fresh) << "seed " << seed << " step " << step;
+      ASSERT_EQ(r_reused.reward, r_fresh.reward) << "seed " << seed << " step " << step;
+      ASSERT_EQ(r_reused.terminated, r_fresh.terminated);
+      ++compared;
+      if (r_fresh.terminated) break;
+    }
+  }
+  EXPECT_GT(compared, 5000);
+}
+
+// Box2D's step timers are replaced by no-ops (src/env/rllab_box2d.cpp): the world's profile
+// reads zero after a step. Fails if the override stops being linked in (slower, not wrong).
+TEST(EnvMountainCarRllab, Box2dStepTimersAreOff) {
+  ncp::env::Box2dWorld world;
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  b2PolygonShape box;
+  box.SetAsBox(0.2f, 0.1f);
+  world.world().CreateBody(&def)->CreateFixture(&box, 1.0f);
+  for (int i = 0; i < 3; ++i) world.step();
+  EXPECT_EQ(world.world().GetProfile().step, 0.0f);
+  b2Timer timer;
+  EXPECT_EQ(timer.GetMilliseconds(), 0.0f);
+}
+
 TEST(EnvMountainCarRllab, TaskRunsTheHorizon) {
   const auto task = ncp::load_task("mountaincar-rllab");
   EXPECT_EQ(task.horizon, 500);
