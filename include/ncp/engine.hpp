@@ -8,10 +8,8 @@
 // same summation order), so results are bit-identical whichever kernel set ran them, whichever
 // lane a rollout sat in and whether it ran batched or alone. Both agree with the reference
 // ncp::Solver within 1e-3 mV (docs/performance.md gives the measured differences).
-#include <algorithm>
 #include <cstddef>
 #include <memory>
-#include <new>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -41,9 +39,15 @@ Precision parse_precision(std::string_view text);  // throws ncp::Error
 // grid (for docs and tests).
 double measure_exp_error(Precision precision, int samples = 1'000'000);
 
+class CompiledCircuit;
 namespace engine {
-struct CompiledData;
-}
+struct CompiledData;  // src/engine/program.hpp
+const CompiledData& compiled_data(const CompiledCircuit& circuit);
+struct Buffers;  // src/engine/buffers.hpp: a simulator's aligned state and scratch
+struct FreeBuffers {
+  void operator()(Buffers* buffers) const;
+};
+}  // namespace engine
 
 // A circuit compiled for the engine. Immutable and cheap to copy (shared internals), so one
 // instance serves any number of simulators on any number of threads.
@@ -56,29 +60,10 @@ class CompiledCircuit {
   int size() const;
   const std::vector<int>& clamped() const;
   const SolverOptions& options() const;
-  const engine::CompiledData& data() const { return *data_; }
 
  private:
+  friend const engine::CompiledData& engine::compiled_data(const CompiledCircuit& circuit);
   std::shared_ptr<const engine::CompiledData> data_;
-};
-
-// 64-byte aligned numbers, zeroed (one AVX-512 vector per cache line).
-template <class T>
-class AlignedArray {
- public:
-  AlignedArray() = default;
-  explicit AlignedArray(std::size_t count)
-      : values_(new (std::align_val_t{64}) T[std::max<std::size_t>(count, 1)]()), size_(count) {}
-  T* data() { return values_.get(); }
-  const T* data() const { return values_.get(); }
-  std::size_t size() const { return size_; }
-
- private:
-  struct Free {
-    void operator()(T* p) const { ::operator delete[](p, std::align_val_t{64}); }
-  };
-  std::unique_ptr<T[], Free> values_;
-  std::size_t size_ = 0;
 };
 
 // Many rollouts of one circuit stepped together, one rollout per SIMD lane. The lanes share
@@ -101,7 +86,7 @@ class BatchSimulator {
   // Copies lane `from`'s state into lane `to`.
   void move_lane(int from, int to);
 
-  double potential(int lane, int neuron) const { return state_.data()[index(lane, neuron)]; }
+  double potential(int lane, int neuron) const { return state_[index(lane, neuron)]; }
   void potentials(int lane, std::span<double> out) const;
 
  private:
@@ -117,8 +102,8 @@ class BatchSimulator {
   CompiledCircuit circuit_;
   Isa isa_;
   int lanes_, neurons_, shift_;  // block width = 1 << shift_
-  AlignedArray<double> state_, scratch_;
-  AlignedArray<float> scratch_f32_;
+  std::unique_ptr<engine::Buffers, engine::FreeBuffers> buffers_;
+  double* state_;  // buffers_->state's data
 };
 
 // One rollout, for a real-time controller: nothing is allocated after construction and every
@@ -130,7 +115,7 @@ class RealtimeSolver {
   void reset();
   // One environment step: clamp the inputs, run the unfolds. Allocation-free.
   void advance(std::span<const double> clamp_values);
-  std::span<const double> potentials() const { return {potentials_.data(), size_}; }
+  std::span<const double> potentials() const { return {potentials_, size_}; }
   Isa isa() const { return isa_; }
   const CompiledCircuit& circuit() const { return circuit_; }
   // Whether the AVX-512 register-resident kernel runs (float64, circuits of <= 16 neurons with
@@ -142,8 +127,8 @@ class RealtimeSolver {
   Isa isa_;
   bool register_kernel_;
   std::size_t size_;
-  AlignedArray<double> potentials_, scratch_;
-  AlignedArray<float> scratch_f32_;
+  std::unique_ptr<engine::Buffers, engine::FreeBuffers> buffers_;
+  double* potentials_;  // buffers_->state's data
 };
 
 // Sensory mapping -> RealtimeSolver -> motor mapping: the fast twin of ncp::Policy.

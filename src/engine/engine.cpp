@@ -7,6 +7,7 @@
 #include <new>
 #include <numbers>
 
+#include "engine/buffers.hpp"
 #include "engine/program.hpp"
 #include "ncp/error.hpp"
 
@@ -235,6 +236,14 @@ CompiledCircuit::CompiledCircuit(const Model& model) {
   data_ = std::move(d);
 }
 
+const engine::CompiledData& engine::compiled_data(const CompiledCircuit& circuit) {
+  return *circuit.data_;
+}
+
+void engine::FreeBuffers::operator()(Buffers* buffers) const {
+  delete buffers;
+}
+
 int CompiledCircuit::size() const {
   return data_->neurons;
 }
@@ -252,6 +261,20 @@ namespace {
 
 bool is_f32(const CompiledCircuit& circuit) {
   return circuit.options().precision == Precision::float32;
+}
+
+// `state_doubles` potentials and the scratch of the circuit's precision for blocks of `width`.
+std::unique_ptr<engine::Buffers, engine::FreeBuffers> make_buffers(const CompiledCircuit& circuit,
+                                                                   std::size_t state_doubles,
+                                                                   int width) {
+  const auto& d = engine::compiled_data(circuit);
+  std::unique_ptr<engine::Buffers, engine::FreeBuffers> b(new engine::Buffers);
+  b->state = engine::AlignedArray<double>(state_doubles);
+  if (is_f32(circuit))
+    b->scratch_f32 = engine::AlignedArray<float>(engine::scratch_floats(d.program_f32, width));
+  else
+    b->scratch = engine::AlignedArray<double>(engine::scratch_doubles(d.program, width));
+  return b;
 }
 
 void reset_potentials(const engine::CompiledData& d, double* potentials, std::size_t stride) {
@@ -283,27 +306,22 @@ BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
   const int width = 1 << shift_;
   const auto blocks = (static_cast<std::size_t>(lanes) + static_cast<std::size_t>(width) - 1) >>
                       static_cast<unsigned>(shift_);
-  state_ = AlignedArray<double>(blocks * static_cast<std::size_t>(width) *
-                                static_cast<std::size_t>(neurons_));
-  const auto& d = circuit_.data();
-  if (is_f32(circuit_))
-    scratch_f32_ = AlignedArray<float>(engine::scratch_floats(d.program_f32, width));
-  else
-    scratch_ = AlignedArray<double>(engine::scratch_doubles(d.program, width));
+  buffers_ = make_buffers(circuit_, blocks * static_cast<std::size_t>(width * neurons_), width);
+  state_ = buffers_->state.data();
   for (std::size_t lane = 0; lane < blocks * static_cast<std::size_t>(width); ++lane)
     reset(static_cast<int>(lane));
 }
 
 void BatchSimulator::reset(int lane) {
-  reset_potentials(circuit_.data(), state_.data() + index(lane, 0),
+  reset_potentials(engine::compiled_data(circuit_), state_ + index(lane, 0),
                    static_cast<std::size_t>(1) << shift_);
 }
 
 void BatchSimulator::set_inputs(int lane, std::span<const double> clamp_values) {
-  const auto& d = circuit_.data();
+  const auto& d = engine::compiled_data(circuit_);
   check_inputs(d, clamp_values);
   for (std::size_t c = 0; c < clamp_values.size(); ++c)
-    state_.data()[index(lane, d.clamped[c])] = clamp_values[c];
+    state_[index(lane, d.clamped[c])] = clamp_values[c];
 }
 
 void BatchSimulator::advance(int active) {
@@ -312,35 +330,32 @@ void BatchSimulator::advance(int active) {
 }
 
 void BatchSimulator::advance_blocks(int blocks) {
+  const auto& d = engine::compiled_data(circuit_);
   if (is_f32(circuit_)) {
-    const auto& program = circuit_.data().program_f32;
-    float* scratch = scratch_f32_.data();
+    float* scratch = buffers_->scratch_f32.data();
     switch (isa_) {
       case Isa::avx512:
-        return engine::advance_f32_avx512(program, state_.data(), scratch, blocks);
+        return engine::advance_f32_avx512(d.program_f32, state_, scratch, blocks);
       case Isa::avx2:
-        return engine::advance_f32_avx2(program, state_.data(), scratch, blocks);
+        return engine::advance_f32_avx2(d.program_f32, state_, scratch, blocks);
       case Isa::scalar:
-        return engine::advance_f32_scalar(program, state_.data(), scratch, blocks);
+        return engine::advance_f32_scalar(d.program_f32, state_, scratch, blocks);
     }
     return;
   }
-  const auto& program = circuit_.data().program;
+  double* scratch = buffers_->scratch.data();
   switch (isa_) {
     case Isa::avx512:
-      engine::advance_avx512(program, state_.data(), scratch_.data(), blocks);
-      break;
+      return engine::advance_avx512(d.program, state_, scratch, blocks);
     case Isa::avx2:
-      engine::advance_avx2(program, state_.data(), scratch_.data(), blocks);
-      break;
+      return engine::advance_avx2(d.program, state_, scratch, blocks);
     case Isa::scalar:
-      engine::advance_scalar(program, state_.data(), scratch_.data(), blocks);
-      break;
+      return engine::advance_scalar(d.program, state_, scratch, blocks);
   }
 }
 
 void BatchSimulator::move_lane(int from, int to) {
-  for (int i = 0; i < neurons_; ++i) state_.data()[index(to, i)] = state_.data()[index(from, i)];
+  for (int i = 0; i < neurons_; ++i) state_[index(to, i)] = state_[index(from, i)];
 }
 
 void BatchSimulator::potentials(int lane, std::span<double> out) const {
@@ -350,45 +365,51 @@ void BatchSimulator::potentials(int lane, std::span<double> out) const {
 // ---------------------------------------------------------------------------------------
 // Single rollout
 
+namespace {
+
+bool fits_registers(const CompiledCircuit& circuit) {
+  const auto& d = engine::compiled_data(circuit);
+  return is_f32(circuit) ? d.registers_f32.fits : d.registers.fits;
+}
+
+}  // namespace
+
 RealtimeSolver::RealtimeSolver(CompiledCircuit circuit, Isa isa)
     : circuit_(std::move(circuit)),
       isa_(isa),
-      register_kernel_(isa == Isa::avx512 && (is_f32(circuit_) ? circuit_.data().registers_f32.fits
-                                                               : circuit_.data().registers.fits)),
+      register_kernel_(isa == Isa::avx512 && fits_registers(circuit_)),
       size_(static_cast<std::size_t>(circuit_.size())) {
   require_supported(isa);
   const int register_neurons =
       is_f32(circuit_) ? engine::kRegisterNeuronsF32 : engine::kRegisterNeurons;
-  potentials_ =
-      AlignedArray<double>(register_kernel_ ? static_cast<std::size_t>(register_neurons) : size_);
-  if (is_f32(circuit_))
-    scratch_f32_ = AlignedArray<float>(engine::scratch_floats(circuit_.data().program_f32, 1));
-  else
-    scratch_ = AlignedArray<double>(engine::scratch_doubles(circuit_.data().program, 1));
+  buffers_ = make_buffers(circuit_,
+                          register_kernel_ ? static_cast<std::size_t>(register_neurons) : size_, 1);
+  potentials_ = buffers_->state.data();
   reset();
 }
 
 void RealtimeSolver::reset() {
-  reset_potentials(circuit_.data(), potentials_.data(), 1);
+  reset_potentials(engine::compiled_data(circuit_), potentials_, 1);
 }
 
 void RealtimeSolver::advance(std::span<const double> clamp_values) {
-  const auto& d = circuit_.data();
+  const auto& d = engine::compiled_data(circuit_);
   check_inputs(d, clamp_values);
-  for (std::size_t c = 0; c < clamp_values.size(); ++c)
-    potentials_.data()[d.clamped[c]] = clamp_values[c];
+  for (std::size_t c = 0; c < clamp_values.size(); ++c) potentials_[d.clamped[c]] = clamp_values[c];
+  float* scratch_f32 = buffers_->scratch_f32.data();
+  double* scratch = buffers_->scratch.data();
   if (register_kernel_ && is_f32(circuit_))
-    engine::advance_registers_f32_avx512(d.registers_f32.program, potentials_.data());
+    engine::advance_registers_f32_avx512(d.registers_f32.program, potentials_);
   else if (register_kernel_)
-    engine::advance_registers_avx512(d.registers.program, potentials_.data());
+    engine::advance_registers_avx512(d.registers.program, potentials_);
   else if (is_f32(circuit_) && isa_ == Isa::scalar)
-    engine::advance_f32_scalar(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
+    engine::advance_f32_scalar(d.program_f32, potentials_, scratch_f32, 1);
   else if (is_f32(circuit_))
-    engine::advance_f32_lane_fma(d.program_f32, potentials_.data(), scratch_f32_.data(), 1);
+    engine::advance_f32_lane_fma(d.program_f32, potentials_, scratch_f32, 1);
   else if (isa_ == Isa::scalar)
-    engine::advance_scalar(d.program, potentials_.data(), scratch_.data(), 1);
+    engine::advance_scalar(d.program, potentials_, scratch, 1);
   else
-    engine::advance_lane_fma(d.program, potentials_.data(), scratch_.data(), 1);
+    engine::advance_lane_fma(d.program, potentials_, scratch, 1);
 }
 
 RealtimePolicy::RealtimePolicy(CompiledCircuit circuit, Interface interface, Isa isa,

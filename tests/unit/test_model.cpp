@@ -104,7 +104,8 @@ TEST(Model, BackEndsBuiltFromOneModelEqualTheirCircuitConstructors) {
     from_circuit.advance(b, input, scratch);
   }
   EXPECT_EQ(a, b);
-  EXPECT_EQ(CompiledCircuit(m).data().integrated, CompiledCircuit(c, {0}).data().integrated);
+  EXPECT_EQ(engine::compiled_data(CompiledCircuit(m)).integrated,
+            engine::compiled_data(CompiledCircuit(c, {0})).integrated);
 }
 
 }  // namespace

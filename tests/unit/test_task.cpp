@@ -136,6 +136,9 @@ TEST(Task, AnErrorInASetValueNamesTheOption) {
       {"search.w.std_low=0.9", "--set search.w.std_low: [search.w]: need std_low <= std_high"},
       {"objective.filter=50", "--set objective.filter: objective.filter (k = 50) cannot exceed"},
       {"model.gap_junctions=sideways", "--set model.gap_junctions: 'model.gap_junctions' must"},
+      {"model.precision=float16",
+       "--set model.precision: 'model.precision' must be \"float32\" or \"float64\", got "
+       "\"float16\""},
       {"model.motor_v_lo=0", "--set model.motor_v_lo: 'model.motor_v_lo' must be below"},
       {"success.return=x", "--set success.return: 'success.return' must be"},
       {"bogus=1", "--set bogus: unknown key 'bogus'"},
@@ -174,6 +177,9 @@ TEST(Task, OverridesChangeKeysBeforeValidation) {
   EXPECT_EQ(t.sensory[1].upper, 0.3);
   EXPECT_EQ(t.objective.filter, 5);
   EXPECT_EQ(t.search.schedule[0].start, 8);
+  EXPECT_EQ(t.solver.precision, Precision::float32);  // the default
+  const std::vector<std::string> f64{"model.precision=float64"};
+  EXPECT_EQ(load_task("mountaincar-gym", f64).solver.precision, Precision::float64);
   const std::vector<std::string> bad{"objective.filter=50"};
   EXPECT_THAT(error_of([&] { load_task("mountaincar-gym", bad); }), HasSubstr("cannot exceed"));
   const std::vector<std::string> malformed{"objective.filter"};
