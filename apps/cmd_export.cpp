@@ -25,16 +25,20 @@ int export_controller(const ExportCommandOptions& o) {
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   const Interface interface = make_interface(task, circuit, *make_environment(task.environment));
+  const Model model(circuit, interface.clamped_neurons(), task.solver);
   ExportOptions options;
   options.name = o.name.empty() ? default_export_name(task.name) : o.name;
+  options.warmup_step = task.warmup_step;
   options.circuit_source = o.task.circuit.empty() ? task.circuit : o.task.circuit;
-  auto code = export_c(task, circuit, interface, options);
+  options.task_name = task.name;
+  options.environment = task.environment;
+  auto code = export_c(model, interface, options);
   // Measure the stack on the generated code, then write the figure into the header.
   if (o.compiler != "none") {
     std::string diagnostics;
     options.stack = measure_step_stack(code, o.compiler, diagnostics);
     if (options.stack)
-      code = export_c(task, circuit, interface, options);
+      code = export_c(model, interface, options);
     else
       fmt::print(stderr, "ncp: warning: stack use not measured: {}\n", diagnostics);
   }

@@ -44,10 +44,26 @@ using EnvironmentFactory = std::function<std::unique_ptr<Environment>()>;
 // serve episode after episode (tests check this for every built-in one). Thread-safe.
 class EnvironmentPool {
  public:
+  // An environment of the pool for the lease's lifetime (given back when it ends).
+  class Lease {
+   public:
+    explicit Lease(EnvironmentPool& pool) : pool_(pool), env_(pool.acquire()) {}
+    ~Lease() { pool_.release(std::move(env_)); }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Environment& operator*() const { return *env_; }
+    Environment* operator->() const { return env_.get(); }
+
+   private:
+    EnvironmentPool& pool_;
+    std::unique_ptr<Environment> env_;
+  };
+
   explicit EnvironmentPool(EnvironmentFactory factory);
   // A free environment, or a new one.
   std::unique_ptr<Environment> acquire();
   void release(std::unique_ptr<Environment> environment);
+  Lease borrow() { return Lease(*this); }
   const EnvironmentFactory& factory() const { return factory_; }
 
  private:

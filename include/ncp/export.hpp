@@ -6,9 +6,8 @@
 #include <string>
 #include <string_view>
 
-#include "ncp/circuit.hpp"
 #include "ncp/interface.hpp"
-#include "ncp/task.hpp"
+#include "ncp/model.hpp"
 
 namespace ncp {
 
@@ -31,7 +30,10 @@ struct StackUsage {
 
 struct ExportOptions {
   std::string name;                 // C identifier prefixing every exported symbol
-  std::string circuit_source;       // where the circuit came from, for the provenance comment
+  bool warmup_step = false;         // a task's model.warmup_step: the controller does it too
+  std::string circuit_source;       // provenance comments: where the circuit came from,
+  std::string task_name;            // the task
+  std::string environment;          // and its environment
   std::optional<StackUsage> stack;  // written into the header when known
 };
 
@@ -44,10 +46,10 @@ struct ExportedController {
   long state_bytes = 0;      // sizeof(NAME_state) on targets with 32-bit float and int
 };
 
-// Generates the C code of a policy: the circuit, the task's solver options and mapping
-// (`interface` as built by make_interface). Throws ncp::Error for a bad name or a
-// non-finite parameter.
-ExportedController export_c(const Task& task, const Circuit& circuit, const Interface& interface,
+// Generates the C code of a policy: the model (circuit, clamped neurons, solver options) and
+// the mapping (`interface`, as built by make_interface, with the model's clamped neurons).
+// Throws ncp::Error for a bad name, a mismatched mapping or a non-finite parameter.
+ExportedController export_c(const Model& model, const Interface& interface,
                             const ExportOptions& options);
 
 // A valid export name from a task name: "mountaincar-gym" -> "mountaincar_gym".

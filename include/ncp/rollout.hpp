@@ -79,9 +79,6 @@ class Evaluator {
 // Threads the current TBB arena and global limit allow (at least 1): what episodes() spreads over.
 int available_threads();
 
-// The task's mapping for `circuit`, sized by one of the pool's environments.
-Interface make_interface(const Task& task, const Circuit& circuit, EnvironmentPool& pool);
-
 std::vector<std::uint64_t> episode_seeds(std::uint64_t seed, int count);
 std::vector<double> training_returns(std::span<const EpisodeResult> results);
 std::vector<double> environment_returns(std::span<const EpisodeResult> results);

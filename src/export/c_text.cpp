@@ -1,9 +1,13 @@
 #include "export/c_text.hpp"
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <limits>
 
 #include "ncp/error.hpp"
+#include "ncp/export.hpp"
 
 namespace ncp::detail {
 
@@ -45,4 +49,52 @@ std::string comment_text(std::string_view text) {
   return out;
 }
 
+namespace {
+
+constexpr std::array<std::string_view, 44> kCKeywords{
+    "auto",     "break",  "case",     "char",     "const",    "continue", "default",  "do",
+    "double",   "else",   "enum",     "extern",   "float",    "for",      "goto",     "if",
+    "inline",   "int",    "long",     "register", "restrict", "return",   "short",    "signed",
+    "sizeof",   "static", "struct",   "switch",   "typedef",  "union",    "unsigned", "void",
+    "volatile", "while",  "bool",     "true",     "false",    "class",    "template", "namespace",
+    "new",      "delete", "operator", "this"};
+
+}  // namespace
+
+bool is_c_keyword(std::string_view name) {
+  return std::find(kCKeywords.begin(), kCKeywords.end(), name) != kCKeywords.end();
+}
+
 }  // namespace ncp::detail
+
+namespace ncp {
+
+using detail::is_c_keyword;
+
+void check_export_name(std::string_view name) {
+  const auto bad = [&](std::string_view why) {
+    throw Error(fmt::format("--name '{}': {}", name, why));
+  };
+  if (name.empty()) bad("must not be empty");
+  if (std::isdigit(static_cast<unsigned char>(name.front()))) bad("must not start with a digit");
+  if (name.front() == '_') bad("must not start with '_' (reserved in C)");
+  for (const char c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+      bad("must be a C identifier: letters, digits and '_' only");
+  if (is_c_keyword(name)) bad("is a C or C++ keyword");
+}
+
+std::string default_export_name(std::string_view task_name) {
+  std::string name;
+  for (const char c : task_name)
+    name += std::isalnum(static_cast<unsigned char>(c))
+                ? static_cast<char>(std::tolower(static_cast<unsigned char>(c)))
+                : '_';
+  const auto first = name.find_first_not_of('_');
+  name = first == std::string::npos ? std::string() : name.substr(first);
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front()))) name = "ncp_" + name;
+  if (is_c_keyword(name)) name += "_policy";
+  return name;
+}
+
+}  // namespace ncp

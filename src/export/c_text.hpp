@@ -1,5 +1,6 @@
 #pragma once
-// Text helpers for generating C: literals, string and comment escaping, indented lines.
+// Text helpers for generating C: literals, string and comment escaping, indented lines (and,
+// in c_text.cpp, the export names of ncp/export.hpp: they are C identifiers).
 #include <fmt/format.h>
 
 #include <string>
@@ -15,6 +16,8 @@ std::string float_literal(double value, std::string_view what);
 std::string c_string_literal(std::string_view text);
 // Text safe inside a /* */ comment.
 std::string comment_text(std::string_view text);
+// A C (or C++) keyword, which no exported identifier may be.
+bool is_c_keyword(std::string_view name);
 
 // Accumulates generated code line by line with two-space indentation.
 class CodeWriter {

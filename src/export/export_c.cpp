@@ -45,13 +45,10 @@ std::string describe_counts(const OperationCounts& c) {
 
 class Generator {
  public:
-  Generator(const Task& task, const Circuit& circuit, const Interface& interface,
-            const ExportOptions& options)
-      : task_(task),
-        circuit_(circuit),
-        interface_(interface),
-        options_(options),
-        model_(circuit, interface.clamped_neurons(), task.solver) {
+  Generator(const Model& model, const Interface& interface, const ExportOptions& options)
+      : model_(model), circuit_(model.circuit()), interface_(interface), options_(options) {
+    if (interface.clamped_neurons() != model.clamped())
+      throw Error("the mapping's sensory neurons differ from the model's clamped ones");
     check_export_name(options.name);
     name_ = options.name;
     macro_ = upper(options.name);
@@ -61,8 +58,8 @@ class Generator {
     ExportedController out;
     out.name = name_;
     out.source = source_file();  // counts the operations while emitting
-    out.per_step = encode_ops_ + unfold_ops_ * task_.solver.unfolds + decode_ops_;
-    out.warmup = encode_ops_ + unfold_ops_ * task_.solver.unfolds;
+    out.per_step = encode_ops_ + unfold_ops_ * model_.options().unfolds + decode_ops_;
+    out.warmup = encode_ops_ + unfold_ops_ * model_.options().unfolds;
     out.state_bytes = 4L * circuit_.size() + 4;
     per_step_ = out.per_step;
     warmup_ = out.warmup;
@@ -182,7 +179,7 @@ class Generator {
     for (std::size_t k = 0; k < model_.integrated_neurons().size(); ++k) {
       const int i = model_.integrated_neurons()[k];
       const auto& n = neuron(i);
-      const double cm_over_dt = n.cm / task_.solver.dt;
+      const double cm_over_dt = n.cm / model_.options().dt;
       double conductance = n.gleak;
       for (const auto& in : model_.inputs(i))
         if (!synapse(in).is_chemical()) conductance += synapse(in).weight;
@@ -364,10 +361,11 @@ class Generator {
     w.line("#define {}_OBSERVATIONS {} /* length of obs[] */", macro_,
            interface_.observation_size());
     w.line("#define {}_ACTIONS {} /* length of action[] */", macro_, interface_.action_size());
-    w.line("#define {}_UNFOLDS {} /* solver steps per step */", macro_, task_.solver.unfolds);
-    w.line("#define {}_DT {} /* seconds per solver step */", macro_, lit(task_.solver.dt, "dt"));
+    w.line("#define {}_UNFOLDS {} /* solver steps per step */", macro_, model_.options().unfolds);
+    w.line("#define {}_DT {} /* seconds per solver step */", macro_,
+           lit(model_.options().dt, "dt"));
     w.line("#define {}_WARMUP_STEP {} /* the task's warm-up step on the first observation */",
-           macro_, task_.warmup_step ? 1 : 0);
+           macro_, options_.warmup_step ? 1 : 0);
     w.blank();
     w.line("/* All the controller's mutable data; the caller owns it (static, stack or a member).");
     w.line("   Several states may step side by side: the code has no writable globals. */");
@@ -421,15 +419,15 @@ class Generator {
   }
 
   void header_description(CodeWriter& w, long state_bytes) const {
-    const auto& s = task_.solver;
+    const auto& s = model_.options();
     int chemical = 0;
     for (const auto& syn : circuit_.synapses()) chemical += syn.is_chemical() ? 1 : 0;
     const int gaps = static_cast<int>(circuit_.synapses().size()) - chemical;
     w.line(" * Circuit: {} ({} neurons, {} chemical synapses, {} gap junctions)",
            comment_text(options_.circuit_source.empty() ? circuit_.name : options_.circuit_source),
            circuit_.size(), chemical, gaps);
-    w.line(" * Task: {} (environment {})", comment_text(task_.name),
-           comment_text(task_.environment));
+    w.line(" * Task: {} (environment {})", comment_text(options_.task_name),
+           comment_text(options_.environment));
     w.line(" * Solver: hybrid implicit/explicit Euler, {} unfolds of dt = {} s per step, gap",
            s.unfolds, s.dt);
     w.line(" *   junctions {}; float32 throughout.",
@@ -444,12 +442,12 @@ class Generator {
     for (const auto& c : interface_.motor())
       w.line(" *   action[{}] += {}", c.action, comment_text(describe(c)));
     w.line(" * Warm-up: {}",
-           task_.warmup_step ? "the first step after reset first runs one discarded step on the "
-                               "same observation"
-                             : "none (the task has warmup_step = false)");
+           options_.warmup_step ? "the first step after reset first runs one discarded step on the "
+                                  "same observation"
+                                : "none (the task has warmup_step = false)");
     w.line(" *");
     w.line(" * Cost per step: {}.", describe_counts(per_step_));
-    if (task_.warmup_step)
+    if (options_.warmup_step)
       w.line(" *   The first step after reset adds the warm-up: {}.", describe_counts(warmup_));
     w.line(" * Memory: {} bytes of state (sizeof({}_state), 32-bit float and int), no heap,",
            state_bytes, name_);
@@ -457,55 +455,19 @@ class Generator {
            per_step_.asin > 0 ? ", asinf" : "");
   }
 
-  const Task& task_;
+  const Model& model_;  // the same clamped / held / integrated split and input order as Solver
   const Circuit& circuit_;
   const Interface& interface_;
   const ExportOptions& options_;
-  const Model model_;  // the same clamped / held / integrated split and input order as Solver
   std::string name_, macro_;
   OperationCounts encode_ops_, unfold_ops_, decode_ops_, per_step_, warmup_;
 };
 
-constexpr std::array<std::string_view, 44> kCKeywords{
-    "auto",     "break",  "case",     "char",     "const",    "continue", "default",  "do",
-    "double",   "else",   "enum",     "extern",   "float",    "for",      "goto",     "if",
-    "inline",   "int",    "long",     "register", "restrict", "return",   "short",    "signed",
-    "sizeof",   "static", "struct",   "switch",   "typedef",  "union",    "unsigned", "void",
-    "volatile", "while",  "bool",     "true",     "false",    "class",    "template", "namespace",
-    "new",      "delete", "operator", "this"};
-
 }  // namespace
 
-void check_export_name(std::string_view name) {
-  const auto bad = [&](std::string_view why) {
-    throw Error(fmt::format("--name '{}': {}", name, why));
-  };
-  if (name.empty()) bad("must not be empty");
-  if (std::isdigit(static_cast<unsigned char>(name.front()))) bad("must not start with a digit");
-  if (name.front() == '_') bad("must not start with '_' (reserved in C)");
-  for (const char c : name)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
-      bad("must be a C identifier: letters, digits and '_' only");
-  if (std::find(kCKeywords.begin(), kCKeywords.end(), name) != kCKeywords.end())
-    bad("is a C or C++ keyword");
-}
-
-std::string default_export_name(std::string_view task_name) {
-  std::string name;
-  for (const char c : task_name)
-    name += std::isalnum(static_cast<unsigned char>(c))
-                ? static_cast<char>(std::tolower(static_cast<unsigned char>(c)))
-                : '_';
-  const auto first = name.find_first_not_of('_');
-  name = first == std::string::npos ? std::string() : name.substr(first);
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name.front()))) name = "ncp_" + name;
-  if (std::find(kCKeywords.begin(), kCKeywords.end(), name) != kCKeywords.end()) name += "_policy";
-  return name;
-}
-
-ExportedController export_c(const Task& task, const Circuit& circuit, const Interface& interface,
+ExportedController export_c(const Model& model, const Interface& interface,
                             const ExportOptions& options) {
-  return Generator(task, circuit, interface, options).run();
+  return Generator(model, interface, options).run();
 }
 
 }  // namespace ncp

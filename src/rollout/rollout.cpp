@@ -21,21 +21,6 @@
 namespace ncp {
 namespace {
 
-// An environment from the pool for the length of a scope.
-class BorrowedEnvironment {
- public:
-  explicit BorrowedEnvironment(EnvironmentPool& pool) : pool_(pool), env_(pool.acquire()) {}
-  ~BorrowedEnvironment() { pool_.release(std::move(env_)); }
-  BorrowedEnvironment(const BorrowedEnvironment&) = delete;
-  BorrowedEnvironment& operator=(const BorrowedEnvironment&) = delete;
-  Environment& operator*() const { return *env_; }
-  Environment* operator->() const { return env_.get(); }
-
- private:
-  EnvironmentPool& pool_;
-  std::unique_ptr<Environment> env_;
-};
-
 // What an environment gives and the policy answers, checked once per step (a few values, never
 // per neuron): a nan or inf observation, reward or action is an error naming the step, not a
 // finite-looking return.
@@ -128,7 +113,7 @@ Evaluator::Evaluator(const Task& task, const Circuit& circuit,
     : task_(task),
       pool_(std::move(pool)),
       circuit_(circuit),
-      interface_(make_interface(task, circuit, *pool_)),
+      interface_(make_interface(task, circuit, *pool_->borrow())),
       compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
                                                         task.solver)) {}
 
@@ -139,7 +124,7 @@ namespace {
 template <class Stepper>
 EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& policy,
                           std::uint64_t seed, const StepObserver& observer) {
-  const BorrowedEnvironment env(pool);
+  const auto env = pool.borrow();
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
   env->reset(seed, observation);
@@ -275,11 +260,6 @@ class BatchWorker {
 };
 
 }  // namespace
-
-Interface make_interface(const Task& task, const Circuit& circuit, EnvironmentPool& pool) {
-  const BorrowedEnvironment env(pool);
-  return make_interface(task, circuit, *env);
-}
 
 int available_threads() {
   return std::max(1, std::min<int>(tbb::this_task_arena::max_concurrency(),

@@ -33,7 +33,7 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
       state_(std::move(state)) {
   // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
   // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
-  const auto io = make_interface(task_, base_, *pool_);
+  const auto io = make_interface(task_, base_, *pool_->borrow());
   const auto& clamped = io.clamped_neurons();
   for (std::size_t i = 0; i < layout_.size(); ++i) {
     const auto& p = layout_[i];

@@ -40,9 +40,8 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   const auto run_file = out / "run.json";
   if (fs::exists(run_file, ec)) {
     if (!resume)
-      throw Error(
-          fmt::format("{} holds another run: resume it, or train into another directory",
-                      out.string()));
+      throw Error(fmt::format("{} holds another run: resume it, or train into another directory",
+                              out.string()));
     json previous;
     try {
       previous = json::parse(read_text_file(run_file));
@@ -82,8 +81,7 @@ void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit
 
 void validate(const Task& task, int agents, int iterations) {
   if (agents < 1) throw Error(fmt::format("agents must be at least 1, got {}", agents));
-  if (iterations < 0)
-    throw Error(fmt::format("iterations must be at least 0, got {}", iterations));
+  if (iterations < 0) throw Error(fmt::format("iterations must be at least 0, got {}", iterations));
   if (task.objective.filter > task.objective.rollouts || task.objective.filter < 1)
     throw Error(fmt::format("objective filter k = {} must be between 1 and N = {}",
                             task.objective.filter, task.objective.rollouts));
@@ -195,6 +193,36 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
           {"per_agent", per_agent}};
 }
 
+// The agent's most recent fresh evaluation (NaN before the first).
+double last_evaluation(const AgentState& s) {
+  for (auto it = s.curve.rbegin(); it != s.curve.rend(); ++it)
+    if (!std::isnan(it->evaluation)) return it->evaluation;
+  return std::nan("");
+}
+
+// What the agent's search did, into its result.
+void record_training(const RandomSearchAgent& agent, AgentResult& r) {
+  r.circuit = agent.circuit();
+  const auto& s = agent.state();
+  r.iterations = s.iteration;
+  r.environment_steps = s.environment_steps;
+  r.restarts = s.restarts;
+  r.first_success_iteration = s.first_success_iteration;
+  r.first_success_steps = s.first_success_steps;
+  const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
+  r.average_over_training = s.return_sum / estimates;
+  r.average_objective_over_training = s.estimate_sum / estimates;
+}
+
+// The success criterion's fresh episodes of a finished agent, and the trap it fell in.
+void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentResult& r) {
+  r.final_mean = agent.evaluate(task.success.episodes, 1, &r.final_std);
+  r.final_seed = agent.evaluation_seed(1);
+  r.success = r.final_mean >= task.success.threshold;
+  if (const auto* trap = r.success ? nullptr : find_trap(task.success, r.final_mean))
+    r.trap = trap->meaning;
+}
+
 }  // namespace
 
 TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& o,
@@ -233,13 +261,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
-      double last = std::nan("");
-      for (auto it = s.curve.rbegin(); it != s.curve.rend(); ++it)
-        if (!std::isnan(it->evaluation)) {
-          last = it->evaluation;
-          break;
-        }
-      progress({a, s.iteration, iterations, s.objective, last, s.restarts});
+      progress({a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts});
     };
     report();
     while (agent->state().iteration < iterations) {
@@ -254,23 +276,9 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
     }
     if (agent->state().iteration >= iterations) agent->settle_on_result();
     auto& r = result.agents[a];
-    r.circuit = agent->circuit();
-    const auto& s = agent->state();
-    r.iterations = s.iteration;
-    r.environment_steps = s.environment_steps;
-    r.restarts = s.restarts;
-    r.first_success_iteration = s.first_success_iteration;
-    r.first_success_steps = s.first_success_steps;
-    const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
-    r.average_over_training = s.return_sum / estimates;
-    r.average_objective_over_training = s.estimate_sum / estimates;
-    if (keep) save_agent(o.out_dir, s, r.circuit);
-    if (s.iteration < iterations) return;
-    r.final_mean = agent->evaluate(task.success.episodes, 1, &r.final_std);
-    r.final_seed = agent->evaluation_seed(1);
-    r.success = r.final_mean >= task.success.threshold;
-    if (const auto* trap = r.success ? nullptr : find_trap(task.success, r.final_mean))
-      r.trap = trap->meaning;
+    record_training(*agent, r);
+    if (keep) save_agent(o.out_dir, agent->state(), r.circuit);
+    if (r.iterations >= iterations) record_final_evaluation(task, *agent, r);
   });
   result.interrupted = interrupted;
   if (result.interrupted) return result;
