@@ -13,12 +13,14 @@ MujocoCartPole::MujocoCartPole(MjModelPtr model)
     : model_(std::move(model)), data_(make_data(*model_)) {}
 
 void MujocoCartPole::set_state(double x, double theta, double x_dot, double theta_dot) {
-  mj_resetData(model_.get(), data_.get());
-  data_->qpos[0] = x;
-  data_->qpos[1] = theta;
-  data_->qvel[0] = x_dot;
-  data_->qvel[1] = theta_dot;
-  mj_forward(model_.get(), data_.get());
+  mujoco_call([&] {
+    mj_resetData(model_.get(), data_.get());
+    data_->qpos[0] = x;
+    data_->qpos[1] = theta;
+    data_->qvel[0] = x_dot;
+    data_->qvel[1] = theta_dot;
+    mj_forward(model_.get(), data_.get());
+  });
 }
 
 int MujocoCartPole::instability_warnings() const {
@@ -29,7 +31,9 @@ int MujocoCartPole::instability_warnings() const {
 bool MujocoCartPole::advance(double control, int substeps) {
   const int unstable_before = instability_warnings();
   data_->ctrl[0] = control;
-  for (int i = 0; i < substeps; ++i) mj_step(model_.get(), data_.get());
+  mujoco_call([&] {
+    for (int i = 0; i < substeps; ++i) mj_step(model_.get(), data_.get());
+  });
   // The models size their constraint buffers tightly (see their <size>); running out would
   // silently drop constraints and change the physics.
   if (data_->warning[mjWARN_CNSTRFULL].number > 0 || data_->warning[mjWARN_CONTACTFULL].number > 0)

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -14,9 +16,16 @@
 namespace ncp::env {
 namespace {
 
-// MuJoCo calls this instead of exiting; the exception unwinds out of the MuJoCo call.
-void throw_mujoco_error(const char* message) {
-  throw Error(fmt::format("MuJoCo error: {}", message));
+// MuJoCo calls this instead of exiting: back to the thread's innermost mujoco_call(). Outside
+// one there is nowhere safe to go (MuJoCo's state is broken and it would go on with it).
+[[noreturn]] void jump_out_of_mujoco(const char* message) {
+  MujocoErrorTrap* trap = innermost_mujoco_trap();
+  if (!trap) {
+    std::fprintf(stderr, "ncp: MuJoCo error outside a guarded call: %s\n", message);
+    std::abort();
+  }
+  std::snprintf(trap->message, sizeof trap->message, "%s", message);
+  std::longjmp(trap->resume, 1);
 }
 
 // Warnings (e.g. an unstable simulation) are also counted in mjData::warning, which the
@@ -32,10 +41,19 @@ struct VfsDeleter {
 
 }  // namespace
 
+MujocoErrorTrap*& innermost_mujoco_trap() {
+  thread_local MujocoErrorTrap* innermost = nullptr;
+  return innermost;
+}
+
+void throw_mujoco_error(const MujocoErrorTrap& trap) {
+  throw Error(fmt::format("MuJoCo error: {}", trap.message));
+}
+
 void install_mujoco_handlers() {
   static std::once_flag once;
   std::call_once(once, [] {
-    mju_user_error = &throw_mujoco_error;
+    mju_user_error = &jump_out_of_mujoco;
     mju_user_warning = &ignore_mujoco_warning;
   });
 }
@@ -53,7 +71,10 @@ MjModelPtr compile_mjcf(std::string_view xml, std::string_view source) {
   const int index = mj_findFileVFS(vfs.get(), file_name);
   std::memcpy(vfs->filedata[index], xml.data(), xml.size());
   std::array<char, 1000> error{};
-  mjModel* model = mj_loadXML(file_name, vfs.get(), error.data(), static_cast<int>(error.size()));
+  mjModel* model = nullptr;
+  mujoco_call([&] {
+    model = mj_loadXML(file_name, vfs.get(), error.data(), static_cast<int>(error.size()));
+  });
   if (!model)
     throw Error(fmt::format("{}: MuJoCo cannot load the model: {}", source, error.data()));
   return MjModelPtr(model, [](const mjModel* m) { mj_deleteModel(const_cast<mjModel*>(m)); });
@@ -71,7 +92,9 @@ MjModelPtr embedded_model(std::string_view path) {
 }
 
 MjDataPtr make_data(const mjModel& model) {
-  MjDataPtr data(mj_makeData(&model));
+  mjData* raw = nullptr;
+  mujoco_call([&] { raw = mj_makeData(&model); });
+  MjDataPtr data(raw);
   if (!data) throw Error("MuJoCo could not allocate the simulation data");
   return data;
 }

@@ -4,6 +4,7 @@
 // Enter on stdin, write MUJOCO_LOG.TXT and exit the process).
 #include <mujoco/mujoco.h>
 
+#include <csetjmp>
 #include <memory>
 #include <string_view>
 
@@ -26,8 +27,37 @@ MjModelPtr embedded_model(std::string_view path);
 // A fresh mjData for `model`; throws ncp::Error if MuJoCo cannot allocate it.
 MjDataPtr make_data(const mjModel& model);
 
-// Makes MuJoCo's mju_error throw ncp::Error and its warnings silent (environments check
-// mjData::warning themselves). Idempotent and thread-safe.
+// Routes MuJoCo's mju_error to the innermost mujoco_call() of the thread and makes its
+// warnings silent (environments check mjData::warning themselves). Idempotent, thread-safe.
 void install_mujoco_handlers();
+
+// Where a MuJoCo error inside mujoco_call() jumps back to. MuJoCo's error callback is
+// process-wide and takes no user data, so the innermost trap of each thread is found through
+// a thread-local pointer (mujoco_model.cpp).
+struct MujocoErrorTrap {
+  std::jmp_buf resume;
+  char message[512] = {};
+  MujocoErrorTrap* outer = nullptr;
+};
+MujocoErrorTrap*& innermost_mujoco_trap();
+[[noreturn]] void throw_mujoco_error(const MujocoErrorTrap& trap);
+
+// Runs `calls` (MuJoCo functions and plain assignments only: nothing with a destructor) so
+// that a MuJoCo error (mju_error: it cannot go on, e.g. its stack is full) becomes an
+// ncp::Error thrown here. The callback longjmps out of MuJoCo's C frames back into this frame,
+// instead of unwinding a C++ exception through them (undefined behaviour).
+template <class Calls>
+void mujoco_call(Calls&& calls) {
+  install_mujoco_handlers();
+  MujocoErrorTrap trap;
+  trap.outer = innermost_mujoco_trap();
+  innermost_mujoco_trap() = &trap;
+  if (setjmp(trap.resume) != 0) {
+    innermost_mujoco_trap() = trap.outer;
+    throw_mujoco_error(trap);
+  }
+  calls();
+  innermost_mujoco_trap() = trap.outer;
+}
 
 }  // namespace ncp::env

@@ -152,9 +152,36 @@ TEST(EnvInvpendRoboschool, MalformedOrMissingModelNamesThePath) {
   }
 }
 
+// An error inside MuJoCo (here its stack overflows) comes back as ncp::Error from mujoco_call,
+// out of MuJoCo's C frames, and the data can be reset and stepped again.
 TEST(EnvInvpendRoboschool, MujocoErrorsBecomeNcpErrors) {
-  ncp::env::install_mujoco_handlers();
-  EXPECT_THROW(mju_error("deliberate"), ncp::Error);
+  try {
+    ncp::env::mujoco_call([] { mju_error("deliberate"); });
+    FAIL() << "no error";
+  } catch (const ncp::Error& e) {
+    EXPECT_STREQ(e.what(), "MuJoCo error: deliberate");
+  }
+  const auto model = ncp::env::compile_mjcf(
+      "<mujoco><worldbody><body><freejoint/><geom size=\"0.1\"/></body></worldbody></mujoco>",
+      "ball.xml");
+  auto data = ncp::env::make_data(*model);
+  try {
+    ncp::env::mujoco_call([&] { mj_stackAlloc(data.get(), 1 << 30); });
+    FAIL() << "no error";
+  } catch (const ncp::Error& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("MuJoCo error: Stack overflow")) << e.what();
+  }
+  ncp::env::mujoco_call([&] {
+    mj_resetData(model.get(), data.get());
+    mj_step(model.get(), data.get());
+  });
+  EXPECT_LT(data->qpos[2], 0.0);  // the ball falls
+  // A call nested in another restores the outer one's trap.
+  EXPECT_THROW(ncp::env::mujoco_call([] {
+                 ncp::env::mujoco_call([] {});
+                 mju_error("outer");
+               }),
+               ncp::Error);
 }
 
 TEST(EnvInvpendRoboschool, ReferenceCircuitBalancesEveryEpisode) {
