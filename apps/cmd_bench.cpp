@@ -128,7 +128,7 @@ Timer reference_timer(const Circuit& circuit, const std::vector<int>& clamped,
 }
 
 Timer batched_timer(const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
-  auto batch = std::make_shared<BatchSimulator>(compiled, lanes, isa);
+  auto batch = std::make_shared<BatchSolver>(compiled, lanes, isa);
   auto table = std::make_shared<InputTable>(compiled.clamped().size(), lanes);
   const int steps = std::max(1, o.steps / std::max(1, lanes / 4));
   return [batch, table, lanes, steps] {

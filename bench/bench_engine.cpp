@@ -64,7 +64,7 @@ void batched(benchmark::State& state) {
     return;
   }
   const ncp::CompiledCircuit compiled(tw(), kTwSensory);
-  ncp::BatchSimulator batch(compiled, lanes, isa);
+  ncp::BatchSolver batch(compiled, lanes, isa);
   const auto in = input_walk(4 * kInputSteps);
   std::size_t t = 0;
   for (auto _ : state) {

@@ -53,7 +53,8 @@ set(ncp_sources
   # task: task files
   task/overrides.cpp
   task/task.cpp
-  # util: line-oriented parsing helpers of the file readers
+  # util: whole text files (bounded reads, atomic writes); parsing helpers of the readers
+  util/files.cpp
   util/text.cpp
 )
 ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_sources}" distributed/)
@@ -69,7 +70,8 @@ set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # so that a fuzz build takes a minute, not ten.
 if(NCP_FUZZ)
   add_library(ncp_fuzz_core STATIC
-    circuit/circuit.cpp circuit/circuit_io.cpp util/text.cpp task/overrides.cpp task/task.cpp
+    circuit/circuit.cpp circuit/circuit_io.cpp util/files.cpp util/text.cpp task/overrides.cpp
+    task/task.cpp
     interface/interface.cpp search/checkpoint.cpp report/trace.cpp ${NCP_EMBEDDED_SOURCE})
   target_include_directories(ncp_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                   ${CMAKE_CURRENT_SOURCE_DIR})

@@ -69,9 +69,9 @@ class CompiledCircuit {
 // Many rollouts of one circuit stepped together, one rollout per SIMD lane. The lanes share
 // the parameters; each has its own potentials and inputs. Lanes [0, active) are advanced;
 // callers keep the running lanes packed at the front (move_lane) so finished ones cost nothing.
-class BatchSimulator {
+class BatchSolver {
  public:
-  BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa = best_isa());
+  BatchSolver(CompiledCircuit circuit, int lanes, Isa isa = best_isa());
 
   int lanes() const { return lanes_; }
   Isa isa() const { return isa_; }

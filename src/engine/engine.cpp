@@ -295,7 +295,7 @@ void check_inputs(const engine::CompiledData& d, std::span<const double> values)
 // ---------------------------------------------------------------------------------------
 // Batched rollouts
 
-BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
+BatchSolver::BatchSolver(CompiledCircuit circuit, int lanes, Isa isa)
     : circuit_(std::move(circuit)),
       isa_(isa),
       lanes_(lanes),
@@ -312,24 +312,24 @@ BatchSimulator::BatchSimulator(CompiledCircuit circuit, int lanes, Isa isa)
     reset(static_cast<int>(lane));
 }
 
-void BatchSimulator::reset(int lane) {
+void BatchSolver::reset(int lane) {
   reset_potentials(engine::compiled_data(circuit_), state_ + index(lane, 0),
                    static_cast<std::size_t>(1) << shift_);
 }
 
-void BatchSimulator::set_inputs(int lane, std::span<const double> clamp_values) {
+void BatchSolver::set_inputs(int lane, std::span<const double> clamp_values) {
   const auto& d = engine::compiled_data(circuit_);
   check_inputs(d, clamp_values);
   for (std::size_t c = 0; c < clamp_values.size(); ++c)
     state_[index(lane, d.clamped[c])] = clamp_values[c];
 }
 
-void BatchSimulator::advance(int active) {
+void BatchSolver::advance(int active) {
   if (active <= 0) return;
   advance_blocks((std::min(active, lanes_) + (1 << shift_) - 1) >> shift_);
 }
 
-void BatchSimulator::advance_blocks(int blocks) {
+void BatchSolver::advance_blocks(int blocks) {
   const auto& d = engine::compiled_data(circuit_);
   if (is_f32(circuit_)) {
     float* scratch = buffers_->scratch_f32.data();
@@ -354,11 +354,11 @@ void BatchSimulator::advance_blocks(int blocks) {
   }
 }
 
-void BatchSimulator::move_lane(int from, int to) {
+void BatchSolver::move_lane(int from, int to) {
   for (int i = 0; i < neurons_; ++i) state_[index(to, i)] = state_[index(from, i)];
 }
 
-void BatchSimulator::potentials(int lane, std::span<double> out) const {
+void BatchSolver::potentials(int lane, std::span<double> out) const {
   for (int i = 0; i < neurons_; ++i) out[static_cast<std::size_t>(i)] = potential(lane, i);
 }
 

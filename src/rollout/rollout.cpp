@@ -253,7 +253,7 @@ class BatchWorker {
   const EpisodeRules rules_;
   EnvironmentPool& pool_;
   const Interface& interface_;
-  BatchSimulator batch_;
+  BatchSolver batch_;
   std::vector<Lane> lanes_;
   std::vector<double> clamp_, potentials_;
   int active_ = 0;

@@ -97,7 +97,7 @@ Agreement compare(const Circuit& circuit, const std::vector<int>& clamped,
                   std::vector<std::vector<double>>* final_potentials = nullptr) {
   const ncp::Solver reference(circuit, clamped, options);
   const ncp::CompiledCircuit compiled(circuit, clamped, options);
-  ncp::BatchSimulator batch(compiled, lanes, isa);
+  ncp::BatchSolver batch(compiled, lanes, isa);
   std::vector<ncp::RealtimeSolver> singles;
   const auto n = static_cast<std::size_t>(circuit.size());
   std::vector<std::vector<double>> ref(lanes, std::vector<double>(n));
@@ -297,7 +297,7 @@ TEST(Engine, NanInputsGiveTheSameResultsOnEveryInstructionSet) {
     const std::vector<double> in = {-40.0, std::nan(""), -60.0, -20.0};
     std::vector<std::string> first;
     for (const ncp::Isa isa : ncp::supported_isas()) {
-      ncp::BatchSimulator batch(compiled, 1, isa);
+      ncp::BatchSolver batch(compiled, 1, isa);
       batch.reset(0);
       for (int t = 0; t < 5; ++t) {
         batch.set_inputs(0, in);
@@ -317,7 +317,7 @@ TEST(Engine, PartialBatchesAndMovedLanes) {
   for (const ncp::Precision precision : kPrecisions) {
     const ncp::CompiledCircuit compiled(circuit, kTwSensory, with_precision(precision));
     for (const ncp::Isa isa : ncp::supported_isas()) {
-      ncp::BatchSimulator batch(compiled, 21, isa);
+      ncp::BatchSolver batch(compiled, 21, isa);
       ncp::RealtimeSolver single(compiled, isa);
       for (int lane = 0; lane < 21; ++lane) batch.reset(lane);
       // Lane 20 runs 50 steps, then moves to lane 0 and continues as the only active lane.
@@ -347,8 +347,8 @@ TEST(Engine, RejectsBadInput) {
   bad.unfolds = 0;
   EXPECT_THROW(ncp::CompiledCircuit(circuit, kTwSensory, bad), ncp::Error);
   const ncp::CompiledCircuit compiled(circuit, kTwSensory);
-  EXPECT_THROW(ncp::BatchSimulator(compiled, 0), ncp::Error);
-  ncp::BatchSimulator batch(compiled, 4);
+  EXPECT_THROW(ncp::BatchSolver(compiled, 0), ncp::Error);
+  ncp::BatchSolver batch(compiled, 4);
   EXPECT_THROW(batch.set_inputs(0, std::vector<double>(3)), ncp::Error);
   ncp::RealtimeSolver single(compiled);
   EXPECT_THROW(single.advance(std::vector<double>(5)), ncp::Error);
