@@ -191,12 +191,10 @@ inline void advance_group_f32(const ProgramF32& program, double* state, float* s
 
 template <class V>
 inline void advance_f32(const ProgramF32& p, double* state, float* scratch, int blocks) {
-  static_assert(kMaxGroup == 3);
   const long block = static_cast<long>(p.neurons) * V::lanes;
-  int b = 0;
-  for (; blocks - b >= 3; b += 3) advance_group_f32<V, 3>(p, state + b * block, scratch);
-  if (blocks - b == 2) advance_group_f32<V, 2>(p, state + b * block, scratch);
-  if (blocks - b == 1) advance_group_f32<V, 1>(p, state + b * block, scratch);
+  in_groups(blocks, [&](auto group, int first) {
+    advance_group_f32<V, decltype(group)::value>(p, state + first * block, scratch);
+  });
 }
 
 // The scalar form, one lane.

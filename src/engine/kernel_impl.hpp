@@ -10,6 +10,7 @@
 // positive normal q. The kernel units are compiled with -ffp-contract=off, so no compiler
 // fuses a multiply and an add differently on different ISAs.
 #include <cmath>
+#include <type_traits>
 
 #include "engine/program.hpp"
 
@@ -244,16 +245,24 @@ inline void advance_group(const Program& program, double* state, double* scratch
   for (int u = 0; u < p.unfolds; ++u) step_blocks<V, B>(p, state, at);
 }
 
-// All unfolds of `blocks` blocks, in groups of up to kMaxGroup blocks (one scratch serves
-// every group in turn).
+// Calls group(std::integral_constant<int, B>, first) for `blocks` blocks in groups of up to
+// kMaxGroup blocks (one scratch serves every group in turn), `first` the group's first block.
+template <class Group>
+inline void in_groups(int blocks, Group&& group) {
+  static_assert(kMaxGroup == 3);
+  int b = 0;
+  for (; blocks - b >= 3; b += 3) group(std::integral_constant<int, 3>{}, b);
+  if (blocks - b == 2) group(std::integral_constant<int, 2>{}, b);
+  if (blocks - b == 1) group(std::integral_constant<int, 1>{}, b);
+}
+
+// All unfolds of `blocks` blocks.
 template <class V>
 inline void advance(const Program& p, double* state, double* scratch, int blocks) {
-  static_assert(kMaxGroup == 3);
   const long block = static_cast<long>(p.neurons) * V::lanes;
-  int b = 0;
-  for (; blocks - b >= 3; b += 3) advance_group<V, 3>(p, state + b * block, scratch);
-  if (blocks - b == 2) advance_group<V, 2>(p, state + b * block, scratch);
-  if (blocks - b == 1) advance_group<V, 1>(p, state + b * block, scratch);
+  in_groups(blocks, [&](auto group, int first) {
+    advance_group<V, decltype(group)::value>(p, state + first * block, scratch);
+  });
 }
 
 // The scalar form, one lane: V over a double.
