@@ -7,16 +7,20 @@ void TaskOptions::add_to(CLI::App& command) {
   command.add_option("task", task, "Built-in task name (see `ncp tasks`) or a task TOML file")
       ->required();
   command.add_option("--circuit", circuit,
-                     "Circuit file (.ncp or original .bnn) or built-in name; default: the task's");
-  command.add_option("--set", overrides,
-                     "Override a task key before loading, e.g. --set model.sensory_saturation=true")
+                     "Circuit file (.ncp or original .bnn), built-in name, or 'trained' (ncp's own "
+                     "trained circuit of the task); default: the task's");
+  command
+      .add_option("--set", overrides,
+                  "Override a task key before loading, e.g. --set model.sensory_saturation=true")
       ->type_name("KEY=VALUE");
 }
 
-Task TaskOptions::load_task() const { return ncp::load_task(task, overrides); }
+Task TaskOptions::load_task() const {
+  return ncp::load_task(task, overrides);
+}
 
 Circuit TaskOptions::load_circuit(const Task& t) const {
-  return circuit.empty() ? load_task_circuit(t) : ncp::load_circuit(circuit);
+  return load_circuit_for_task(t, circuit);
 }
 
 }  // namespace ncp::cli

@@ -1,19 +1,17 @@
 """A built-in environment with the Gymnasium conventions, driven by a circuit policy.
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python/gymnasium_loop.py CIRCUIT.bnn
+    PYTHONPATH=build/python /usr/bin/python3 examples/python/gymnasium_loop.py [CIRCUIT]
 
-CIRCUIT defaults to the reference mountain-car circuit beside the checkout.
+CIRCUIT (a .ncp or .bnn file) defaults to "trained": ncp's own trained mountain-car circuit,
+built in.
 """
 
-import pathlib
 import sys
 
 import ncp
 
-default = pathlib.Path(__file__).resolve().parents[3] / "shared/reference/mountaincar_gym_tw_optimized.bnn"
-circuit = ncp.load_circuit(sys.argv[1] if len(sys.argv) > 1 else str(default))
-
 task = ncp.load_task("mountaincar-gym")
+circuit = task.load_circuit(sys.argv[1] if len(sys.argv) > 1 else "trained")
 env = ncp.make(task.environment)
 policy = ncp.Policy(task, circuit)
 print(env, "observations", env.observation_space, "actions", env.action_space)

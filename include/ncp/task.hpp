@@ -87,5 +87,9 @@ std::string builtin_task_text(std::string_view name);  // empty if unknown
 Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env);
 // The task's circuit (its `circuit` entry) when the user gives none.
 Circuit load_task_circuit(const Task& task);
+// The circuit a user names for a task: empty for the task's own, "trained" for ncp's own
+// trained circuit of the task (built in as "trained-TASK"; an error names the tasks that have
+// one), else a path or built-in name as load_circuit takes.
+Circuit load_circuit_for_task(const Task& task, std::string_view circuit);
 
 }  // namespace ncp

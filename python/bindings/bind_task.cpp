@@ -62,7 +62,14 @@ void bind_task(py::module_& m) {
       .def_property_readonly("agents", [](const Task& t) { return t.search.agents; })
       .def_property_readonly("success_threshold", [](const Task& t) { return t.success.threshold; })
       .def_property_readonly("success_episodes", [](const Task& t) { return t.success.episodes; })
-      .def("load_circuit", &load_task_circuit, "The task's own circuit")
+      .def(
+          "load_circuit",
+          [](const Task& t, const std::string& circuit) {
+            return load_circuit_for_task(t, circuit);
+          },
+          py::arg("circuit") = "",
+          "The task's own circuit (no argument), ncp's trained one ('trained'), or a file or "
+          "built-in name")
       .def("__repr__",
            [](const Task& t) { return "<ncp.Task '" + t.name + "' on " + t.environment + ">"; });
   m.def(

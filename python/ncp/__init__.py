@@ -93,10 +93,12 @@ def _task(task, overrides):
     return load_task(task, overrides)
 
 
-def _circuit(circuit):
+def _circuit(circuit, task):
+    """None (the task's own), a Circuit, "trained" (ncp's trained circuit of the task), or a
+    file or built-in name."""
     if circuit is None or isinstance(circuit, Circuit):
         return circuit
-    return load_circuit(circuit)
+    return task.load_circuit(os.fspath(circuit))
 
 
 def _env_factory(env):
@@ -122,7 +124,8 @@ class Policy(_ncp.Policy):
     """
 
     def __init__(self, task, circuit=None, env=None, overrides=None):
-        super().__init__(_task(task, overrides), _circuit(circuit), _env_factory(env))
+        task = _task(task, overrides)
+        super().__init__(task, _circuit(circuit, task), _env_factory(env))
 
 
 def _threads(threads, env):
@@ -135,18 +138,21 @@ def evaluate(task, circuit=None, *, episodes=100, seed=1, env=None, threads=0, o
     """Fresh episodes of a circuit on a task, as ``ncp run``; returns an :class:`Evaluation`.
 
     ``task`` is a :class:`Task`, a built-in task name or a task file; ``circuit`` a
-    :class:`Circuit`, a file or built-in name, or None for the task's own. ``env`` replaces the
+    :class:`Circuit`, a file or built-in name, "trained" (ncp's own trained circuit of the task),
+    or None for the task's own. ``env`` replaces the
     task's environment by one written in Python (its class or a factory function); with it,
     ``threads=0`` means one thread.
     """
-    return _ncp._evaluate(_task(task, overrides), _circuit(circuit), episodes, seed,
-                          _env_factory(env), _threads(threads, env))
+    task = _task(task, overrides)
+    return _ncp._evaluate(task, _circuit(circuit, task), episodes, seed, _env_factory(env),
+                          _threads(threads, env))
 
 
 def trace(task, circuit=None, *, seed=1, env=None, overrides=None):
     """One episode with every step recorded: a dict of numpy arrays (observations, actions,
     rewards, potentials; one row per step) and the episode's return and length."""
-    return _ncp._trace(_task(task, overrides), _circuit(circuit), seed, _env_factory(env))
+    task = _task(task, overrides)
+    return _ncp._trace(task, _circuit(circuit, task), seed, _env_factory(env))
 
 
 def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out=None,
@@ -171,7 +177,8 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
             raise Error("train: method applies while loading a task: pass its name or path, or "
                         "load it with overrides={'search.method': ...}")
         overrides = _override_strings(overrides) + [f"search.method={method}"]
-    return _ncp._train(_task(task, overrides), _circuit(circuit), agents, iterations,
+    task = _task(task, overrides)
+    return _ncp._train(task, _circuit(circuit, task), agents, iterations,
                        _threads(threads, env),
                        seed, None if out is None else str(out), resume, _env_factory(env),
                        progress)

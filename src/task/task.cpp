@@ -298,6 +298,24 @@ Circuit load_task_circuit(const Task& task) {
   return load_circuit(task.circuit);
 }
 
+Circuit load_circuit_for_task(const Task& task, std::string_view circuit) {
+  if (circuit.empty()) return load_task_circuit(task);
+  if (circuit != "trained") return load_circuit(circuit);
+  const std::string name = "trained-" + task.name;
+  std::string trained;
+  for (const auto& file : detail::embedded_files()) {
+    const std::string_view p = file.path;
+    if (!p.starts_with("circuits/trained-") || !p.ends_with(".ncp")) continue;
+    const auto of_task = p.substr(17, p.size() - 21);
+    if (of_task == task.name) return load_circuit(name);
+    trained += trained.empty() ? std::string(of_task) : fmt::format(", {}", of_task);
+  }
+  throw Error(
+      fmt::format("circuit 'trained': ncp has no trained circuit of task '{}' yet (tasks "
+                  "with one: {})",
+                  task.name, trained));
+}
+
 const TrapSpec* find_trap(const SuccessSpec& success, double final_mean) {
   for (const auto& trap : success.traps)
     if (std::abs(final_mean - trap.mean) <= trap.tolerance) return &trap;

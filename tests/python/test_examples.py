@@ -24,6 +24,8 @@ def test_circuit_basics(tmp_path):
 def test_gymnasium_loop(reference):
     out = run("gymnasium_loop.py", reference("mountaincar_gym_tw_optimized.bnn"))
     assert "100 episodes: mean 99.285" in out
+    # Without an argument: ncp's own trained circuit, built in (no ../shared needed).
+    assert "100 episodes: mean 99.15" in run("gymnasium_loop.py")
 
 
 def test_train_builtin(tmp_path):

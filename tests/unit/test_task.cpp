@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "ncp/error.hpp"
+#include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
 
@@ -223,4 +224,28 @@ TEST(Task, InterfaceResolvesNeuronNames) {
 }
 
 }  // namespace
+
+// ncp's own trained circuits (circuits/trained-TASK.ncp, `--circuit trained`) solve their task
+// by the task's own success criterion, on fresh episodes of the default seed.
+TEST(Task, TrainedCircuitsMeetTheirTasksSuccessCriterion) {
+  int found = 0;
+  for (const auto& name : builtin_task_names()) {
+    const Task task = load_task(name);
+    Circuit circuit;
+    try {
+      circuit = load_circuit_for_task(task, "trained");
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("no trained circuit of task '" + name + "'"));
+      continue;
+    }
+    ++found;
+    const auto results = Evaluator(task, circuit).episodes(episode_seeds(1, task.success.episodes));
+    const auto returns = task.success.on_environment_return ? environment_returns(results)
+                                                            : training_returns(results);
+    EXPECT_GE(summarize(returns).mean, task.success.threshold) << name;
+  }
+  EXPECT_GE(found, 3);
+  EXPECT_EQ(load_circuit_for_task(load_task("mountaincar-gym"), "").name, "tw");  // the task's
+}
+
 }  // namespace ncp
