@@ -100,7 +100,11 @@ std::vector<std::string> differing_keys(const json& recorded, const json& curren
   std::vector<std::string> keys;
   for (const auto& [key, value] : current.items()) {
     if (key == "settings" && value.is_object()) {
-      const json before = recorded.value(key, json::object());
+      json before = recorded.value(key, json::object());
+      // Runs from before the float32 engine (2026-12-18) name no precision: they ran in
+      // float64, and resume with --set model.precision=float64.
+      if (before.is_object() && !before.contains("model.precision"))
+        before["model.precision"] = "float64";
       for (const auto& [setting, v] : value.items())
         if (before.value(setting, json()) != v) keys.push_back(setting);
       for (const auto& [setting, v] : before.items())

@@ -53,6 +53,7 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
       const auto value_of = [](const json& j, const std::string& key) {
         if (key == "initial_circuit") return std::string("...");
         const auto& settings = j.value("settings", json::object());
+        if (key == "model.precision" && !settings.contains(key)) return std::string("\"float64\"");
         return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
       };
       std::string list;

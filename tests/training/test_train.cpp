@@ -315,6 +315,21 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "agent-07"));  // nothing written for a stray agent
 }
 
+// A run started before the float32 engine (its run.json names no precision) ran in float64: it
+// resumes with model.precision = float64 and is refused, naming the setting, without it.
+TEST(Train, ARunFromBeforeThePrecisionSettingResumesInFloat64) {
+  test::TempDir dir;
+  TrainOptions o = one_agent(10, dir.path(), 1);
+  train(small_task({"model.precision=float64"}), load_circuit("tw"), o);
+  auto run = nlohmann::json::parse(read_text_file(dir / "run.json"));
+  run["settings"].erase("model.precision");
+  test::write_file(dir / "run.json", run.dump(2));
+  o.resume = true;
+  EXPECT_NO_THROW(train(small_task({"model.precision=float64"}), load_circuit("tw"), o));
+  EXPECT_THAT(test::error_of([&] { train(small_task(), load_circuit("tw"), o); }),
+              HasSubstr("model.precision (\"float64\" then, \"float32\" now)"));
+}
+
 TEST(Train, RefusesBadSettingsBeforeWork) {
   const Task task = small_task();
   test::TempDir dir;
