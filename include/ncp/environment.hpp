@@ -1,6 +1,7 @@
 #pragma once
 // Control environments behind one interface. An environment knows nothing of circuits;
 // every instance is independent, so many can step side by side in threads.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -13,6 +14,18 @@
 #include "ncp/types.hpp"
 
 namespace ncp {
+
+// What an episode of an environment looks like, so that reports can draw it from the
+// observations (`ncp plot animation`): each environment names its own scene.
+enum class Scene {
+  none,
+  roboschool_pendulum,  // cart and pole; observations x, ., cos(theta), sin(theta), ...
+  mujoco_pendulum,      // cart and pole; observations x, theta, ...
+  rllab_cart_pole,      // cart and pole; observations x, ., theta, ...
+  gym_mountain_car,     // a car on y = 0.45 sin(3 x) + 0.55; observations x, v
+  rllab_mountain_car,   // a car on y = 1 - cos(pi x / 2); observations x, v
+  rover,                // a vehicle in the plane; observations x, y, heading; landmarks()
+};
 
 struct StepResult {
   double reward = 0;
@@ -30,6 +43,9 @@ class Environment {
   virtual std::vector<Bounds> action_bounds() const = 0;
   // Steps after which the environment truncates by itself (0: no limit of its own).
   virtual int time_limit() const = 0;
+  virtual Scene scene() const { return Scene::none; }
+  // Fixed points of the scene (x, y), e.g. the parking task's checkpoints.
+  virtual std::vector<std::array<double, 2>> landmarks() const { return {}; }
 
   // Starts an episode; the same seed gives the same initial state.
   virtual void reset(std::uint64_t seed, std::span<double> observation) = 0;

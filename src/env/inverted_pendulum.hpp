@@ -52,6 +52,7 @@ class RoboschoolInvertedPendulum final : public MujocoPendulum {
   static constexpr const char* kModelPath = "models/invpend-roboschool.xml";
   RoboschoolInvertedPendulum() : MujocoPendulum(kModelPath) {}
   std::string_view name() const override { return "RoboschoolInvertedPendulum-v1"; }
+  Scene scene() const override { return Scene::roboschool_pendulum; }
   int observation_size() const override { return 5; }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }
@@ -67,6 +68,7 @@ class InvertedPendulumV5 final : public MujocoPendulum {
   static constexpr const char* kModelPath = "models/invpend-v5.xml";
   InvertedPendulumV5() : MujocoPendulum(kModelPath) {}
   std::string_view name() const override { return "InvertedPendulum-v5"; }
+  Scene scene() const override { return Scene::mujoco_pendulum; }
   int observation_size() const override { return 4; }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override { return {{-3.0, 3.0}}; }

@@ -8,6 +8,7 @@ namespace ncp::env {
 class MountainCarContinuous final : public Environment {
  public:
   std::string_view name() const override { return "MountainCarContinuous-v0"; }
+  Scene scene() const override { return Scene::gym_mountain_car; }
   int observation_size() const override { return 2; }
   int action_size() const override { return 1; }
   std::vector<Bounds> observation_bounds() const override { return {{-1.2, 0.6}, {-0.07, 0.07}}; }

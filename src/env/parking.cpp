@@ -96,6 +96,12 @@ void Rover::substep() {
 
 // ---- Parking environment ------------------------------------------------------------------
 
+std::vector<std::array<double, 2>> Parking::landmarks() const {
+  std::vector<std::array<double, 2>> points;
+  for (const auto& c : *trajectory_) points.push_back({c.x, c.y});
+  return points;
+}
+
 Parking::Parking(std::shared_ptr<const Trajectory> trajectory)
     : trajectory_(std::move(trajectory)) {
   if (!trajectory_ || trajectory_->empty()) throw Error("parking: the trajectory is empty");

@@ -52,6 +52,8 @@ class Parking final : public Environment {
  public:
   explicit Parking(std::shared_ptr<const Trajectory> trajectory = reference_trajectory());
   std::string_view name() const override { return "Parking"; }
+  Scene scene() const override { return Scene::rover; }
+  std::vector<std::array<double, 2>> landmarks() const override;
   int observation_size() const override { return 4; }
   int action_size() const override { return 2; }
   std::vector<Bounds> observation_bounds() const override;

@@ -49,6 +49,7 @@ class MountainCarRllab final : public RllabBox2dEnvironment {
  public:
   MountainCarRllab();
   std::string_view name() const override { return "MountainCar-rllab"; }
+  Scene scene() const override { return Scene::rllab_mountain_car; }
   int observation_size() const override { return 2; }
   std::vector<Bounds> observation_bounds() const override;
   void reset(std::uint64_t seed, std::span<double> observation) override;
@@ -72,6 +73,7 @@ class CartPoleRllab final : public RllabBox2dEnvironment {
   static constexpr double kForceScale = 10.0;  // N per unit action
   CartPoleRllab();
   std::string_view name() const override { return "CartPole-rllab"; }
+  Scene scene() const override { return Scene::rllab_cart_pole; }
   int observation_size() const override { return 4; }
   std::vector<Bounds> observation_bounds() const override;
   void reset(std::uint64_t seed, std::span<double> observation) override;

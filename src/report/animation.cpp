@@ -7,35 +7,25 @@
 #include <cmath>
 #include <numbers>
 
-#include "env/parking.hpp"
 #include "ncp/circuit_io.hpp"
+#include "ncp/environment.hpp"
 #include "ncp/error.hpp"
 #include "report/tools.hpp"
 
 namespace ncp::report {
 namespace {
 
-enum class Scene { pendulum, cartpole, mountain_car_gym, mountain_car_rllab, parking, none };
-
-Scene scene_of(std::string_view environment) {
-  if (environment == "RoboschoolInvertedPendulum-v1" || environment == "InvertedPendulum-v5")
-    return Scene::pendulum;
-  if (environment == "CartPole-rllab") return Scene::cartpole;
-  if (environment == "MountainCarContinuous-v0") return Scene::mountain_car_gym;
-  if (environment == "MountainCar-rllab") return Scene::mountain_car_rllab;
-  if (environment == "Parking") return Scene::parking;
-  return Scene::none;
-}
-
 // Seconds of simulated time per environment step, for a real-time animation.
-double step_seconds(Scene scene, std::string_view environment) {
+double step_seconds(Scene scene) {
   switch (scene) {
-    case Scene::pendulum:
-      return environment == "InvertedPendulum-v5" ? 0.04 : 0.0165;
-    case Scene::cartpole:
-    case Scene::mountain_car_rllab:
+    case Scene::mujoco_pendulum:
+      return 0.04;
+    case Scene::roboschool_pendulum:
+      return 0.0165;
+    case Scene::rllab_cart_pole:
+    case Scene::rllab_mountain_car:
       return 0.05;
-    case Scene::parking:
+    case Scene::rover:
       return 0.1;
     default:
       return 0.02;  // Gym's mountain car has no time unit; 50 steps per second
@@ -79,44 +69,47 @@ struct SceneSetup {
   std::string plot;
 };
 
-SceneSetup setup_for(Scene scene, const Trace& trace, const fs::path& stem) {
+SceneSetup setup_for(Scene scene, const Environment& env, const Trace& trace,
+                     const fs::path& stem) {
   switch (scene) {
-    case Scene::pendulum:
+    case Scene::roboschool_pendulum:
+    case Scene::mujoco_pendulum:
       return {
           "set xrange [-1.3:1.3]\nset yrange [-0.3:0.9]\nset size ratio -1\nset xlabel 'x [m]'\n"
           "set arrow 10 from -1,-0.12 to -1,0.12 nohead lw 2 lc rgb 'gray'\n"
           "set arrow 11 from 1,-0.12 to 1,0.12 nohead lw 2 lc rgb 'gray'\nunset ytics\n",
           "plot 0 with lines lw 2 lc rgb 'gray' notitle\n"};
-    case Scene::cartpole:
+    case Scene::rllab_cart_pole:
       return {
           "set xrange [-2.6:2.6]\nset yrange [-0.5:1.3]\nset size ratio -1\nset xlabel 'x [m]'\n"
           "set arrow 10 from -2.4,-0.2 to -2.4,0.2 nohead lw 2 lc rgb 'gray'\n"
           "set arrow 11 from 2.4,-0.2 to 2.4,0.2 nohead lw 2 lc rgb 'gray'\nunset ytics\n",
           "plot 0 with lines lw 2 lc rgb 'gray' notitle\n"};
-    case Scene::mountain_car_gym:
+    case Scene::gym_mountain_car:
       return {
           "set xrange [-1.2:0.6]\nset yrange [0:1.15]\nset xlabel 'position'\nset ylabel "
           "'height'\nset samples 300\n"
           "set arrow 10 from 0.45,sin(1.35)*0.45+0.55 to 0.45,sin(1.35)*0.45+0.68 lw 2 lc rgb "
           "'#2ca02c' nohead\nset label 10 'goal' at 0.45,sin(1.35)*0.45+0.71 center\n",
           "plot [-1.2:0.6] sin(3*x)*0.45+0.55 with lines lw 2 lc rgb 'black' notitle\n"};
-    case Scene::mountain_car_rllab:
+    case Scene::rllab_mountain_car:
       return {
           "set xrange [-2:2]\nset yrange [-0.1:2.2]\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
           "set samples 300\nset arrow 10 from 0.6,1-cos(0.3*pi) to 0.6,1.25-cos(0.3*pi) lw 2 "
           "lc rgb '#2ca02c' nohead\nset label 10 'goal' at 0.6,1.3-cos(0.3*pi) center\n",
           "plot [-2:2] 1-cos(pi*x/2) with lines lw 2 lc rgb 'black' notitle\n"};
-    case Scene::parking: {
-      std::string checkpoints = "t,x,y\n";
-      for (const auto& c : *env::reference_trajectory())
-        checkpoints += fmt::format("{},{},{}\n", c.t, c.x, c.y);
+    case Scene::rover: {
+      const auto landmarks = env.landmarks();
+      std::string checkpoints = "index,x,y\n";
+      for (std::size_t i = 0; i < landmarks.size(); ++i)
+        checkpoints += fmt::format("{},{},{}\n", i, landmarks[i][0], landmarks[i][1]);
       const auto checkpoints_file = fs::path(stem).concat("-checkpoints.csv");
       write_text_file_atomically(checkpoints_file, checkpoints);
       std::string path = "step,x,y,theta\n";
       double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-      for (const auto& c : *env::reference_trajectory()) {
-        lo_x = std::min<double>(lo_x, c.x), hi_x = std::max<double>(hi_x, c.x);
-        lo_y = std::min<double>(lo_y, c.y), hi_y = std::max<double>(hi_y, c.y);
+      for (const auto& [x, y] : landmarks) {
+        lo_x = std::min(lo_x, x), hi_x = std::max(hi_x, x);
+        lo_y = std::min(lo_y, y), hi_y = std::max(hi_y, y);
       }
       for (int t = 0; t < trace.size(); ++t) {
         path += fmt::format("{},{},{},{}\n", trace.steps[t], obs(trace, t, 0), obs(trace, t, 1),
@@ -143,29 +136,30 @@ SceneSetup setup_for(Scene scene, const Trace& trace, const fs::path& stem) {
   return {};
 }
 
-std::string frame(Scene scene, std::string_view environment, const Trace& trace, int t) {
+std::string frame(Scene scene, const Trace& trace, int t) {
   switch (scene) {
-    case Scene::pendulum: {
-      const bool v5 = environment == "InvertedPendulum-v5";
+    case Scene::roboschool_pendulum:
+    case Scene::mujoco_pendulum: {
+      const bool v5 = scene == Scene::mujoco_pendulum;
       const double theta = v5 ? obs(trace, t, 1) : std::atan2(obs(trace, t, 3), obs(trace, t, 2));
       return pendulum_frame(obs(trace, t, 0), theta, 1.0, 0.6, 0.1) +
              caption(trace, t, fmt::format("x {:+.2f}  theta {:+.3f}", obs(trace, t, 0), theta));
     }
-    case Scene::cartpole:
+    case Scene::rllab_cart_pole:
       return pendulum_frame(obs(trace, t, 0), obs(trace, t, 2), -1.0, 1.0, 0.29) +
              caption(trace, t,
                      fmt::format("x {:+.2f}  theta {:+.3f}", obs(trace, t, 0), obs(trace, t, 2)));
-    case Scene::mountain_car_gym: {
+    case Scene::gym_mountain_car: {
       const double x = obs(trace, t, 0);
       return car_frame(x, std::sin(3 * x) * 0.45 + 0.55, 0.03) +
              caption(trace, t, fmt::format("x {:+.3f}  v {:+.4f}", x, obs(trace, t, 1)));
     }
-    case Scene::mountain_car_rllab: {
+    case Scene::rllab_mountain_car: {
       const double x = obs(trace, t, 0);
       return car_frame(x, 1 - std::cos(std::numbers::pi * x / 2), 0.06) +
              caption(trace, t, fmt::format("x {:+.3f}  v {:+.3f}", x, obs(trace, t, 1)));
     }
-    case Scene::parking: {
+    case Scene::rover: {
       const double x = obs(trace, t, 0), y = obs(trace, t, 1), theta = obs(trace, t, 2);
       return fmt::format(
                  "set object 1 circle at {},{} size 0.02 fc rgb '#d62728' fs solid front\n"
@@ -180,27 +174,38 @@ std::string frame(Scene scene, std::string_view environment, const Trace& trace,
   return {};
 }
 
+// The environment, if it is a built-in one (an environment written in Python is not).
+std::unique_ptr<Environment> built_in(std::string_view environment) {
+  try {
+    return make_environment(environment);
+  } catch (const Error&) {
+    return nullptr;
+  }
+}
+
 }  // namespace
 
 bool has_scene(std::string_view environment) {
-  return scene_of(environment) != Scene::none;
+  const auto env = built_in(environment);
+  return env && env->scene() != Scene::none;
 }
 
 Animation animate_episode(const Tools& tools, const Trace& trace, const Task& task,
                           const fs::path& stem, int max_frames) {
-  const Scene scene = scene_of(task.environment);
+  const auto env = built_in(task.environment);
+  const Scene scene = env ? env->scene() : Scene::none;
   if (scene == Scene::none)
     throw Error(
-        fmt::format("no animation scene for environment '{}' (known: the pendulums, "
-                    "cart-pole, both mountain cars, parking)",
+        fmt::format("no animation scene for environment '{}' (the built-in environments name "
+                    "their scenes: the pendulums, cart-pole, both mountain cars, parking)",
                     task.environment));
   tools.require_gnuplot();
   if (trace.size() == 0) throw Error("cannot animate an empty trace");
   const int stride = std::max(1, (trace.size() + max_frames - 1) / std::max(1, max_frames));
-  const int delay = std::clamp(
-      static_cast<int>(std::lround(100 * step_seconds(scene, task.environment) * stride)), 2, 50);
+  const int delay =
+      std::clamp(static_cast<int>(std::lround(100 * step_seconds(scene) * stride)), 2, 50);
   Animation animation{fs::path(stem).concat(".gif"), {}};
-  const auto setup = setup_for(scene, trace, stem);
+  const auto setup = setup_for(scene, *env, trace, stem);
   std::string script = fmt::format(
       "# Drawn by ncp from the episode's observations.\ncd {}\nset term gif animate delay {} "
       "size 640,400 font 'DejaVuSans,10' noenhanced\nset output {}\nTITLE = {}\n{}",
@@ -214,7 +219,7 @@ Animation animate_episode(const Tools& tools, const Trace& trace, const Task& ta
     std::string plot = setup.plot;
     const auto at = plot.find("FRAME");
     if (at != std::string::npos) plot.replace(at, 5, std::to_string(t));
-    script += frame(scene, task.environment, trace, t) + plot;
+    script += frame(scene, trace, t) + plot;
   }
   script += "unset output\n";
   const auto script_path = fs::path(stem).concat(".gp");

@@ -67,6 +67,15 @@ TEST_P(EnvironmentContract, SizesAndBoundsAgree) {
   EXPECT_GE(env->time_limit(), 0);
 }
 
+// Each built-in environment names the scene reports draw it as (no string matching on names),
+// with as many observations as the scene reads; only the rover's scene has landmarks.
+TEST_P(EnvironmentContract, NamesItsScene) {
+  const auto env = make_environment(GetParam());
+  EXPECT_NE(env->scene(), Scene::none);
+  EXPECT_GE(env->observation_size(), env->scene() == Scene::rllab_cart_pole ? 3 : 2);
+  EXPECT_EQ(env->landmarks().empty(), env->scene() != Scene::rover);
+}
+
 TEST_P(EnvironmentContract, TheSameSeedAndActionsGiveTheSameEpisodeAnywhere) {
   const auto a = make_environment(GetParam());
   const auto b = make_environment(GetParam());
