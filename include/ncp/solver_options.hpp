@@ -12,8 +12,8 @@ enum class GapJunctionMode {
 // run for hours (the paper's tasks use 6 to 10).
 inline constexpr int kMaxUnfolds = 10000;
 
-// The arithmetic of the fast engine (`model.precision`). The reference ncp::Solver and the C
-// export always compute in double. float32: the synapses and sums in 32-bit floats (twice the
+// The arithmetic of the fast engine (`model.precision`). The reference ncp::Solver always
+// computes in double, the C export (ncp/export.hpp) in float32 of its own. float32: the synapses and sums in 32-bit floats (twice the
 // SIMD lanes), each step's change added to potentials kept in double (docs/performance.md
 // gives the measured difference from the reference); float64: double throughout.
 enum class Precision { float32, float64 };
