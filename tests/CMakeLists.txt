@@ -22,6 +22,7 @@ target_compile_definitions(ncp_test_support PUBLIC
 set(ncp_unit_test_sources
   unit/test_atomic_write.cpp
   unit/test_circuit_io.cpp
+  unit/test_early_rejection.cpp
   unit/test_engine.cpp
   unit/test_env_cartpole_rllab.cpp
   unit/test_env_invpend_roboschool.cpp

@@ -20,7 +20,27 @@ struct EpisodeResult {
   double environment_return = 0;  // the environment's own rewards
   int steps = 0;
   bool terminated = false;
+  // Stopped before its end by a RejectionBound: `steps` is where it stopped, the returns are
+  // not known (0).
+  bool abandoned = false;
 };
+
+// Early rejection of a candidate (method "restarts"): its episodes, run side by side one step
+// at a time, may stop once the mean of the worst `filter` training returns of the episodes
+// ended so far is below `below`. Its objective estimate, the mean of the worst `filter` of all
+// N returns, is then below it too (exactly: the sum over sorted values is monotone), so it
+// would have been rejected whatever the other episodes returned.
+struct RejectionBound {
+  int filter = 0;  // 0: no bound, every episode runs to its end
+  double below = 0;
+  bool active() const { return filter > 0; }
+};
+// Makes `results` what running them side by side under `bound` gives, however they were run
+// (all to their end, or some abandoned by the engine, on any number of threads or processes):
+// finds the first step s at which the episodes ended by then prove the rejection, and marks
+// every episode still running after s abandoned at s. Returns whether any episode was
+// abandoned (a rejection proved only by the last episode's end leaves a complete estimate).
+bool apply_rejection_bound(std::span<EpisodeResult> results, const RejectionBound& bound);
 
 // What one environment step of an episode saw; spans valid during the callback only.
 struct StepRecord {
@@ -61,6 +81,10 @@ class Evaluator {
   // estimate's 20 rollouts over two batches leaves SIMD lanes empty.
   std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                       int max_workers = 0) const;
+  // The same, stopping early under `bound` when one batch runs every episode from the start
+  // (the trainer's case); the results are raw: pass them to apply_rejection_bound().
+  std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa,
+                                      int max_workers, const RejectionBound& bound) const;
   // The episode on the scalar reference solver (ncp::Solver with std::exp), for validation.
   EpisodeResult reference_episode(std::uint64_t seed, const StepObserver& observer = {}) const;
 

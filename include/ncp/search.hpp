@@ -21,9 +21,11 @@ namespace ncp {
 
 // Runs the episodes of one objective estimate or evaluation of agent `agent`, results in
 // seed order. The default runs them here (spread over this process's threads); a distributed
-// runner runs its share and exchanges the results.
+// runner runs its share and exchanges the results. Episodes may stop early under `bound`
+// (Evaluator::episodes); the agent passes what it gets to apply_rejection_bound().
 using RolloutRunner = std::function<std::vector<EpisodeResult>(
-    const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent)>;
+    const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent,
+    const RejectionBound& bound)>;
 
 // Runs body(a) for every agent a in [0, agents), in parallel, and returns when all are done
 // (rethrowing an exception of one). The default is a parallel_for over this process's threads,
@@ -57,11 +59,11 @@ struct CurvePoint {
   int iteration = 0;
   double objective = 0;  // f(theta) of the current parameters
   double evaluation = std::numeric_limits<double>::quiet_NaN();  // mean over eval_episodes
-  double running_mean = 0;  // mean of every objective estimate (worst-k mean) so far
+  double running_mean = 0;  // mean of every complete objective estimate (worst-k mean) so far
   double elapsed_seconds = 0;
   std::int64_t environment_steps = 0;
-  // Mean, over every objective estimate so far, of the plain mean of its N returns: the
-  // original's "average return over training" (paper Table 2).
+  // Mean, over every complete objective estimate so far, of the plain mean of its N returns:
+  // the original's "average return over training" (paper Table 2).
   double running_mean_return = 0;
   int restarts = 0;  // restarts of the search so far (method "restarts")
 };
@@ -75,8 +77,11 @@ struct AgentState {
   std::array<int, kParameterKinds> counts{};  // n_kind
   int stall = 0;
   std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
-  double estimate_sum = 0;      // of the worst-k means
-  double return_sum = 0;        // of the plain means of the N returns
+  // Estimates of candidates stopped early by search.early_rejection: their values are not
+  // known, so the running means below are over the other estimates.
+  std::uint64_t rejected_early = 0;
+  double estimate_sum = 0;  // of the worst-k means
+  double return_sum = 0;    // of the plain means of the N returns
   RandomState random{};
   std::int64_t environment_steps = 0;
   double elapsed_seconds = 0;
@@ -107,7 +112,8 @@ struct AgentResult {
   int iterations = 0;
   int restarts = 0;
   std::int64_t environment_steps = 0;
-  int first_success_iteration = -1;  // first evaluation at the threshold; -1: never
+  std::uint64_t estimates = 0, rejected_early = 0;  // objective estimates, those stopped early
+  int first_success_iteration = -1;                 // first evaluation at the threshold; -1: never
   std::int64_t first_success_steps = -1;
   // What the known local optimum it ended in is (the task's [[success.trap]]), if any.
   std::optional<std::string> trap;
@@ -164,14 +170,15 @@ class RandomSearchAgent {
   std::uint64_t evaluation_seed(std::uint64_t salt) const;
 
  private:
-  double estimate(std::span<const double> theta);
+  // f(theta); a candidate (`incumbent` set) may be rejected early: then -infinity.
+  double estimate(std::span<const double> theta, std::optional<double> incumbent = {});
   void start_run();  // symmetry breaking and the first estimate
   // Throws ncp::Error unless `theta` fits the circuit and its bounds (a checkpoint's).
   void check_parameters(std::span<const double> theta, std::string_view what) const;
   void perturbation_step();
   void after_evaluation(double evaluation);
-  std::vector<EpisodeResult> run(const Evaluator& evaluator,
-                                 std::span<const std::uint64_t> seeds) const;
+  std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
+                                 const RejectionBound& bound = {}) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);

@@ -51,6 +51,12 @@ struct SearchSettings {
   // fewer than restart_patience iterations of the budget (`iterations`) are left.
   int restart_patience = 2500;
   double restart_min_gain = 0.1;
+  // Stop a candidate's episodes once those ended prove that it will be rejected (its estimate
+  // is then not known: the running means over training skip it). Circuits and every
+  // evaluation are exactly those of a run without it; fewer environment steps are run. Unset:
+  // on for "restarts", off for "paper" (whose Table 2 average needs every estimate).
+  std::optional<bool> early_rejection;
+  bool rejects_early() const { return early_rejection.value_or(method == SearchMethod::restarts); }
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
   std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},

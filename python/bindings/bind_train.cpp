@@ -118,11 +118,12 @@ void bind_results(py::module_& m) {
       .def_readonly("circuit", &AgentResult::circuit)
       .def_readonly("final_mean", &AgentResult::final_mean)
       .def_readonly("final_std", &AgentResult::final_std)
-      .def_readonly("average_over_training", &AgentResult::average_over_training,
-                    "Running mean of the plain mean of the N returns of every estimate (Table 2)")
+      .def_readonly(
+          "average_over_training", &AgentResult::average_over_training,
+          "Running mean of the plain mean of the N returns of every complete estimate (Table 2)")
       .def_readonly("average_objective_over_training",
                     &AgentResult::average_objective_over_training,
-                    "Running mean of the worst-k objective of every estimate")
+                    "Running mean of the worst-k objective of every complete estimate")
       .def_readonly("success", &AgentResult::success)
       .def_readonly("trap", &AgentResult::trap,
                     "The task's known local optimum the agent ended in, or None")
@@ -135,7 +136,10 @@ void bind_results(py::module_& m) {
             return r.first_success_iteration;
           },
           "Iteration of the first evaluation at the success threshold, or None")
-      .def_readonly("environment_steps", &AgentResult::environment_steps);
+      .def_readonly("environment_steps", &AgentResult::environment_steps)
+      .def_readonly("objective_estimates", &AgentResult::estimates)
+      .def_readonly("rejected_early", &AgentResult::rejected_early,
+                    "Estimates stopped early by search.early_rejection");
   py::class_<TrainResult>(m, "TrainResult")
       .def_readonly("agents", &TrainResult::agents)
       .def_readonly("success_rate", &TrainResult::success_rate)

@@ -14,6 +14,7 @@
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/distributed.hpp"
+#include "ncp/engine.hpp"
 #include "ncp/error.hpp"
 
 namespace ncp::distributed {
@@ -24,15 +25,18 @@ struct WireResult {
   double training_return;
   double environment_return;
   std::int32_t steps;
-  std::int32_t terminated;
+  std::int32_t flags;  // kTerminated | kAbandoned
 };
 static_assert(std::is_trivially_copyable_v<WireResult> && sizeof(WireResult) == 24);
+constexpr std::int32_t kTerminated = 1, kAbandoned = 2;
 
 WireResult to_wire(const EpisodeResult& r) {
-  return {r.training_return, r.environment_return, r.steps, r.terminated ? 1 : 0};
+  return {r.training_return, r.environment_return, r.steps,
+          (r.terminated ? kTerminated : 0) | (r.abandoned ? kAbandoned : 0)};
 }
 EpisodeResult from_wire(const WireResult& w) {
-  return {w.training_return, w.environment_return, w.steps, w.terminated != 0};
+  return {w.training_return, w.environment_return, w.steps, (w.flags & kTerminated) != 0,
+          (w.flags & kAbandoned) != 0};
 }
 
 // The process that runs episode i of an estimate of `n` episodes of agent `agent`. Agents
@@ -86,8 +90,11 @@ struct Cluster::Impl {
     return comms[static_cast<std::size_t>(agent)];
   }
 
+  // Each process may stop its share early under `bound`: a rejection its own episodes prove
+  // holds for all of them, and the gathered results still let apply_rejection_bound() find
+  // the step every process ran to.
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
-                                 int agent) {
+                                 int agent, const RejectionBound& bound) {
     const MPI_Comm c = comm(agent);
     const int processes = session.size(), me = session.rank();
     const std::size_t n = seeds.size();
@@ -100,7 +107,8 @@ struct Cluster::Impl {
     }
     std::vector<WireResult> local;
     if (!mine.empty())
-      for (const auto& r : evaluator.episodes(mine)) local.push_back(to_wire(r));
+      for (const auto& r : evaluator.episodes(mine, best_isa(), 0, bound))
+        local.push_back(to_wire(r));
 
     std::vector<int> byte_counts(counts.size()), byte_offsets(counts.size());
     std::size_t offset = 0;
@@ -183,7 +191,9 @@ Cluster::~Cluster() = default;
 void Cluster::configure(TrainOptions& options) const {
   Impl* impl = impl_.get();
   options.runner = [impl](const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
-                          int agent) { return impl->run(evaluator, seeds, agent); };
+                          int agent, const RejectionBound& bound) {
+    return impl->run(evaluator, seeds, agent, bound);
+  };
   options.schedule_agents = [impl](int agents, const std::function<void(int)>& body) {
     impl->schedule(agents, body);
   };

@@ -103,6 +103,41 @@ double mean_of_worst(std::span<const double> values, int k) {
          static_cast<double>(n);
 }
 
+namespace {
+
+bool proves_rejection(std::span<const double> ended, const RejectionBound& bound) {
+  return bound.active() && ended.size() >= static_cast<std::size_t>(bound.filter) &&
+         mean_of_worst(ended, bound.filter) < bound.below;
+}
+
+}  // namespace
+
+bool apply_rejection_bound(std::span<EpisodeResult> results, const RejectionBound& bound) {
+  if (!bound.active()) return false;
+  std::vector<const EpisodeResult*> ended;
+  for (const auto& r : results)
+    if (!r.abandoned) ended.push_back(&r);
+  std::stable_sort(ended.begin(), ended.end(), [](const EpisodeResult* a, const EpisodeResult* b) {
+    return a->steps < b->steps;
+  });
+  std::vector<double> returns;
+  int stop = -1;
+  for (std::size_t i = 0; i < ended.size() && stop < 0;) {
+    const int steps = ended[i]->steps;
+    for (; i < ended.size() && ended[i]->steps == steps; ++i)
+      returns.push_back(ended[i]->training_return);
+    if (proves_rejection(returns, bound)) stop = steps;
+  }
+  if (stop < 0 && ended.size() != results.size())
+    throw Error("episodes were abandoned although their returns do not prove a rejection");
+  // Proved only when the last episode ended, the estimate is complete: nothing was saved.
+  const auto cut = [stop](const EpisodeResult& r) { return r.abandoned || r.steps > stop; };
+  if (stop < 0 || std::none_of(results.begin(), results.end(), cut)) return false;
+  for (auto& r : results)
+    if (cut(r)) r = EpisodeResult{0, 0, stop, false, true};
+  return true;
+}
+
 Evaluator::Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory)
     : Evaluator(task, circuit,
                 std::make_shared<EnvironmentPool>(
@@ -169,21 +204,26 @@ class BatchWorker {
   BatchWorker(const BatchWorker&) = delete;
   BatchWorker& operator=(const BatchWorker&) = delete;
 
+  // With an active `bound` every episode must start at once (quota >= seeds.size()), so that
+  // the lanes stay in step and the stop is the one apply_rejection_bound() finds.
   void run(std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
-           std::span<EpisodeResult> results, int quota) {
+           std::span<EpisodeResult> results, int quota, const RejectionBound& bound = {}) {
     while (active_ < quota && start(active_, seeds, next, results)) ++active_;
+    std::vector<double> ended;  // training returns of the episodes ended so far
     while (active_ > 0) {
       for (int lane = 0; lane < active_; ++lane) {
         interface_.encode(lanes_[lane].observation, clamp_);
         batch_.set_inputs(lane, clamp_);
       }
       batch_.advance(active_);
+      const std::size_t ended_before = ended.size();
       for (int lane = 0; lane < active_;) {
         if (!finish_step(lane)) {
           ++lane;
           continue;
         }
         results[lanes_[lane].index] = lanes_[lane].result;
+        if (bound.active()) ended.push_back(lanes_[lane].result.training_return);
         if (start(lane, seeds, next, results)) {
           ++lane;
           continue;
@@ -195,6 +235,7 @@ class BatchWorker {
           std::swap(lanes_[lane], lanes_[active_]);
         }
       }
+      if (ended.size() > ended_before && proves_rejection(ended, bound)) abandon(results);
     }
   }
 
@@ -207,6 +248,14 @@ class BatchWorker {
     EpisodeResult result;
     std::vector<double> observation, action;
   };
+
+  void abandon(std::span<EpisodeResult> results) {
+    for (int lane = 0; lane < active_; ++lane) {
+      results[lanes_[lane].index] = lanes_[lane].result;
+      results[lanes_[lane].index].abandoned = true;
+    }
+    active_ = 0;
+  }
 
   // Starts the next queued episode in `lane`; false when the queue is empty.
   bool start(int lane, std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
@@ -283,6 +332,11 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
 
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                                int max_workers) const {
+  return episodes(seeds, isa, max_workers, RejectionBound{});
+}
+
+std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
+                                               int max_workers, const RejectionBound& bound) const {
   std::vector<EpisodeResult> results(seeds.size());
   if (seeds.empty()) return results;
   // Enough workers for the threads, each with about an equal share of the episodes; a
@@ -295,9 +349,12 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   const std::size_t quota = (seeds.size() + workers - 1) / workers;
   const int lanes = static_cast<int>((quota + width - 1) / width * width);
   std::atomic<std::size_t> next{0};
+  // Several batches, or a batch that queues episodes, would stop at steps that depend on the
+  // threads; they run everything and apply_rejection_bound() cuts the result instead.
+  const bool one_batch = workers == 1 && quota >= seeds.size();
   const auto work = [&] {
     BatchWorker worker(task_, *pool_, interface_, *compiled_, isa, lanes);
-    worker.run(seeds, next, results, static_cast<int>(quota));
+    worker.run(seeds, next, results, static_cast<int>(quota), one_batch ? bound : RejectionBound{});
   };
   if (workers == 1) {
     work();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "ncp/engine.hpp"
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
@@ -111,14 +112,24 @@ Circuit RandomSearchAgent::circuit() const {
   return c;
 }
 
-double RandomSearchAgent::estimate(std::span<const double> theta) {
+double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<double> incumbent) {
   Circuit candidate = base_;
   candidate.set_parameters(theta);
   const Evaluator evaluator(task_, candidate, pool_);
   const auto seeds = episode_seeds(derive_seed(seed_, {kEstimateStream, state_.estimates++}),
                                    task_.objective.rollouts);
-  const auto results = run(evaluator, seeds);
+  // Under a tie-accepting method a candidate equal to the incumbent is taken, so only a
+  // bound strictly below the incumbent rejects.
+  const RejectionBound bound = incumbent && task_.search.rejects_early()
+                                   ? RejectionBound{task_.objective.filter, *incumbent}
+                                   : RejectionBound{};
+  auto results = run(evaluator, seeds, bound);
+  const bool rejected = apply_rejection_bound(results, bound);
   for (const auto& r : results) state_.environment_steps += r.steps;
+  if (rejected) {
+    ++state_.rejected_early;
+    return -std::numeric_limits<double>::infinity();
+  }
   const auto returns = training_returns(results);
   const double f = mean_of_worst(returns, task_.objective.filter);
   state_.estimate_sum += f;
@@ -143,8 +154,10 @@ double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std
 }
 
 std::vector<EpisodeResult> RandomSearchAgent::run(const Evaluator& evaluator,
-                                                  std::span<const std::uint64_t> seeds) const {
-  return runner_ ? runner_(evaluator, seeds, state_.agent) : evaluator.episodes(seeds);
+                                                  std::span<const std::uint64_t> seeds,
+                                                  const RejectionBound& bound) const {
+  return runner_ ? runner_(evaluator, seeds, state_.agent, bound)
+                 : evaluator.episodes(seeds, best_isa(), 0, bound);
 }
 
 void RandomSearchAgent::record_curve_point(double evaluation) {
@@ -152,7 +165,8 @@ void RandomSearchAgent::record_curve_point(double evaluation) {
   p.iteration = state_.iteration;
   p.objective = state_.objective;
   p.evaluation = evaluation;
-  const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, state_.estimates));
+  const auto estimates =
+      static_cast<double>(std::max<std::uint64_t>(1, state_.estimates - state_.rejected_early));
   p.running_mean = state_.estimate_sum / estimates;
   p.running_mean_return = state_.return_sum / estimates;
   p.elapsed_seconds = state_.elapsed_seconds;
@@ -170,7 +184,7 @@ void RandomSearchAgent::perturbation_step() {
     const double std = random_.uniform(schedule.std_low, schedule.std_high);
     perturb(candidate, k, count, std);
   }
-  const double f = estimate(candidate);
+  const double f = estimate(candidate, state_.objective);
   if (f > state_.objective) {
     state_.theta = std::move(candidate);
     state_.objective = f;

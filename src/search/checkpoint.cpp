@@ -46,6 +46,7 @@ json to_json(const AgentState& s) {
       {"window_iteration", s.window_iteration},
       {"window_evaluation", finite_or_null(s.window_evaluation)},
       {"restarts", s.restarts},
+      {"rejected_early", s.rejected_early},
       {"first_success_iteration", s.first_success_iteration},
       {"first_success_steps", s.first_success_steps},
       {"curve", curve}};
@@ -165,6 +166,11 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
   }
   s.stall = integer_field(j, "stall", 0, task.search.stall_limit);
   s.estimates = unsigned_value(field(j, "estimates"), "estimates");
+  // Absent from checkpoints written before early rejection: none were stopped early.
+  if (j.contains("rejected_early"))
+    s.rejected_early = unsigned_value(j["rejected_early"], "rejected_early");
+  if (s.rejected_early > s.estimates)
+    throw Error("rejected_early counts more estimates than were made");
   s.estimate_sum = real_field(j, "estimate_sum");
   s.return_sum = real_field(j, "return_sum");
   const auto& r = field(j, "random");

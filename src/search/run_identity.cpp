@@ -15,6 +15,7 @@ void add_search(json& j, const SearchSettings& s) {
   j["search.eval_episodes"] = s.eval_episodes;
   j["search.restart_patience"] = s.restart_patience;
   j["search.restart_min_gain"] = s.restart_min_gain;
+  j["search.early_rejection"] = s.rejects_early();
   j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto prefix = "search." + std::string(to_string(static_cast<ParameterKind>(k))) + ".";
@@ -96,15 +97,23 @@ json run_identity(const Task& task, const Circuit& initial, const TrainOptions& 
           {"initial_circuit", format_ncp(initial)}};
 }
 
+json with_settings_of_older_runs(json recorded) {
+  if (!recorded.is_object() || !recorded.contains("settings") || !recorded["settings"].is_object())
+    return recorded;
+  auto& settings = recorded["settings"];
+  // Runs from before the float32 engine (2026-12-18) ran in float64, and resume with
+  // --set model.precision=float64.
+  if (!settings.contains("model.precision")) settings["model.precision"] = "float64";
+  // Runs from before early rejection (2026-12-18) ran every episode to its end.
+  if (!settings.contains("search.early_rejection")) settings["search.early_rejection"] = false;
+  return recorded;
+}
+
 std::vector<std::string> differing_keys(const json& recorded, const json& current) {
   std::vector<std::string> keys;
   for (const auto& [key, value] : current.items()) {
     if (key == "settings" && value.is_object()) {
-      json before = recorded.value(key, json::object());
-      // Runs from before the float32 engine (2026-12-18) name no precision: they ran in
-      // float64, and resume with --set model.precision=float64.
-      if (before.is_object() && !before.contains("model.precision"))
-        before["model.precision"] = "float64";
+      const json before = recorded.value(key, json::object());
       for (const auto& [setting, v] : value.items())
         if (before.value(setting, json()) != v) keys.push_back(setting);
       for (const auto& [setting, v] : before.items())

@@ -17,6 +17,10 @@ nlohmann::json resolved_task(const Task& task);
 nlohmann::json run_identity(const Task& task, const Circuit& initial, const TrainOptions& options,
                             int agents, int iterations);
 
+// A recorded identity with the settings that runs made before they existed did not name,
+// at the values those runs used.
+nlohmann::json with_settings_of_older_runs(nlohmann::json recorded);
+
 // The keys whose values differ between a recorded identity and the current one (a key missing
 // on one side counts as different).
 std::vector<std::string> differing_keys(const nlohmann::json& recorded,

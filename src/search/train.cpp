@@ -44,7 +44,7 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
                               out.string()));
     json previous;
     try {
-      previous = json::parse(read_text_file(run_file));
+      previous = detail::with_settings_of_older_runs(json::parse(read_text_file(run_file)));
     } catch (const json::exception& e) {
       throw Error(fmt::format("{}: not a valid run file: {}", run_file.string(), e.what()));
     }
@@ -53,7 +53,6 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
       const auto value_of = [](const json& j, const std::string& key) {
         if (key == "initial_circuit") return std::string("...");
         const auto& settings = j.value("settings", json::object());
-        if (key == "model.precision" && !settings.contains(key)) return std::string("\"float64\"");
         return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
       };
       std::string list;
@@ -100,9 +99,9 @@ std::optional<std::string> read_checkpoint(const TrainOptions& o, int agent, con
 // batches would leave lanes empty). With fewer agents the estimates use the idle threads.
 RolloutRunner default_runner(int agents) {
   if (agents < available_threads()) return {};
-  return [](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
-    return evaluator.episodes(seeds, best_isa(), 1);
-  };
+  return
+      [](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int,
+         const RejectionBound& bound) { return evaluator.episodes(seeds, best_isa(), 1, bound); };
 }
 
 AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
@@ -174,6 +173,8 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"iterations", r.iterations},
          {"restarts", r.restarts},
          {"environment_steps", r.environment_steps},
+         {"objective_estimates", r.estimates},
+         {"rejected_early", r.rejected_early},
          {"first_success_iteration", index_or_null(r.first_success_iteration)},
          {"first_success_environment_steps", index_or_null(r.first_success_steps)},
          {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
@@ -208,6 +209,8 @@ void record_training(const RandomSearchAgent& agent, AgentResult& r) {
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.restarts = s.restarts;
+  r.estimates = s.estimates;
+  r.rejected_early = s.rejected_early;
   r.first_success_iteration = s.first_success_iteration;
   r.first_success_steps = s.first_success_steps;
   const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, s.estimates));

@@ -124,6 +124,28 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   EXPECT_GT(restarts, 0);  // the restarts were exercised across processes
 }
 
+// Early rejection across processes: each stops its share (6 of 12 episodes, filter 3) of a
+// candidate's episodes on its own evidence, and the run still equals the single-process one.
+TEST_F(Distributed, EarlyRejectionGivesTheSingleProcessResult) {
+  SKIP_WITHOUT_MPI();
+  const std::string pendulum =
+      "train invpend-roboschool --set horizon=200 --set objective.rollouts=12 "
+      "--set objective.filter=3 --set search.eval_interval=5 --set search.eval_episodes=3 "
+      "--set success.episodes=3 --agents 2 --iterations 30 --threads 1 --seed 3 ";
+  test::TempDir dir;
+  const auto single = test::run_cli(pendulum + "--out " + (dir / "one").string());
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto r =
+      run_shell(mpirun(2, dir) + NCP_CLI + " " + pendulum + "--out " + (dir / "two").string(), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "one" / "summary.json"));
+  EXPECT_EQ(summary, nlohmann::json::parse(slurp(dir / "two" / "summary.json")));
+  EXPECT_GT(summary["per_agent"][0]["rejected_early"].get<int>(), 0);  // exercised
+  for (const char* agent : {"agent-00", "agent-01"})
+    EXPECT_EQ(slurp(dir / "one" / agent / "circuit.ncp"),
+              slurp(dir / "two" / agent / "circuit.ncp"));
+}
+
 TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {
   SKIP_WITHOUT_MPI();
   test::TempDir dir;

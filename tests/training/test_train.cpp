@@ -148,10 +148,12 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
 // Table 2's "average return over training" is, in the original, the running mean over every
 // objective estimate of the plain mean of its N returns (search.md), not of the worst-k mean.
 TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {
-  const Task task = small_task();              // N = 6, k = 3; evaluations of 4 and 8 episodes
+  // N = 6, k = 3; evaluations of 4 and 8 episodes; every estimate counts
+  const Task task = small_task({"search.early_rejection=false"});
   std::vector<std::vector<double>> estimates;  // the returns of every objective estimate
   TrainOptions o = one_agent(12, {}, 3);
-  o.runner = [&](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int) {
+  o.runner = [&](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int,
+                 const RejectionBound&) {
     auto results = evaluator.episodes(seeds);
     if (seeds.size() == 6) estimates.push_back(training_returns(results));
     return results;
@@ -210,6 +212,75 @@ TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   EXPECT_TRUE(summary["final_return"].is_null());
   EXPECT_TRUE(summary["average_return_over_training"].is_null());
   EXPECT_FALSE(result.final_return.has_value());
+}
+
+// A short pendulum search in which episodes end at different steps (the poles of poor
+// candidates fall early), so that early rejection stops many estimates.
+Task pendulum_task(const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> set{"horizon=200",
+                               "objective.rollouts=8",
+                               "objective.filter=4",
+                               "search.eval_interval=10",
+                               "search.eval_episodes=4",
+                               "search.stall_limit=5",
+                               "success.episodes=4",
+                               "search.method=restarts",
+                               "search.restart_patience=20"};
+  set.insert(set.end(), extra.begin(), extra.end());
+  return load_task("invpend-roboschool", set);
+}
+
+TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
+  const Task on = pendulum_task();
+  const Task off = pendulum_task({"search.early_rejection=false"});
+  ASSERT_TRUE(on.search.rejects_early());
+  ASSERT_FALSE(off.search.rejects_early());
+  for (const int agent : {0, 1}) {
+    RandomSearchAgent a(on, load_circuit("tw"), {}, 3, agent);
+    RandomSearchAgent b(off, load_circuit("tw"), {}, 3, agent);
+    for (int i = 0; i < 60; ++i) {
+      a.iterate();
+      b.iterate();
+      ASSERT_EQ(a.state().theta, b.state().theta) << "agent " << agent << " iteration " << i;
+      ASSERT_EQ(a.state().objective, b.state().objective) << i;
+      ASSERT_EQ(a.state().counts, b.state().counts) << i;
+    }
+    ASSERT_EQ(a.state().curve.size(), b.state().curve.size());
+    for (std::size_t i = 0; i < a.state().curve.size(); ++i)
+      EXPECT_EQ(a.state().curve[i].evaluation, b.state().curve[i].evaluation) << i;
+    EXPECT_EQ(a.state().restarts, b.state().restarts);
+    EXPECT_EQ(a.state().estimates, b.state().estimates);
+    EXPECT_GT(a.state().rejected_early, 0u) << "agent " << agent;
+    EXPECT_EQ(b.state().rejected_early, 0u);
+    EXPECT_LT(a.state().environment_steps, b.state().environment_steps);
+  }
+}
+
+TEST(Train, EarlyRejectionKeepsThreadInvarianceAndResume) {
+  const Task task = pendulum_task();
+  const auto one = run(task, 1), two = run(task, 2);
+  expect_same(one, two);
+  std::uint64_t rejected = 0;
+  for (const auto& a : one.agents) rejected += a.rejected_early;
+  EXPECT_GT(rejected, 0u);
+  test::TempDir dir;
+  std::atomic<bool> stop{false};
+  TrainOptions o;
+  o.agents = 3;
+  o.iterations = 25;
+  o.seed = 11;
+  o.out_dir = dir.path();
+  o.stop = &stop;
+  const auto first = train(task, load_circuit("tw"), o, [&](const Progress& p) {
+    if (p.iteration >= 12) stop = true;
+  });
+  ASSERT_TRUE(first.interrupted);
+  o.resume = true;
+  o.stop = nullptr;
+  expect_same(one, train(task, load_circuit("tw"), o));
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(summary["per_agent"][0]["rejected_early"].get<std::uint64_t>(),
+            one.agents[0].rejected_early);
 }
 
 // A restart with less than restart_patience iterations of the budget left could not show
@@ -328,6 +399,28 @@ TEST(Train, ARunFromBeforeThePrecisionSettingResumesInFloat64) {
   EXPECT_NO_THROW(train(small_task({"model.precision=float64"}), load_circuit("tw"), o));
   EXPECT_THAT(test::error_of([&] { train(small_task(), load_circuit("tw"), o); }),
               HasSubstr("model.precision (\"float64\" then, \"float32\" now)"));
+}
+
+// The same for early rejection: a "restarts" run made before it ran every episode to its end.
+TEST(Train, ARunFromBeforeEarlyRejectionResumesWithoutIt) {
+  test::TempDir dir;
+  TrainOptions o = one_agent(10, dir.path(), 1);
+  const Task before = restarting_task({"search.early_rejection=false"});
+  train(before, load_circuit("tw"), o);
+  auto run = nlohmann::json::parse(read_text_file(dir / "run.json"));
+  run["settings"].erase("search.early_rejection");
+  test::write_file(dir / "run.json", run.dump(2));
+  // ... and its checkpoints did not count estimates rejected early.
+  const auto file = dir / "agent-00" / "checkpoint.json";
+  auto checkpoint = nlohmann::json::parse(read_text_file(file));
+  checkpoint.erase("rejected_early");
+  checkpoint.erase("checksum");
+  checkpoint["checksum"] = forged_checksum(checkpoint);
+  test::write_file(file, checkpoint.dump());
+  o.resume = true;
+  EXPECT_THAT(test::error_of([&] { train(restarting_task(), load_circuit("tw"), o); }),
+              HasSubstr("search.early_rejection (false then, true now)"));
+  EXPECT_NO_THROW(train(before, load_circuit("tw"), o));
 }
 
 TEST(Train, RefusesBadSettingsBeforeWork) {

@@ -1,0 +1,100 @@
+// Early rejection (search.early_rejection): a candidate's episodes stop once the ended ones
+// prove its rejection, with the same outcome however the episodes were run.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/engine.hpp"
+#include "ncp/error.hpp"
+#include "ncp/rollout.hpp"
+
+namespace ncp {
+namespace {
+
+EpisodeResult ended(double training_return, int steps) {
+  return {training_return, training_return, steps, true, false};
+}
+
+TEST(RejectionBound, StopsWhereTheEndedEpisodesProveTheRejection) {
+  // filter 2: by step 20 the two ended episodes average 1.5 < 2, whatever the others return.
+  std::vector<EpisodeResult> results{ended(10, 100), ended(2, 20), ended(3, 30), ended(50, 200),
+                                     ended(1, 20)};
+  ASSERT_TRUE(apply_rejection_bound(results, {2, 2.0}));
+  for (int i : {0, 2, 3}) {
+    EXPECT_TRUE(results[i].abandoned) << i;
+    EXPECT_EQ(results[i].steps, 20) << i;
+    EXPECT_EQ(results[i].training_return, 0) << i;
+  }
+  EXPECT_FALSE(results[1].abandoned);
+  EXPECT_EQ(results[1].training_return, 2);
+  EXPECT_FALSE(results[4].abandoned);
+}
+
+TEST(RejectionBound, LeavesEpisodesAloneWhenNothingIsProvedEarly) {
+  const std::vector<EpisodeResult> all{ended(10, 100), ended(2, 20), ended(3, 30), ended(50, 200),
+                                       ended(1, 20)};
+  auto results = all;
+  EXPECT_FALSE(apply_rejection_bound(results, {2, 1.5}));  // worst two: 1.5, not below
+  EXPECT_FALSE(apply_rejection_bound(results, {}));        // no bound
+  // Proved only when the last episode ends: the estimate is complete, nothing was saved.
+  EXPECT_FALSE(apply_rejection_bound(results, {5, 100}));
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_FALSE(results[i].abandoned);
+    EXPECT_EQ(results[i].steps, all[i].steps);
+  }
+}
+
+TEST(RejectionBound, RefusesAbandonedEpisodesWithoutAProof) {
+  std::vector<EpisodeResult> results{ended(10, 100), ended(2, 20)};
+  results[0].abandoned = true;
+  EXPECT_THROW(apply_rejection_bound(results, {1, 1.0}), Error);
+}
+
+// The untrained circuit drops the pole after a few dozen steps, at times that differ by seed.
+struct PendulumEpisodes {
+  Task task = load_task("invpend-roboschool", std::vector<std::string>{"horizon=300"});
+  Evaluator evaluator{task, load_circuit("tw")};
+  std::vector<std::uint64_t> seeds = episode_seeds(17, 12);
+};
+
+TEST(RejectionBound, TheEngineStopsEarlyWithTheResultOfTheFullEpisodes) {
+  PendulumEpisodes p;
+  const auto full = p.evaluator.episodes(p.seeds, best_isa(), 1);
+  // A bound just above the mean of the three episodes that end first.
+  std::vector<EpisodeResult> by_end = full;
+  std::sort(by_end.begin(), by_end.end(),
+            [](const auto& a, const auto& b) { return a.steps < b.steps; });
+  ASSERT_LT(by_end[2].steps, by_end.back().steps);  // they end at different times
+  std::vector<double> first{by_end[0].training_return, by_end[1].training_return,
+                            by_end[2].training_return};
+  const RejectionBound bound{3, mean_of_worst(first, 3) + 1e-9};
+
+  auto cut_after = full;
+  ASSERT_TRUE(apply_rejection_bound(cut_after, bound));
+  const auto steps = [](const std::vector<EpisodeResult>& r) {
+    return std::accumulate(r.begin(), r.end(), 0,
+                           [](int s, const EpisodeResult& e) { return s + e.steps; });
+  };
+  EXPECT_LT(steps(cut_after), steps(full));
+
+  // Stopped in the engine (one batch), or run to the end on any kernel set and thread count.
+  for (const Isa isa : supported_isas())
+    for (const int workers : {1, 2}) {
+      auto stopped = p.evaluator.episodes(p.seeds, isa, workers, bound);
+      ASSERT_TRUE(apply_rejection_bound(stopped, bound));
+      ASSERT_EQ(stopped.size(), cut_after.size());
+      for (std::size_t i = 0; i < stopped.size(); ++i) {
+        EXPECT_EQ(stopped[i].abandoned, cut_after[i].abandoned) << to_string(isa) << i;
+        EXPECT_EQ(stopped[i].steps, cut_after[i].steps) << to_string(isa) << i;
+        EXPECT_EQ(stopped[i].training_return, cut_after[i].training_return) << i;
+        EXPECT_EQ(stopped[i].environment_return, cut_after[i].environment_return) << i;
+      }
+    }
+}
+
+}  // namespace
+}  // namespace ncp
