@@ -80,6 +80,9 @@ struct AgentState {
   // Estimates of candidates stopped early by search.early_rejection: their values are not
   // known, so the running means below are over the other estimates.
   std::uint64_t rejected_early = 0;
+  // search.common_seeds: the episode seed set in use (names its seeds) and its iterations.
+  std::uint64_t seed_set = 0;
+  int seed_set_age = 0;
   double estimate_sum = 0;  // of the worst-k means
   double return_sum = 0;    // of the plain means of the N returns
   RandomState random{};
@@ -173,9 +176,12 @@ class RandomSearchAgent {
   // f(theta); a candidate (`incumbent` set) may be rejected early: then -infinity.
   double estimate(std::span<const double> theta, std::optional<double> incumbent = {});
   void start_run();  // symmetry breaking and the first estimate
+  std::vector<std::uint64_t> estimate_seeds();
+  void new_seed_set();
   // Throws ncp::Error unless `theta` fits the circuit and its bounds (a checkpoint's).
   void check_parameters(std::span<const double> theta, std::string_view what) const;
   void perturbation_step();
+  void after_stall();  // Algorithm 1's re-estimate and raised counts
   void after_evaluation(double evaluation);
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;

@@ -57,6 +57,12 @@ struct SearchSettings {
   // on for "restarts", off for "paper" (whose Table 2 average needs every estimate).
   std::optional<bool> early_rejection;
   bool rejects_early() const { return early_rejection.value_or(method == SearchMethod::restarts); }
+  // Common random numbers (PEGASUS): score every candidate on the same episode seeds as the
+  // current theta's estimate, drawing a new set (and re-estimating theta on it) once a set
+  // served more than stall_limit iterations, instead of fresh seeds per estimate. Unset: on
+  // for "restarts", off for "paper" (Algorithm 1 draws fresh seeds for every estimate).
+  std::optional<bool> common_seeds;
+  bool uses_common_seeds() const { return common_seeds.value_or(method == SearchMethod::restarts); }
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
   std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},

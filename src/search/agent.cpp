@@ -14,6 +14,7 @@ namespace {
 
 constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;    // "obje"
 constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
+constexpr std::uint64_t kCommonSeedStream = 0x636f6d6dULL;  // "comm"
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
@@ -86,6 +87,7 @@ void RandomSearchAgent::start_run() {
     state_.counts[k] = task_.search.schedule[k].start;
   }
   state_.stall = 0;
+  if (task_.search.uses_common_seeds()) new_seed_set();
   state_.objective = estimate(state_.theta);
   state_.run_best_evaluation = -std::numeric_limits<double>::infinity();
   state_.window_evaluation = -std::numeric_limits<double>::infinity();
@@ -116,8 +118,7 @@ double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<
   Circuit candidate = base_;
   candidate.set_parameters(theta);
   const Evaluator evaluator(task_, candidate, pool_);
-  const auto seeds = episode_seeds(derive_seed(seed_, {kEstimateStream, state_.estimates++}),
-                                   task_.objective.rollouts);
+  const auto seeds = estimate_seeds();
   // Under a tie-accepting method a candidate equal to the incumbent is taken, so only a
   // bound strictly below the incumbent rejects.
   const RejectionBound bound = incumbent && task_.search.rejects_early()
@@ -135,6 +136,19 @@ double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<
   state_.estimate_sum += f;
   state_.return_sum += summarize(returns).mean;
   return f;
+}
+
+std::vector<std::uint64_t> RandomSearchAgent::estimate_seeds() {
+  const std::uint64_t estimate = state_.estimates++;
+  const auto seed = task_.search.uses_common_seeds()
+                        ? derive_seed(seed_, {kCommonSeedStream, state_.seed_set})
+                        : derive_seed(seed_, {kEstimateStream, estimate});
+  return episode_seeds(seed, task_.objective.rollouts);
+}
+
+void RandomSearchAgent::new_seed_set() {
+  ++state_.seed_set;
+  state_.seed_set_age = 0;
 }
 
 std::uint64_t RandomSearchAgent::evaluation_seed(std::uint64_t salt) const {
@@ -191,24 +205,34 @@ void RandomSearchAgent::perturbation_step() {
     state_.stall = 0;
     for (int k = 0; k < kParameterKinds; ++k)
       state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
-    return;
-  }
-  if (f == state_.objective && search.method == SearchMethod::restarts) {
-    // A neutral move: on a plateau (mountain car's do-nothing optimum scores exactly 0) a
-    // strict > rejects everything, so the search could never drift off it.
-    state_.theta = std::move(candidate);
-  }
-  if (++state_.stall > search.stall_limit) {
-    // A lucky estimate must not block progress forever: measure theta again.
-    state_.stall = 0;
-    if (search.reevaluate) state_.objective = estimate(state_.theta);
-    for (int k = 0; k < kParameterKinds; ++k) {
-      const auto& schedule = search.schedule[k];
-      const int raised = state_.counts[k] + 1;
-      state_.counts[k] = raised <= schedule.cap   ? raised
-                         : schedule.over_cap >= 0 ? schedule.over_cap
-                                                  : schedule.cap;
+  } else {
+    if (f == state_.objective && search.method == SearchMethod::restarts) {
+      // A neutral move: on a plateau (mountain car's do-nothing optimum scores exactly 0) a
+      // strict > rejects everything, so the search could never drift off it.
+      state_.theta = std::move(candidate);
     }
+    if (++state_.stall > search.stall_limit) after_stall();
+  }
+  // Common seeds: a set serves more than stall_limit iterations, as a stall does, then theta is
+  // scored on a new one (on the same set a re-estimate would repeat the value).
+  if (search.uses_common_seeds() && search.reevaluate &&
+      ++state_.seed_set_age > search.stall_limit) {
+    new_seed_set();
+    state_.objective = estimate(state_.theta);
+  }
+}
+
+void RandomSearchAgent::after_stall() {
+  const auto& search = task_.search;
+  state_.stall = 0;
+  // A lucky estimate must not block progress forever: measure theta again.
+  if (search.reevaluate && !search.uses_common_seeds()) state_.objective = estimate(state_.theta);
+  for (int k = 0; k < kParameterKinds; ++k) {
+    const auto& schedule = search.schedule[k];
+    const int raised = state_.counts[k] + 1;
+    state_.counts[k] = raised <= schedule.cap   ? raised
+                       : schedule.over_cap >= 0 ? schedule.over_cap
+                                                : schedule.cap;
   }
 }
 

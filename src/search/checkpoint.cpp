@@ -47,6 +47,8 @@ json to_json(const AgentState& s) {
       {"window_evaluation", finite_or_null(s.window_evaluation)},
       {"restarts", s.restarts},
       {"rejected_early", s.rejected_early},
+      {"seed_set", s.seed_set},
+      {"seed_set_age", s.seed_set_age},
       {"first_success_iteration", s.first_success_iteration},
       {"first_success_steps", s.first_success_steps},
       {"curve", curve}};
@@ -171,6 +173,9 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
     s.rejected_early = unsigned_value(j["rejected_early"], "rejected_early");
   if (s.rejected_early > s.estimates)
     throw Error("rejected_early counts more estimates than were made");
+  if (j.contains("seed_set")) s.seed_set = unsigned_value(j["seed_set"], "seed_set");
+  if (j.contains("seed_set_age"))
+    s.seed_set_age = integer_field(j, "seed_set_age", 0, task.search.stall_limit);
   s.estimate_sum = real_field(j, "estimate_sum");
   s.return_sum = real_field(j, "return_sum");
   const auto& r = field(j, "random");

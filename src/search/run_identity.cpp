@@ -16,6 +16,7 @@ void add_search(json& j, const SearchSettings& s) {
   j["search.restart_patience"] = s.restart_patience;
   j["search.restart_min_gain"] = s.restart_min_gain;
   j["search.early_rejection"] = s.rejects_early();
+  j["search.common_seeds"] = s.uses_common_seeds();
   j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;
   for (int k = 0; k < kParameterKinds; ++k) {
     const auto prefix = "search." + std::string(to_string(static_cast<ParameterKind>(k))) + ".";
@@ -106,6 +107,7 @@ json with_settings_of_older_runs(json recorded) {
   if (!settings.contains("model.precision")) settings["model.precision"] = "float64";
   // Runs from before early rejection (2026-12-18) ran every episode to its end.
   if (!settings.contains("search.early_rejection")) settings["search.early_rejection"] = false;
+  if (!settings.contains("search.common_seeds")) settings["search.common_seeds"] = false;
   return recorded;
 }
 

@@ -283,6 +283,50 @@ TEST(Train, EarlyRejectionKeepsThreadInvarianceAndResume) {
             one.agents[0].rejected_early);
 }
 
+// Common seeds: every estimate within a set uses the same episodes; a set serves more than
+// stall_limit (5) iterations, then theta is scored on the next one.
+TEST(Train, CommonSeedsScoreCandidatesOnTheEpisodesOfTheCurrentTheta) {
+  const Task task = pendulum_task({"search.common_seeds=true", "search.early_rejection=false"});
+  std::vector<std::vector<std::uint64_t>> seeds;  // of every objective estimate
+  const RolloutRunner record = [&](const Evaluator& evaluator,
+                                   std::span<const std::uint64_t> s, int,
+                                   const RejectionBound&) {
+    if (s.size() == 8) seeds.emplace_back(s.begin(), s.end());
+    return evaluator.episodes(s);
+  };
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 3, 0, record);
+  for (int i = 0; i < 12; ++i) agent.iterate();
+  // The start's estimate and 6 candidates on set 1 (a set ends once it served more than
+  // stall_limit iterations, as a stall does); the 6th iteration's end opens set 2 with theta's
+  // re-estimate, then 6 candidates, and so on.
+  ASSERT_EQ(seeds.size(), 1u + 12u + 2u);
+  for (std::size_t i = 1; i <= 6; ++i) EXPECT_EQ(seeds[i], seeds[0]) << i;
+  EXPECT_NE(seeds[7], seeds[0]);
+  for (std::size_t i = 8; i <= 13; ++i) EXPECT_EQ(seeds[i], seeds[7]) << i;
+  EXPECT_NE(seeds[14], seeds[7]);
+  EXPECT_EQ(agent.state().seed_set, 3u);
+}
+
+TEST(Train, CommonSeedsKeepThreadInvarianceAndResume) {
+  const Task task = pendulum_task({"search.common_seeds=true"});
+  const auto one = run(task, 1);
+  expect_same(one, run(task, 2));
+  test::TempDir dir;
+  std::atomic<bool> stop{false};
+  TrainOptions o;
+  o.agents = 3;
+  o.iterations = 25;
+  o.seed = 11;
+  o.out_dir = dir.path();
+  o.stop = &stop;
+  train(task, load_circuit("tw"), o, [&](const Progress& p) {
+    if (p.iteration >= 13) stop = true;
+  });
+  o.resume = true;
+  o.stop = nullptr;
+  expect_same(one, train(task, load_circuit("tw"), o));
+}
+
 // A restart with less than restart_patience iterations of the budget left could not show
 // progress before the end; the run keeps crawling instead (the last evaluations of parking
 // used to restart runs whose result was then never looked at again).
