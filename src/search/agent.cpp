@@ -243,7 +243,10 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
     state_.first_success_steps = state_.environment_steps;
   }
   if (task_.search.method != SearchMethod::restarts) return;
-  if (evaluation > state_.elite_evaluation || state_.elite_theta.empty()) {
+  // Ties go to the later theta: evaluations saturate (the pendulum's 1000 steps held), and the
+  // search keeps improving theta's objective after its first perfect evaluation, so the later
+  // of two equally evaluated thetas is the more robust one on fresh episodes.
+  if (evaluation >= state_.elite_evaluation || state_.elite_theta.empty()) {
     state_.elite_evaluation = evaluation;
     state_.elite_theta = state_.theta;
   }

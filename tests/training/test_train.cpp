@@ -327,6 +327,19 @@ TEST(Train, CommonSeedsKeepThreadInvarianceAndResume) {
   expect_same(one, train(task, load_circuit("tw"), o));
 }
 
+// Evaluations saturate (every pendulum episode of 10 steps holds the pole: 10 each), while
+// theta keeps changing (the centring bonus of the objective): the result is the latest of the
+// equally evaluated thetas, not the first.
+TEST(Train, OfEquallyEvaluatedThetasTheResultIsTheLatest) {
+  const Task task = pendulum_task({"horizon=10", "search.restart_patience=1000"});
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 2, 0);
+  const auto first = agent.state().theta;
+  for (int i = 0; i < 100; ++i) agent.iterate();
+  for (const auto& point : agent.state().curve) EXPECT_EQ(point.evaluation, 10.0);
+  ASSERT_NE(agent.state().theta, first);  // moves were taken
+  EXPECT_EQ(agent.state().elite_theta, agent.state().theta);  // evaluated at iteration 100
+}
+
 // A restart with less than restart_patience iterations of the budget left could not show
 // progress before the end; the run keeps crawling instead (the last evaluations of parking
 // used to restart runs whose result was then never looked at again).
