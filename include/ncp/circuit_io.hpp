@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "ncp/circuit.hpp"
 #include "ncp/files.hpp"  // read_text_file, write_text_file_atomically
@@ -23,6 +24,8 @@ std::string format_bnn(const Circuit& circuit);
 CircuitFormat format_from_path(const std::filesystem::path& path);
 // A path, or the name of a built-in circuit ("tw", "parking", "parking-4dof").
 Circuit load_circuit(std::string_view path_or_name);
+// The names load_circuit() knows without a file ("tw", "trained-mountaincar-gym", ...).
+std::vector<std::string> builtin_circuit_names();
 void save_circuit(const Circuit& circuit, const std::filesystem::path& path);
 
 }  // namespace ncp

@@ -1,6 +1,7 @@
 #include "ncp/circuit_io.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -392,16 +393,21 @@ Circuit load_circuit(std::string_view path_or_name) {
     return format_from_path(path) == CircuitFormat::bnn ? parse_bnn(text, path.string())
                                                         : parse_ncp(text, path.string());
   }
-  std::string builtins;
+  const std::string file = fmt::format("circuits/{}.ncp", path_or_name);
+  for (const auto& embedded : detail::embedded_files())
+    if (embedded.path == file) return parse_ncp({embedded.data, embedded.size}, file);
+  throw Error(fmt::format("{}: no such circuit file or built-in circuit (built-ins: {})",
+                          path_or_name, fmt::join(builtin_circuit_names(), ", ")));
+}
+
+std::vector<std::string> builtin_circuit_names() {
+  std::vector<std::string> names;
   for (const auto& file : detail::embedded_files()) {
     const std::string_view p = file.path;
-    if (!p.starts_with("circuits/") || !p.ends_with(".ncp")) continue;
-    const auto name = p.substr(9, p.size() - 13);
-    if (name == path_or_name) return parse_ncp({file.data, file.size}, p);
-    builtins += builtins.empty() ? std::string(name) : fmt::format(", {}", name);
+    if (p.starts_with("circuits/") && p.ends_with(".ncp"))
+      names.emplace_back(p.substr(9, p.size() - 13));
   }
-  throw Error(fmt::format("{}: no such circuit file or built-in circuit (built-ins: {})",
-                          path_or_name, builtins));
+  return names;
 }
 
 void save_circuit(const Circuit& circuit, const std::filesystem::path& path) {

@@ -1,6 +1,7 @@
 #include "ncp/task.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <toml++/toml.h>
 #include <cmath>
@@ -303,19 +304,17 @@ Circuit load_task_circuit(const Task& task) {
 Circuit load_circuit_for_task(const Task& task, std::string_view circuit) {
   if (circuit.empty()) return load_task_circuit(task);
   if (circuit != "trained") return load_circuit(circuit);
-  const std::string name = "trained-" + task.name;
-  std::string trained;
-  for (const auto& file : detail::embedded_files()) {
-    const std::string_view p = file.path;
-    if (!p.starts_with("circuits/trained-") || !p.ends_with(".ncp")) continue;
-    const auto of_task = p.substr(17, p.size() - 21);
-    if (of_task == task.name) return load_circuit(name);
-    trained += trained.empty() ? std::string(of_task) : fmt::format(", {}", of_task);
+  constexpr std::string_view kPrefix = "trained-";
+  std::vector<std::string> tasks_with_one;
+  for (const auto& name : builtin_circuit_names()) {
+    if (!name.starts_with(kPrefix)) continue;
+    if (name.substr(kPrefix.size()) == task.name) return load_circuit(name);
+    tasks_with_one.push_back(name.substr(kPrefix.size()));
   }
   throw Error(
       fmt::format("circuit 'trained': ncp has no trained circuit of task '{}' yet (tasks "
                   "with one: {})",
-                  task.name, trained));
+                  task.name, fmt::join(tasks_with_one, ", ")));
 }
 
 const TrapSpec* find_trap(const SuccessSpec& success, double final_mean) {
