@@ -24,6 +24,7 @@ set(ncp_sources
   env/rllab_box2d.cpp
   # export: the C code generator
   export/c_text.cpp
+  export/c_header.cpp
   export/export_c.cpp
   export/stack_usage.cpp
   # interface: the sensory and motor mappings between environment vectors and neurons

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <vector>
 
+#include "export/c_header.hpp"
 #include "export/c_text.hpp"
 #include "ncp/error.hpp"
 #include "ncp/export.hpp"
@@ -22,13 +23,9 @@ namespace {
 using detail::c_string_literal;
 using detail::CodeWriter;
 using detail::comment_text;
+using detail::controller_header;
+using detail::describe_channel;
 using detail::float_literal;
-
-std::string upper(std::string_view text) {
-  std::string out(text);
-  for (auto& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return out;
-}
 
 OperationCounts operator*(OperationCounts c, long k) {
   return {c.exp * k, c.asin * k, c.multiply * k, c.add * k, c.divide * k, c.compare * k};
@@ -36,11 +33,6 @@ OperationCounts operator*(OperationCounts c, long k) {
 OperationCounts operator+(OperationCounts a, const OperationCounts& b) {
   return {a.exp + b.exp, a.asin + b.asin,     a.multiply + b.multiply,
           a.add + b.add, a.divide + b.divide, a.compare + b.compare};
-}
-
-std::string describe_counts(const OperationCounts& c) {
-  return fmt::format("{} exp, {} asin, {} multiplies, {} adds, {} divides, {} comparisons", c.exp,
-                     c.asin, c.multiply, c.add, c.divide, c.compare);
 }
 
 class Generator {
@@ -51,7 +43,7 @@ class Generator {
       throw Error("the mapping's sensory neurons differ from the model's clamped ones");
     check_export_name(options.name);
     name_ = options.name;
-    macro_ = upper(options.name);
+    macro_ = detail::upper(options.name);
   }
 
   ExportedController run() {
@@ -61,9 +53,8 @@ class Generator {
     out.per_step = encode_ops_ + unfold_ops_ * model_.options().unfolds + decode_ops_;
     out.warmup = encode_ops_ + unfold_ops_ * model_.options().unfolds;
     out.state_bytes = 4L * circuit_.size() + 4;
-    per_step_ = out.per_step;
-    warmup_ = out.warmup;
-    out.header = header_file(out.state_bytes);
+    out.header = controller_header(
+        {name_, macro_, model_, interface_, options_, out.per_step, out.warmup, out.state_bytes});
     return out;
   }
 
@@ -128,7 +119,7 @@ class Generator {
     const OperationCounts one_drive{0, 0, 1, 1, 0, saturate ? 1 : 0};
     for (const auto& c : interface_.sensory()) {
       const std::string where = fmt::format("sensory bound of observation {}", c.observation);
-      w.line("/* obs[{}] -> {} */", c.observation, comment_text(describe(c)));
+      w.line("/* obs[{}] -> {} */", c.observation, comment_text(describe_channel(circuit_, c)));
       w.line("x = obs[{}];", c.observation);
       if (c.transform == InputTransform::arcsin) {
         encode_ops_.asin += 1;
@@ -152,14 +143,6 @@ class Generator {
     w.dedent();
     w.line("}}");
     w.blank();
-  }
-
-  std::string describe(const SensoryChannel& c) const {
-    const std::string transform = c.transform == InputTransform::arcsin ? "asin(x), " : "";
-    if (c.negative < 0)
-      return fmt::format("{}{} (one-sided, x_max {})", transform, neuron(c.positive).name, c.upper);
-    return fmt::format("{}{} (x >= 0, x_max {}) / {} (x < 0, x_min {})", transform,
-                       neuron(c.positive).name, c.upper, neuron(c.negative).name, c.lower);
   }
 
   // One solver step (Solver::step): Jacobi, every next potential from the old ones.
@@ -204,12 +187,6 @@ class Generator {
     w.dedent();
     w.line("}}");
     w.blank();
-  }
-
-  std::size_t name_size() const {
-    std::size_t longest = 0;
-    for (const auto& n : circuit_.neurons()) longest = std::max(longest, n.name.size());
-    return longest + 1;
   }
 
   bool has_chemical_input() const {
@@ -287,7 +264,7 @@ class Generator {
     for (int a = 0; a < interface_.action_size(); ++a) w.line("action[{}] = 0.0f;", a);
     for (const auto& c : interface_.motor()) {
       const std::string what = fmt::format("motor bound of action {}", c.action);
-      w.line("/* action[{}] += {} */", c.action, comment_text(describe(c)));
+      w.line("/* action[{}] += {} */", c.action, comment_text(describe_channel(circuit_, c)));
       w.line("y = {} * {}_activation({});", lit(c.upper, what), name_, v(c.positive));
       decode_ops_ = decode_ops_ + activation;
       decode_ops_.multiply += 1;
@@ -303,13 +280,6 @@ class Generator {
     w.dedent();
     w.line("}}");
     w.blank();
-  }
-
-  std::string describe(const MotorChannel& c) const {
-    if (c.negative < 0)
-      return fmt::format("{} * act({}) (one-sided)", c.upper, neuron(c.positive).name);
-    return fmt::format("{} * act({}) + {} * act({})", c.upper, neuron(c.positive).name, c.lower,
-                       neuron(c.negative).name);
   }
 
   void emit_public_functions(CodeWriter& w) {
@@ -341,126 +311,12 @@ class Generator {
     w.line("}}");
   }
 
-  // ---- NAME.h ----
-
-  std::string header_file(long state_bytes) const {
-    CodeWriter w;
-    const std::string guard = macro_ + "_H";
-    w.line("/* {}.h - a neuronal circuit policy exported by `ncp export`; do not edit.", name_);
-    w.line(" *");
-    header_description(w, state_bytes);
-    w.line(" */");
-    w.line("#ifndef {}", guard);
-    w.line("#define {}", guard);
-    w.blank();
-    w.line("#ifdef __cplusplus");
-    w.line("extern \"C\" {{");
-    w.line("#endif");
-    w.blank();
-    w.line("#define {}_NEURONS {}", macro_, circuit_.size());
-    w.line("#define {}_OBSERVATIONS {} /* length of obs[] */", macro_,
-           interface_.observation_size());
-    w.line("#define {}_ACTIONS {} /* length of action[] */", macro_, interface_.action_size());
-    w.line("#define {}_UNFOLDS {} /* solver steps per step */", macro_, model_.options().unfolds);
-    w.line("#define {}_DT {} /* seconds per solver step */", macro_,
-           lit(model_.options().dt, "dt"));
-    w.line("#define {}_WARMUP_STEP {} /* the task's warm-up step on the first observation */",
-           macro_, options_.warmup_step ? 1 : 0);
-    w.blank();
-    w.line("/* All the controller's mutable data; the caller owns it (static, stack or a member).");
-    w.line("   Several states may step side by side: the code has no writable globals. */");
-    w.line("typedef struct {}_state {{", name_);
-    w.line("  float v[{}_NEURONS]; /* membrane potentials (mV), named by {}_neuron_names */",
-           macro_, name_);
-    w.line("  int warmup_pending;     /* nonzero: the next step first runs the warm-up step */");
-    w.line("}} {}_state;", name_);
-    w.blank();
-    w.line("/* Static memory: the state ({} bytes with 32-bit float and int). */", state_bytes);
-    w.line("#define {}_STATE_BYTES (sizeof({}_state))", macro_, name_);
-    if (options_.stack) {
-      w.line("/* Stack use of {}_step, including what it calls except expf/asinf of the C", name_);
-      w.line("   library, measured with -fstack-usage by: {}{} */",
-             comment_text(options_.stack->compiler),
-             options_.stack->bounded ? "" : " (the compiler reported a dynamic frame)");
-      w.line("#define {}_STEP_STACK_BYTES {}", macro_, options_.stack->bytes);
-    } else {
-      w.line("/* Stack use of {}_step: not measured at export (build with -fstack-usage). */",
-             name_);
-    }
-    w.blank();
-    w.line("/* The neurons' names, index i naming state->v[i] (for logging). */");
-    w.line("#define {}_NAME_SIZE {} /* longest name + 1 */", macro_, name_size());
-    w.line("extern const char {}_neuron_names[{}_NEURONS][{}_NAME_SIZE];", name_, macro_, macro_);
-    w.blank();
-    w.line("/* Prepares a state before its first use. */");
-    w.line("void {}_init({}_state *state);", name_, name_);
-    w.line("/* Starts an episode: every neuron at -70 mV (held neurons at their value), and the");
-    w.line("   warm-up step pending if {}_WARMUP_STEP. Clear state->warmup_pending after it to",
-           macro_);
-    w.line("   skip the warm-up (as `ncp simulate --no-warmup`). */");
-    w.line("void {}_reset({}_state *state);", name_, name_);
-    w.line(
-        "/* Runs the warm-up step on obs now (output discarded) and clears warmup_pending: call");
-    w.line(
-        "   it right after reset to keep the first step in the control loop as fast as the rest. "
-        "*/");
-    w.line("void {}_warmup({}_state *state, const float *obs);", name_, name_);
-    w.line("/* One control step: obs[{}_OBSERVATIONS] in, action[{}_ACTIONS] out. If the warm-up",
-           macro_, macro_);
-    w.line("   is pending, it runs first on the same obs (this step then costs about twice). */");
-    w.line("void {}_step({}_state *state, const float *obs, float *action);", name_, name_);
-    w.blank();
-    w.line("#ifdef __cplusplus");
-    w.line("}}");
-    w.line("#endif");
-    w.blank();
-    w.line("#endif /* {} */", guard);
-    return w.text();
-  }
-
-  void header_description(CodeWriter& w, long state_bytes) const {
-    const auto& s = model_.options();
-    int chemical = 0;
-    for (const auto& syn : circuit_.synapses()) chemical += syn.is_chemical() ? 1 : 0;
-    const int gaps = static_cast<int>(circuit_.synapses().size()) - chemical;
-    w.line(" * Circuit: {} ({} neurons, {} chemical synapses, {} gap junctions)",
-           comment_text(options_.circuit_source.empty() ? circuit_.name : options_.circuit_source),
-           circuit_.size(), chemical, gaps);
-    w.line(" * Task: {} (environment {})", comment_text(options_.task_name),
-           comment_text(options_.environment));
-    w.line(" * Solver: hybrid implicit/explicit Euler, {} unfolds of dt = {} s per step, gap",
-           s.unfolds, s.dt);
-    w.line(" *   junctions {}; float32 throughout.",
-           s.gap_junctions == GapJunctionMode::bidirectional ? "bidirectional" : "one-sided");
-    w.line(" * Observations (obs[i] -> sensory neurons, potential -70 + 50 x / bound mV{}):",
-           interface_.options().saturate ? ", saturating at -20 mV" : ", not saturating");
-    for (const auto& c : interface_.sensory())
-      w.line(" *   obs[{}] -> {}", c.observation, comment_text(describe(c)));
-    w.line(" * Actions (act(v) = clamp((v - ({})) / ({} - ({})), 0, 1)):",
-           interface_.options().motor_v_lo, interface_.options().motor_v_hi,
-           interface_.options().motor_v_lo);
-    for (const auto& c : interface_.motor())
-      w.line(" *   action[{}] += {}", c.action, comment_text(describe(c)));
-    w.line(" * Warm-up: {}",
-           options_.warmup_step ? "the first step after reset first runs one discarded step on the "
-                                  "same observation"
-                                : "none (the task has warmup_step = false)");
-    w.line(" *");
-    w.line(" * Cost per step: {}.", describe_counts(per_step_));
-    if (options_.warmup_step)
-      w.line(" *   The first step after reset adds the warm-up: {}.", describe_counts(warmup_));
-    w.line(" * Memory: {} bytes of state (sizeof({}_state), 32-bit float and int), no heap,",
-           state_bytes, name_);
-    w.line(" *   parameters are immediate constants in the code; only <math.h> (expf{}).",
-           per_step_.asin > 0 ? ", asinf" : "");
-  }
-
   const Model& model_;  // the same clamped / held / integrated split and input order as Solver
   const Circuit& circuit_;
   const Interface& interface_;
   const ExportOptions& options_;
   std::string name_, macro_;
-  OperationCounts encode_ops_, unfold_ops_, decode_ops_, per_step_, warmup_;
+  OperationCounts encode_ops_, unfold_ops_, decode_ops_;
 };
 
 }  // namespace
