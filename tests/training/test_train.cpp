@@ -256,8 +256,10 @@ TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
   }
 }
 
-TEST(Train, EarlyRejectionKeepsThreadInvarianceAndResume) {
+// The default method with both early rejection and common seeds at work.
+TEST(Train, EarlyRejectionAndCommonSeedsKeepThreadInvarianceAndResume) {
   const Task task = pendulum_task();
+  ASSERT_TRUE(task.search.rejects_early() && task.search.uses_common_seeds());
   const auto one = run(task, 1), two = run(task, 2);
   expect_same(one, two);
   std::uint64_t rejected = 0;
@@ -305,26 +307,6 @@ TEST(Train, CommonSeedsScoreCandidatesOnTheEpisodesOfTheCurrentTheta) {
   for (std::size_t i = 8; i <= 13; ++i) EXPECT_EQ(seeds[i], seeds[7]) << i;
   EXPECT_NE(seeds[14], seeds[7]);
   EXPECT_EQ(agent.state().seed_set, 3u);
-}
-
-TEST(Train, CommonSeedsKeepThreadInvarianceAndResume) {
-  const Task task = pendulum_task({"search.common_seeds=true"});
-  const auto one = run(task, 1);
-  expect_same(one, run(task, 2));
-  test::TempDir dir;
-  std::atomic<bool> stop{false};
-  TrainOptions o;
-  o.agents = 3;
-  o.iterations = 25;
-  o.seed = 11;
-  o.out_dir = dir.path();
-  o.stop = &stop;
-  train(task, load_circuit("tw"), o, [&](const Progress& p) {
-    if (p.iteration >= 13) stop = true;
-  });
-  o.resume = true;
-  o.stop = nullptr;
-  expect_same(one, train(task, load_circuit("tw"), o));
 }
 
 // Evaluations saturate (every pendulum episode of 10 steps holds the pole: 10 each), while
