@@ -37,6 +37,23 @@ def test_train_python_env():
     assert re.search(r"untrained \d+\.\d, trained \d+\.\d", run("train_python_env.py", "10"))
 
 
+def test_pendulum_env():
+    """The environment module the pendulum example and these tests share: Gymnasium's
+    reset/step protocol, and its task file loads."""
+    sys.path.insert(0, str(EXAMPLES))
+    from pendulum_env import TASK_FILE, Pendulum
+
+    import ncp
+
+    env = Pendulum()
+    obs, info = env.reset(seed=3)
+    assert obs.shape == (2,) and info == {}
+    assert (env.reset(seed=3)[0] == obs).all()  # seeded
+    obs, reward, terminated, truncated, info = env.step([0.5])
+    assert obs.shape == (2,) and -1 <= reward <= 1 and not terminated and not truncated
+    assert ncp.load_task(str(TASK_FILE)).horizon == 100
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.py")))
 def test_every_example_is_covered(name):
     assert f"test_{name[:-3]}" in globals()
