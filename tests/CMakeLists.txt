@@ -42,6 +42,7 @@ set(ncp_unit_test_sources
   unit/test_mountain_car.cpp
   unit/test_nonfinite_steps.cpp
   unit/test_policy.cpp
+  unit/test_projection.cpp
   unit/test_report.cpp
   unit/test_search.cpp
   unit/test_solver.cpp

@@ -16,7 +16,6 @@
 
 namespace ncp {
 
-
 // Supplementary Tables S2/S4.
 struct ParameterBounds {
   Bounds weight{0.0, 3.0};
@@ -24,7 +23,31 @@ struct ParameterBounds {
   Bounds vleak{-90.0, 0.0};
   Bounds gleak{0.05, 5.0};
   Bounds cm{0.001, 1.0};
+  // Projection entries are unbounded in the original; a finite bound keeps every product
+  // with an observation finite.
+  Bounds projection{-1e6, 1e6};
   Bounds of(ParameterKind kind) const;
+};
+
+// A dense matrix, row-major: entry (r, c) is values[r * cols + c].
+struct Matrix {
+  int rows = 0;
+  int cols = 0;
+  std::vector<double> values;
+  bool empty() const { return values.empty(); }
+  double at(int row, int col) const { return values[static_cast<std::size_t>(row) * cols + col]; }
+  bool operator==(const Matrix&) const = default;
+};
+
+// Learned linear maps between an environment's vectors and the circuit's channels (the
+// original's HalfCheetah): `input` (observation size x inputs) projects the observation onto
+// inputs a sensory channel can read, `output` (outputs x action size) maps the motor channels'
+// outputs onto the actions. Either may be empty. Their entries are trainable parameters.
+struct Projection {
+  Matrix input;
+  Matrix output;
+  bool empty() const { return input.empty() && output.empty(); }
+  bool operator==(const Projection&) const = default;
 };
 
 inline constexpr double kRestPotential = -70.0;  // every neuron starts an episode here
@@ -62,6 +85,7 @@ struct ParameterInfo {
   Bounds bounds;
   int neuron = -1;   // for vleak, gleak, cm
   int synapse = -1;  // for weight, sigma
+  int entry = -1;    // for projection: index into input.values, then output.values
 };
 
 class Circuit {
@@ -82,6 +106,10 @@ class Circuit {
   void set_synapse_value(int synapse, double Synapse::*field, double value);  // weight, sigma
   void set_held_potential(int neuron, std::optional<double> potential);
   void rename_neuron(int neuron, std::string new_name);
+  // Throws ncp::Error unless each matrix has rows * cols finite entries within
+  // bounds().projection (an empty matrix: 0 x 0).
+  void set_projection(Projection projection);
+  const Projection& projection() const { return projection_; }
   int size() const { return static_cast<int>(neurons_.size()); }
   std::optional<int> find(std::string_view name) const;
   int find_or_throw(std::string_view name) const;
@@ -90,7 +118,8 @@ class Circuit {
   const ParameterBounds& bounds() const { return bounds_; }
 
   // The flat parameter vector: per synapse its weight (and sigma if chemical), then per
-  // neuron vleak, gleak, cm. The wiring and polarities are not parameters.
+  // neuron vleak, gleak, cm, then the projection's entries (input, then output, row-major).
+  // The wiring, polarities and the projection's shape are not parameters.
   std::vector<ParameterInfo> parameter_layout() const;
   std::vector<double> parameters() const;
   void set_parameters(std::span<const double> values);
@@ -117,6 +146,7 @@ class Circuit {
   std::unordered_map<std::string, int, NameHash, std::equal_to<>> index_;
   std::unordered_set<std::uint64_t> pairs_;
   ParameterBounds bounds_;
+  Projection projection_;
 };
 
 // A neuron name every file format can carry and read back: 1 to 64 characters, each a letter,

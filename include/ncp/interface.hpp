@@ -12,7 +12,8 @@ namespace ncp {
 enum class InputTransform { identity, arcsin };
 
 struct SensoryChannel {
-  int observation = 0;  // index into the observation vector
+  int observation = 0;     // index into the observation vector, or into the projected inputs
+  bool projected = false;  // reads (observation @ projection.input)[observation]
   InputTransform transform = InputTransform::identity;
   int positive = -1;    // neuron driven by x >= 0
   int negative = -1;    // neuron driven by x < 0; -1 for a one-sided input
@@ -21,7 +22,7 @@ struct SensoryChannel {
 };
 
 struct MotorChannel {
-  int action = 0;
+  int action = 0;  // index into the action vector, or a row of projection.output when there is one
   int positive = -1;
   int negative = -1;  // -1 for a one-sided output
   double lower = -1.0;
@@ -36,8 +37,11 @@ struct MappingOptions {
 
 class Interface {
  public:
+  // With a `projection.output` every motor channel's `action` names one of its rows, and the
+  // actions are the motor outputs times that matrix.
   Interface(std::vector<SensoryChannel> sensory, std::vector<MotorChannel> motor,
-            MappingOptions options, int observation_size, int action_size);
+            MappingOptions options, int observation_size, int action_size,
+            Projection projection = {});
 
   // The neurons clamped by the inputs, in the order encode() writes their values.
   const std::vector<int>& clamped_neurons() const { return clamped_; }
@@ -51,6 +55,9 @@ class Interface {
   const std::vector<SensoryChannel>& sensory() const { return sensory_; }
   const std::vector<MotorChannel>& motor() const { return motor_; }
   const MappingOptions& options() const { return options_; }
+  const Projection& projection() const { return projection_; }
+  // The value channel `c` maps: its observation, or its projected input.
+  double sensory_input(const SensoryChannel& c, std::span<const double> observation) const;
 
   // Paper Eq. 2-3 for one channel: the (positive, negative) potentials.
   static std::pair<double, double> sensory_potentials(const SensoryChannel& channel, double x,
@@ -63,6 +70,7 @@ class Interface {
   std::vector<SensoryChannel> sensory_;
   std::vector<MotorChannel> motor_;
   MappingOptions options_;
+  Projection projection_;
   int observation_size_;
   int action_size_;
   std::vector<int> clamped_;

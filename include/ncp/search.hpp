@@ -74,7 +74,7 @@ struct AgentState {
   int iteration = 0;  // iterations completed
   std::vector<double> theta;
   double objective = 0;
-  std::array<int, kParameterKinds> counts{};  // n_kind
+  std::array<int, kScheduledKinds> counts{};  // n_kind
   int stall = 0;
   std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
   // Estimates of candidates stopped early by search.early_rejection: their values are not
@@ -186,17 +186,23 @@ class RandomSearchAgent {
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);
+  // N(0, std) on every projection entry (none when the task uses no projection).
+  void perturb_projection(std::vector<double>& theta, double std);
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);
 
   Task task_;  // a copy: an agent may outlive the Task it was made from
+  // The initial circuit with the task's projection (zeros when it brought none, which every
+  // run then draws afresh).
   Circuit base_;
+  bool draw_projection_;
   EnvironmentFactory environment_;
   std::shared_ptr<EnvironmentPool> pool_;  // environments reused by all estimates
   RolloutRunner runner_;
   std::uint64_t seed_;
   std::vector<ParameterInfo> layout_;
-  std::array<std::vector<int>, kParameterKinds> indices_;  // parameter indices by kind
+  std::array<std::vector<int>, kScheduledKinds> indices_;  // parameter indices by kind
+  std::vector<int> projection_indices_;
   Random random_;
   AgentState state_;
 };

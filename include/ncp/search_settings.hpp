@@ -64,13 +64,18 @@ struct SearchSettings {
   std::optional<bool> common_seeds;
   bool uses_common_seeds() const { return common_seeds.value_or(method == SearchMethod::restarts); }
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
+  // A task's learned projection (its [projection]): every iteration N(0, projection_std) is
+  // added to every entry, and a run whose circuit brought none starts from entries drawn from
+  // N(0, projection_initial_std) (the original's HalfCheetah: 1 and 1).
+  double projection_std = 1.0;
+  double projection_initial_std = 1.0;
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
-  std::array<KindSchedule, kParameterKinds> schedule{{{0.01, 0.4, 4, 4, 12},
+  std::array<KindSchedule, kScheduledKinds> schedule{{{0.01, 0.4, 4, 4, 12},
                                                       {0.01, 0.05, 3, 3, 8},
                                                       {0.1, 3.0, 2, 2, 6},
                                                       {0.05, 0.5, 2, 2, 6},
                                                       {0.01, 0.1, 2, 2, 4}}};
-  std::array<SymmetryBreaking, kParameterKinds> symmetry_breaking{
+  std::array<SymmetryBreaking, kScheduledKinds> symmetry_breaking{
       {{15, 0.5}, {10, 0.2}, {8, 8.0}, {8, 0.2}, {10, 0.1}}};
 };
 

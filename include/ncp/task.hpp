@@ -15,16 +15,26 @@
 namespace ncp {
 
 struct SensorySpec {
-  int observation = 0;
+  int observation = 0;  // or, when `projected`, a column of the input projection
+  bool projected = false;
   InputTransform transform = InputTransform::identity;
   std::string positive, negative;  // neuron names; negative empty for one-sided
   double lower = -1, upper = 1;
 };
 
 struct MotorSpec {
-  int action = 0;
+  int action = 0;  // or, when `projected`, a row of the output projection
+  bool projected = false;
   std::string positive, negative;
   double lower = -1, upper = 1;
+};
+
+// Learned linear maps the task's channels go through (its [projection] table): the circuit
+// carries the matrices (Circuit::projection), the task their inner sizes.
+struct ProjectionSpec {
+  int inputs = 0;   // columns of the input projection (observation size x inputs); 0: none
+  int outputs = 0;  // rows of the output projection (outputs x action size); 0: none
+  bool used() const { return inputs > 0 || outputs > 0; }
 };
 
 struct ShapingSpec {
@@ -68,6 +78,7 @@ struct Task {
   MappingOptions mapping;
   std::vector<SensorySpec> sensory;
   std::vector<MotorSpec> motor;
+  ProjectionSpec projection;
   ShapingSpec shaping;
   ObjectiveSpec objective;
   SearchSettings search;
@@ -83,8 +94,14 @@ Task parse_task(std::string_view toml_text, std::string_view source,
 std::vector<std::string> builtin_task_names();
 std::string builtin_task_text(std::string_view name);  // empty if unknown
 
-// Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron.
+// Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron, and
+// when the circuit's projection is missing or has another shape than the task's.
 Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env);
+// The shape of the projection `task` maps through on `env` (empty matrices with their sizes).
+Projection projection_shape(const Task& task, const Environment& env);
+// `circuit` when it has a projection or the task uses none; else a copy with a zero projection
+// of the task's shape, whose entries the trainer draws (search.projection_initial_std).
+Circuit with_task_projection(const Task& task, const Circuit& circuit, const Environment& env);
 // The task's circuit (its `circuit` entry) when the user gives none.
 Circuit load_task_circuit(const Task& task);
 // The circuit a user names for a task: empty for the task's own, "trained" for ncp's own

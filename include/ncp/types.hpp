@@ -7,8 +7,10 @@ namespace ncp {
 
 enum class Role { sensory, inter, command, motor };
 enum class SynapseKind { excitatory, inhibitory, gap_junction };
-enum class ParameterKind { weight, sigma, vleak, gleak, cm };
-inline constexpr int kParameterKinds = 5;
+enum class ParameterKind { weight, sigma, vleak, gleak, cm, projection };
+// The kinds the trainer's perturbation schedule counts (search.md: weight to cm). Entries of a
+// learned projection are not counted: every one is perturbed every iteration.
+inline constexpr int kScheduledKinds = 5;
 
 struct Bounds {
   double lower;

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
 #include <optional>
 #include <variant>
 
@@ -196,6 +197,45 @@ void bind_parameters(py::class_<Circuit>& c) {
   def_array<Neuron>(c, "vleak", &Neuron::vleak, "Per neuron: leak potential (mV)");
 }
 
+py::object matrix_to_numpy(const Matrix& m) {
+  if (m.empty()) return py::none();
+  py::array_t<double> out({m.rows, m.cols});
+  std::copy(m.values.begin(), m.values.end(), out.mutable_data());
+  return out;
+}
+
+Matrix matrix_from(const py::object& value, const char* what) {
+  if (value.is_none()) return {};
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!array || array.ndim() != 2 || array.shape(0) < 1 || array.shape(1) < 1)
+    throw Error(fmt::format("Circuit.{}: expected a 2-D array (or None)", what));
+  Matrix m{static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), {}};
+  m.values.assign(array.data(), array.data() + array.size());
+  return m;
+}
+
+// The learned projections as 2-D arrays (None when absent), read and set as a whole.
+void bind_projection(py::class_<Circuit>& c) {
+  c.def_property(
+       "input_projection",
+       [](const Circuit& self) { return matrix_to_numpy(self.projection().input); },
+       [](Circuit& self, const py::object& value) {
+         Projection p = self.projection();
+         p.input = matrix_from(value, "input_projection");
+         self.set_projection(std::move(p));
+       },
+       "observation x projected inputs, or None")
+      .def_property(
+          "output_projection",
+          [](const Circuit& self) { return matrix_to_numpy(self.projection().output); },
+          [](Circuit& self, const py::object& value) {
+            Projection p = self.projection();
+            p.output = matrix_from(value, "output_projection");
+            self.set_projection(std::move(p));
+          },
+          "projected outputs x actions, or None");
+}
+
 }  // namespace
 
 void bind_circuit(py::module_& m) {
@@ -215,6 +255,7 @@ void bind_circuit(py::module_& m) {
   bind_files(c);
   bind_wiring(c);
   bind_parameters(c);
+  bind_projection(c);
 }
 
 }  // namespace ncp::python

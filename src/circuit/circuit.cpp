@@ -23,6 +23,8 @@ Bounds ParameterBounds::of(ParameterKind kind) const {
       return gleak;
     case ParameterKind::cm:
       return cm;
+    case ParameterKind::projection:
+      return projection;
   }
   return weight;
 }
@@ -151,13 +153,16 @@ std::vector<ParameterInfo> Circuit::parameter_layout() const {
     layout.push_back({ParameterKind::gleak, bounds_.gleak, n, -1});
     layout.push_back({ParameterKind::cm, bounds_.cm, n, -1});
   }
+  const std::size_t entries = projection_.input.values.size() + projection_.output.values.size();
+  for (std::size_t e = 0; e < entries; ++e)
+    layout.push_back({ParameterKind::projection, bounds_.projection, -1, -1, static_cast<int>(e)});
   return layout;
 }
 
 std::size_t Circuit::parameter_count() const {
   std::size_t count = 3 * neurons_.size();
   for (const auto& s : synapses_) count += s.is_chemical() ? 2 : 1;
-  return count;
+  return count + projection_.input.values.size() + projection_.output.values.size();
 }
 
 std::vector<double> Circuit::parameters() const {
@@ -172,6 +177,8 @@ std::vector<double> Circuit::parameters() const {
     values.push_back(n.gleak);
     values.push_back(n.cm);
   }
+  for (const auto* m : {&projection_.input, &projection_.output})
+    values.insert(values.end(), m->values.begin(), m->values.end());
   return values;
 }
 
@@ -234,6 +241,25 @@ void Circuit::set_parameters(std::span<const double> values) {
     n.gleak = values[i++];
     n.cm = values[i++];
   }
+  for (auto* m : {&projection_.input, &projection_.output})
+    for (auto& v : m->values) v = values[i++];
+}
+
+void Circuit::set_projection(Projection projection) {
+  for (const auto& [m, which] :
+       {std::pair{&projection.input, "input"}, std::pair{&projection.output, "output"}}) {
+    const bool shape_ok = m->rows >= 0 && m->cols >= 0 &&
+                          m->values.size() == static_cast<std::size_t>(m->rows) * m->cols &&
+                          (m->values.empty() == (m->rows == 0 || m->cols == 0));
+    if (!shape_ok)
+      throw Error(fmt::format("{} projection: {} entries for a {} x {} matrix", which,
+                              m->values.size(), m->rows, m->cols));
+    for (const double v : m->values)
+      if (!bounds_.projection.contains(v))  // false for NaN too
+        throw Error(fmt::format("{} projection: entry {} is outside [{}, {}]", which, v,
+                                bounds_.projection.lower, bounds_.projection.upper));
+  }
+  projection_ = std::move(projection);
 }
 
 std::string Circuit::first_out_of_bounds() const {
@@ -245,7 +271,8 @@ std::string Circuit::first_out_of_bounds() const {
     const std::string where =
         p.synapse >= 0 ? fmt::format("synapse {} -> {}", neurons_[synapses_[p.synapse].source].name,
                                      neurons_[synapses_[p.synapse].target].name)
-                       : fmt::format("neuron {}", neurons_[p.neuron].name);
+        : p.neuron >= 0 ? fmt::format("neuron {}", neurons_[p.neuron].name)
+                        : fmt::format("the projection (entry {})", p.entry);
     return fmt::format("{} of {} is {}, outside [{}, {}]", to_string(p.kind), where, values[i],
                        p.bounds.lower, p.bounds.upper);
   }
@@ -273,8 +300,8 @@ std::string_view to_string(SynapseKind kind) {
 }
 
 std::string_view to_string(ParameterKind kind) {
-  constexpr std::array<std::string_view, kParameterKinds> names{"w", "sigma", "vleak", "gleak",
-                                                                "cm"};
+  constexpr std::array<std::string_view, kScheduledKinds + 1> names{"w",     "sigma", "vleak",
+                                                                    "gleak", "cm",    "projection"};
   return names[static_cast<int>(kind)];
 }
 

@@ -29,6 +29,82 @@ struct LineContext {
   }
 };
 
+// --- projection matrices ------------------------------------------------------------------
+
+// A matrix given as a header statement `KEYWORD ... ROWS COLS` and then ROWS lines of COLS
+// numbers each: the `projection` statements of .ncp files and the `w_in`/`w_out` blocks of the
+// original's .projection files.
+class MatrixReader {
+ public:
+  bool reading() const { return remaining_ > 0; }
+
+  void start(Matrix& target, std::string_view rows, std::string_view cols, std::string_view what,
+             const LineContext& context) {
+    const auto r = detail::parse_integer(rows);
+    const auto c = detail::parse_integer(cols);
+    if (!r || !c || *r < 1 || *c < 1 || *r > kMaxProjectionSide || *c > kMaxProjectionSide ||
+        *r * *c > kMaxProjectionEntries)
+      context.fail(
+          fmt::format("{}: need ROWS COLS, each from 1 to {} with at most {} entries, "
+                      "got '{} {}'",
+                      what, kMaxProjectionSide, kMaxProjectionEntries, rows, cols));
+    if (!target.empty()) context.fail(fmt::format("{} given twice", what));
+    target = Matrix{static_cast<int>(*r), static_cast<int>(*c), {}};
+    target.values.reserve(static_cast<std::size_t>(*r * *c));
+    target_ = &target;
+    what_ = what;
+    remaining_ = target.rows;
+  }
+
+  void row(const std::vector<std::string_view>& words, const LineContext& context) {
+    if (!detail::parse_double(words[0]))  // a statement where a row should be
+      context.fail(fmt::format("{}: {} of its {} rows are missing before '{}'", what_, remaining_,
+                               target_->rows, words[0]));
+    if (static_cast<int>(words.size()) != target_->cols)
+      context.fail(fmt::format("{}: row {} has {} numbers, expected {}", what_,
+                               target_->rows - remaining_ + 1, words.size(), target_->cols));
+    const Bounds bounds = ParameterBounds{}.projection;
+    for (const auto word : words) {
+      const auto v = detail::parse_double(word);
+      if (!v) context.fail(fmt::format("{}: '{}' is not a number", what_, word));
+      if (!bounds.contains(*v))
+        context.fail(
+            fmt::format("{}: entry {} is outside [{}, {}]", what_, *v, bounds.lower, bounds.upper));
+      target_->values.push_back(*v);
+    }
+    --remaining_;
+  }
+
+  // At a statement or the end of the file: the rows must all have come.
+  void require_complete(const LineContext& context) const {
+    if (reading())
+      context.fail(
+          fmt::format("{}: {} of its {} rows are missing", what_, remaining_, target_->rows));
+  }
+
+ private:
+  Matrix* target_ = nullptr;
+  std::string what_;
+  int remaining_ = 0;
+};
+
+void add_projection(Circuit& circuit, Projection projection, const LineContext& context) {
+  try {
+    circuit.set_projection(std::move(projection));
+  } catch (const Error& e) {
+    context.fail(e.what());
+  }
+}
+
+std::string format_matrix_rows(const Matrix& m) {
+  std::string out;
+  for (int r = 0; r < m.rows; ++r) {
+    for (int c = 0; c < m.cols; ++c) out += fmt::format("{}{}", c ? " " : "  ", m.at(r, c));
+    out += '\n';
+  }
+  return out;
+}
+
 // --- the original .bnn format ----------------------------------------------------------
 
 struct TwNeuron {
@@ -216,6 +292,10 @@ class NcpParser {
         seen_header_ = true;
         continue;
       }
+      if (matrix_.reading()) {
+        matrix_.row(words, context_);
+        continue;
+      }
       try {
         statement(words);
       } catch (const Error& e) {
@@ -227,10 +307,12 @@ class NcpParser {
       context_.line = 0;
       context_.fail("empty circuit file (expected 'ncp-circuit 1')");
     }
+    matrix_.require_complete(context_);
     if (circuit_.size() == 0) {
       context_.line = 0;
       context_.fail("the circuit has no neurons");
     }
+    if (!projection_.empty()) add_projection(circuit_, std::move(projection_), context_);
     return std::move(circuit_);
   }
 
@@ -245,6 +327,11 @@ class NcpParser {
       neuron(w);
     } else if (w[0] == "excitatory" || w[0] == "inhibitory" || w[0] == "gap_junction") {
       synapse(w);
+    } else if (w[0] == "projection") {
+      if (w.size() != 4 || (w[1] != "input" && w[1] != "output"))
+        context_.fail("expected 'projection input|output ROWS COLS' and then ROWS rows");
+      matrix_.start(w[1] == "input" ? projection_.input : projection_.output, w[2], w[3],
+                    fmt::format("projection {}", w[1]), context_);
     } else {
       context_.fail(fmt::format("unknown statement '{}'", w[0]));
     }
@@ -320,7 +407,32 @@ class NcpParser {
   LineContext context_;
   bool seen_header_ = false;
   Circuit circuit_;
+  Projection projection_;
+  MatrixReader matrix_;
 };
+
+// The original's .projection text: `w_in ROWS COLS` and `w_out ROWS COLS` blocks.
+Projection parse_projection_text(std::string_view text, std::string_view source) {
+  LineContext context{source, 0};
+  Projection projection;
+  MatrixReader matrix;
+  for (const auto raw : split_lines(text)) {
+    ++context.line;
+    const auto words = split_words(raw.substr(0, raw.find('#')));
+    if (words.empty()) continue;
+    if (matrix.reading()) {
+      matrix.row(words, context);
+      continue;
+    }
+    if (words.size() != 3 || (words[0] != "w_in" && words[0] != "w_out"))
+      context.fail("expected 'w_in ROWS COLS' or 'w_out ROWS COLS' and then ROWS rows");
+    matrix.start(words[0] == "w_in" ? projection.input : projection.output, words[1], words[2],
+                 words[0], context);
+  }
+  matrix.require_complete(context);
+  if (projection.empty()) context.fail("no 'w_in' or 'w_out' matrix");
+  return projection;
+}
 
 }  // namespace
 
@@ -354,7 +466,24 @@ std::string format_ncp(const Circuit& circuit) {
     else
       out += fmt::format("gap_junction {} {} w={}\n", from, to, s.weight);
   }
+  const auto& p = circuit.projection();
+  for (const auto& [m, which] : {std::pair{&p.input, "input"}, std::pair{&p.output, "output"}})
+    if (!m->empty())
+      out += fmt::format("projection {} {} {}\n", which, m->rows, m->cols) + format_matrix_rows(*m);
   return out;
+}
+
+std::string format_projection(const Projection& projection) {
+  std::string out = "# written by ncp: w_in (observation x inputs), w_out (outputs x actions)\n";
+  for (const auto& [m, which] :
+       {std::pair{&projection.input, "w_in"}, std::pair{&projection.output, "w_out"}})
+    if (!m->empty())
+      out += fmt::format("{} {} {}\n", which, m->rows, m->cols) + format_matrix_rows(*m);
+  return out;
+}
+
+Projection parse_projection(std::string_view text, std::string_view source) {
+  return parse_projection_text(text, source);
 }
 
 std::string format_bnn(const Circuit& circuit) {
@@ -390,8 +519,15 @@ Circuit load_circuit(std::string_view path_or_name) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     const auto text = read_text_file(path);
-    return format_from_path(path) == CircuitFormat::bnn ? parse_bnn(text, path.string())
-                                                        : parse_ncp(text, path.string());
+    if (format_from_path(path) == CircuitFormat::ncp) return parse_ncp(text, path.string());
+    Circuit circuit = parse_bnn(text, path.string());
+    // The original kept a circuit's projections in an .npz beside its .bnn.
+    const auto beside = projection_path(path);
+    if (std::filesystem::exists(beside, ec)) {
+      const std::string source = beside.string();
+      add_projection(circuit, parse_projection(read_text_file(beside), source), {source, 0});
+    }
+    return circuit;
   }
   const std::string file = fmt::format("circuits/{}.ncp", path_or_name);
   for (const auto& embedded : detail::embedded_files())
@@ -410,10 +546,20 @@ std::vector<std::string> builtin_circuit_names() {
   return names;
 }
 
+std::filesystem::path projection_path(const std::filesystem::path& bnn_path) {
+  auto path = bnn_path;
+  return path.replace_extension(".projection");
+}
+
 void save_circuit(const Circuit& circuit, const std::filesystem::path& path) {
-  write_text_file_atomically(path, format_from_path(path) == CircuitFormat::bnn
-                                       ? format_bnn(circuit)
-                                       : format_ncp(circuit));
+  if (format_from_path(path) == CircuitFormat::ncp) {
+    write_text_file_atomically(path, format_ncp(circuit));
+    return;
+  }
+  const auto bnn = format_bnn(circuit);  // throws before anything is written
+  if (!circuit.projection().empty())
+    write_text_file_atomically(projection_path(path), format_projection(circuit.projection()));
+  write_text_file_atomically(path, bnn);
 }
 
 }  // namespace ncp

@@ -43,13 +43,19 @@ void header_description(CodeWriter& w, const HeaderFacts& f) {
   w.line(" * Observations (obs[i] -> sensory neurons, potential -70 + 50 x / bound mV{}):",
          f.interface.options().saturate ? ", saturating at -20 mV" : ", not saturating");
   for (const auto& c : f.interface.sensory())
-    w.line(" *   obs[{}] -> {}", c.observation,
+    w.line(" *   {} -> {}", channel_source(c),
            comment_text(describe_channel(f.model.circuit(), c)));
   w.line(" * Actions (act(v) = clamp((v - ({})) / ({} - ({})), 0, 1)):",
          f.interface.options().motor_v_lo, f.interface.options().motor_v_hi,
          f.interface.options().motor_v_lo);
   for (const auto& c : f.interface.motor())
-    w.line(" *   action[{}] += {}", c.action, comment_text(describe_channel(f.model.circuit(), c)));
+    w.line(" *   {} += {}", channel_target(f.interface, c),
+           comment_text(describe_channel(f.model.circuit(), c)));
+  const auto& p = f.interface.projection();
+  if (!p.empty())
+    w.line(" * Projections (learned, in the code as tables): input {}, output {}.",
+           p.input.empty() ? "none" : fmt::format("{} x {}", p.input.rows, p.input.cols),
+           p.output.empty() ? "none" : fmt::format("{} x {}", p.output.rows, p.output.cols));
   w.line(" * Warm-up: {}", f.options.warmup_step
                                ? "the first step after reset first runs one discarded step on the "
                                  "same observation"
@@ -86,6 +92,17 @@ std::string describe_channel(const Circuit& circuit, const MotorChannel& c) {
     return fmt::format("{} * act({}) (one-sided)", c.upper, name_of(circuit, c.positive));
   return fmt::format("{} * act({}) + {} * act({})", c.upper, name_of(circuit, c.positive), c.lower,
                      name_of(circuit, c.negative));
+}
+
+std::string channel_source(const SensoryChannel& c) {
+  return c.projected ? fmt::format("(obs @ input projection)[{}]", c.observation)
+                     : fmt::format("obs[{}]", c.observation);
+}
+
+std::string channel_target(const Interface& interface, const MotorChannel& c) {
+  return interface.projection().output.empty()
+             ? fmt::format("action[{}]", c.action)
+             : fmt::format("action[] via output projection row {}", c.action);
 }
 
 std::string controller_header(const HeaderFacts& f) {

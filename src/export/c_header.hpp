@@ -28,5 +28,9 @@ std::string upper(std::string_view text);
 // "PLM (x >= 0, x_max 1) / AVM (x < 0, x_min -1)" and "1 * act(DB) + -1 * act(VB)" style.
 std::string describe_channel(const Circuit& circuit, const SensoryChannel& channel);
 std::string describe_channel(const Circuit& circuit, const MotorChannel& channel);
+// What a channel reads and writes: "obs[1]" or "(obs @ input projection)[0]"; "action[0]" or
+// "action[] via output projection row 0".
+std::string channel_source(const SensoryChannel& channel);
+std::string channel_target(const Interface& interface, const MotorChannel& channel);
 
 }  // namespace ncp::detail

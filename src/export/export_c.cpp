@@ -83,12 +83,43 @@ class Generator {
       w.line("  {}, /* {} */", c_string_literal(neuron(i).name), i);
     w.line("}};");
     w.blank();
+    emit_projection_matrices(w);
     emit_encode(w);
     emit_unfold(w);
     emit_advance(w);
     emit_decode(w);
     emit_public_functions(w);
     return w.text();
+  }
+
+  // The task's learned linear maps (Circuit::projection), as read-only tables.
+  void emit_projection_matrices(CodeWriter& w) {
+    const auto& p = interface_.projection();
+    for (const auto& [m, which, what] :
+         {std::tuple{&p.input, "input", "observation x projected inputs"},
+          std::tuple{&p.output, "output", "projected outputs x actions"}}) {
+      if (m->empty()) continue;
+      w.line("/* The {} projection ({}). */", which, what);
+      w.line("static const float {}_{}_projection[{}][{}] = {{", name_, which, m->rows, m->cols);
+      for (int r = 0; r < m->rows; ++r) {
+        std::string row;
+        for (int c = 0; c < m->cols; ++c)
+          row += fmt::format("{}{}", c ? ", " : "", lit(m->at(r, c), "a projection entry"));
+        w.line("  {{{}}},", row);
+      }
+      w.line("}};");
+      w.blank();
+    }
+  }
+
+  // x = (obs @ input projection)[column], in the order Interface::sensory_input sums.
+  void emit_projected_input(CodeWriter& w, int column) {
+    const Matrix& m = interface_.projection().input;
+    w.line("x = 0.0f;");
+    w.line("for (i = 0; i < {}; ++i) x += obs[i] * {}_input_projection[i][{}];", m.rows, name_,
+           column);
+    encode_ops_.multiply += m.rows;
+    encode_ops_.add += m.rows;
   }
 
   // Paper Eq. 2-3 (Interface::sensory_potentials) for every sensory channel.
@@ -109,6 +140,9 @@ class Generator {
     } else {
       w.line("float x;");
     }
+    const auto& sensory = interface_.sensory();
+    if (std::any_of(sensory.begin(), sensory.end(), [](const auto& c) { return c.projected; }))
+      w.line("int i;");
     const std::string rest = lit(kRestPotential, "the rest potential");
     // -70 + 50 * min(x / bound, 1) as -70 + min(x * (50 / bound), 50).
     const auto drive = [&](double bound, std::string_view what) {
@@ -118,9 +152,14 @@ class Generator {
     };
     const OperationCounts one_drive{0, 0, 1, 1, 0, saturate ? 1 : 0};
     for (const auto& c : interface_.sensory()) {
-      const std::string where = fmt::format("sensory bound of observation {}", c.observation);
-      w.line("/* obs[{}] -> {} */", c.observation, comment_text(describe_channel(circuit_, c)));
-      w.line("x = obs[{}];", c.observation);
+      const std::string where = fmt::format(
+          "sensory bound of {} {}", c.projected ? "projected input" : "observation", c.observation);
+      w.line("/* {} -> {} */", detail::channel_source(c),
+             comment_text(describe_channel(circuit_, c)));
+      if (c.projected)
+        emit_projected_input(w, c.observation);
+      else
+        w.line("x = obs[{}];", c.observation);
       if (c.transform == InputTransform::arcsin) {
         encode_ops_.asin += 1;
         encode_ops_.compare += 2;
@@ -261,10 +300,14 @@ class Generator {
     w.line("static void {}_decode(const float *v, float *action) {{", name_);
     w.indent();
     w.line("float y;");
+    const Matrix& out = interface_.projection().output;
+    if (!out.empty()) w.line("int a;");
     for (int a = 0; a < interface_.action_size(); ++a) w.line("action[{}] = 0.0f;", a);
     for (const auto& c : interface_.motor()) {
-      const std::string what = fmt::format("motor bound of action {}", c.action);
-      w.line("/* action[{}] += {} */", c.action, comment_text(describe_channel(circuit_, c)));
+      const std::string what = fmt::format("motor bound of {} {}",
+                                           out.empty() ? "action" : "projected output", c.action);
+      w.line("/* {} += {} */", detail::channel_target(interface_, c),
+             comment_text(describe_channel(circuit_, c)));
       w.line("y = {} * {}_activation({});", lit(c.upper, what), name_, v(c.positive));
       decode_ops_ = decode_ops_ + activation;
       decode_ops_.multiply += 1;
@@ -274,8 +317,16 @@ class Generator {
         decode_ops_.multiply += 1;
         decode_ops_.add += 1;
       }
-      w.line("action[{}] += y;", c.action);
-      decode_ops_.add += 1;
+      if (out.empty()) {
+        w.line("action[{}] += y;", c.action);
+        decode_ops_.add += 1;
+        continue;
+      }
+      // Linear: each output's row is added as it comes (Interface::decode).
+      w.line("for (a = 0; a < {}; ++a) action[a] += y * {}_output_projection[{}][a];", out.cols,
+             name_, c.action);
+      decode_ops_.multiply += out.cols;
+      decode_ops_.add += out.cols;
     }
     w.dedent();
     w.line("}}");

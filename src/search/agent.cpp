@@ -20,18 +20,26 @@ std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
 }
 
+Circuit with_projection_of(const Task& task, const Circuit& initial,
+                           const EnvironmentFactory& environment) {
+  if (!task.projection.used()) return initial;
+  const auto env = environment ? environment() : make_environment(task.environment);
+  return with_task_projection(task, initial, *env);
+}
+
 }  // namespace
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
                                      EnvironmentFactory environment, std::uint64_t seed,
                                      AgentState state, RolloutRunner runner)
     : task_(task),
-      base_(initial),
+      base_(with_projection_of(task, initial, environment)),
+      draw_projection_(task.projection.used() && initial.projection().empty()),
       environment_(environment ? std::move(environment) : environment_factory(task.environment)),
       pool_(std::make_shared<EnvironmentPool>(environment_)),
       runner_(std::move(runner)),
       seed_(agent_seed(seed, state.agent)),
-      layout_(initial.parameter_layout()),
+      layout_(base_.parameter_layout()),
       state_(std::move(state)) {
   // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
   // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
@@ -42,7 +50,10 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
     const bool inert =
         p.neuron >= 0 && std::find(clamped.begin(), clamped.end(), p.neuron) != clamped.end();
     if (inert && !task_.search.perturb_clamped_neurons) continue;
-    indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
+    if (p.kind == ParameterKind::projection)
+      projection_indices_.push_back(static_cast<int>(i));
+    else
+      indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
   }
   if (!state_.theta.empty()) check_parameters(state_.theta, "theta");
   if (!state_.elite_theta.empty()) check_parameters(state_.elite_theta, "elite_theta");
@@ -81,10 +92,15 @@ void RandomSearchAgent::check_parameters(std::span<const double> theta,
 void RandomSearchAgent::start_run() {
   // Break the symmetry of the untrained circuit once per run (search.md).
   state_.theta = base_.parameters();
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& b = task_.search.symmetry_breaking[k];
     perturb(state_.theta, k, b.count, b.std);
     state_.counts[k] = task_.search.schedule[k].start;
+  }
+  if (draw_projection_) {
+    for (const int i : projection_indices_)
+      state_.theta[i] = task_.search.projection_initial_std * random_.normal();
+    clip(state_.theta);
   }
   state_.stall = 0;
   if (task_.search.uses_common_seeds()) new_seed_set();
@@ -100,6 +116,12 @@ void RandomSearchAgent::perturb(std::vector<double>& theta, int kind, int count,
     const int index = candidates[random_.below(candidates.size())];
     theta[index] += std * random_.normal();
   }
+  clip(theta);
+}
+
+void RandomSearchAgent::perturb_projection(std::vector<double>& theta, double std) {
+  if (projection_indices_.empty() || std == 0) return;
+  for (const int i : projection_indices_) theta[i] += std * random_.normal();
   clip(theta);
 }
 
@@ -191,19 +213,20 @@ void RandomSearchAgent::record_curve_point(double evaluation) {
 void RandomSearchAgent::perturbation_step() {
   const auto& search = task_.search;
   std::vector<double> candidate = state_.theta;
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& schedule = search.schedule[k];
     const int count =
         static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
     const double std = random_.uniform(schedule.std_low, schedule.std_high);
     perturb(candidate, k, count, std);
   }
+  perturb_projection(candidate, search.projection_std);
   const double f = estimate(candidate, state_.objective);
   if (f > state_.objective) {
     state_.theta = std::move(candidate);
     state_.objective = f;
     state_.stall = 0;
-    for (int k = 0; k < kParameterKinds; ++k)
+    for (int k = 0; k < kScheduledKinds; ++k)
       state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
   } else {
     if (f == state_.objective && search.method == SearchMethod::restarts) {
@@ -227,7 +250,7 @@ void RandomSearchAgent::after_stall() {
   state_.stall = 0;
   // A lucky estimate must not block progress forever: measure theta again.
   if (search.reevaluate && !search.uses_common_seeds()) state_.objective = estimate(state_.theta);
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& schedule = search.schedule[k];
     const int raised = state_.counts[k] + 1;
     state_.counts[k] = raised <= schedule.cap   ? raised

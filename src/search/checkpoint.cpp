@@ -161,7 +161,7 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
   const auto& counts = array(field(j, "counts"), "counts");
   if (counts.size() != s.counts.size())
     throw Error(fmt::format("counts has {} entries, not {}", counts.size(), s.counts.size()));
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& schedule = task.search.schedule[k];
     const int highest = std::max(schedule.cap, schedule.start);
     s.counts[k] = static_cast<int>(integer(counts[k], fmt::format("counts[{}]", k), 0, highest));

@@ -18,7 +18,7 @@ void add_search(json& j, const SearchSettings& s) {
   j["search.early_rejection"] = s.rejects_early();
   j["search.common_seeds"] = s.uses_common_seeds();
   j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto prefix = "search." + std::string(to_string(static_cast<ParameterKind>(k))) + ".";
     const auto& sched = s.schedule[k];
     const auto& sb = s.symmetry_breaking[k];
@@ -33,7 +33,21 @@ void add_search(json& j, const SearchSettings& s) {
   }
 }
 
+// Only for tasks with a projection: the identities of runs without one stay as they were.
+void add_projection(json& j, const Task& t) {
+  if (!t.projection.used()) return;
+  j["projection.inputs"] = t.projection.inputs;
+  j["projection.outputs"] = t.projection.outputs;
+  j["search.projection_std"] = t.search.projection_std;
+  j["search.projection_initial_std"] = t.search.projection_initial_std;
+  for (std::size_t i = 0; i < t.sensory.size(); ++i)
+    j["sensory[" + std::to_string(i) + "].projected"] = t.sensory[i].projected;
+  for (std::size_t i = 0; i < t.motor.size(); ++i)
+    j["motor[" + std::to_string(i) + "].projected"] = t.motor[i].projected;
+}
+
 void add_mapping(json& j, const Task& t) {
+  add_projection(j, t);
   for (std::size_t i = 0; i < t.sensory.size(); ++i) {
     const auto& s = t.sensory[i];
     const auto prefix = "sensory[" + std::to_string(i) + "].";

@@ -110,8 +110,10 @@ AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOp
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
+    const auto probe = env();
     const AgentState state =
-        detail::parse_checkpoint(*checkpoint, file.string(), task, initial, agent, iterations);
+        detail::parse_checkpoint(*checkpoint, file.string(), task,
+                                 with_task_projection(task, initial, *probe), agent, iterations);
     try {
       out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
     } catch (const Error& e) {
@@ -236,7 +238,10 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   validate(task, agents, iterations);
   const EnvironmentFactory env =
       o.environment ? o.environment : environment_factory(task.environment);
-  make_interface(task, initial, *env());  // mapping errors before any work
+  {  // mapping errors before any work
+    const auto probe = env();
+    make_interface(task, with_task_projection(task, initial, *probe), *probe);
+  }
   const bool keep = !o.out_dir.empty() && o.write_outputs;
   if (keep)
     prepare_directory(o.out_dir, detail::run_identity(task, initial, o, agents, iterations),

@@ -86,7 +86,10 @@ void read_search(TableReader& r, Task& task) {
   s.eval_interval = r.get_at_least("eval_interval", s.eval_interval, 1);
   s.eval_episodes = r.get_at_least("eval_episodes", s.eval_episodes, 1, kMaxEpisodes);
   s.perturb_clamped_neurons = r.get_or("perturb_clamped_neurons", s.perturb_clamped_neurons);
-  for (int k = 0; k < kParameterKinds; ++k) {
+  s.projection_std = r.get_number("projection_std", s.projection_std, 0, kMaxSearchStd);
+  s.projection_initial_std =
+      r.get_number("projection_initial_std", s.projection_initial_std, 0, kMaxSearchStd);
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto kind = std::string(to_string(static_cast<ParameterKind>(k)));
     if (!r.has(kind)) continue;
     read_table(r.table(kind), r.origin(), r.path(kind), [&](TableReader& kr) {
@@ -111,9 +114,18 @@ void read_search(TableReader& r, Task& task) {
   }
 }
 
+// `observation = i` / `action = i`, or `projected = i` (an input or output of the projection).
+std::pair<int, bool> read_channel_index(TableReader& r, const char* direct) {
+  if (r.has("projected") && r.has(direct))
+    r.fail_on({"projected", direct},
+              fmt::format("'{}' and '{}': give one of them", r.path(direct), r.path("projected")));
+  if (r.has("projected")) return {r.get_at_least("projected", std::nullopt, 0, kMaxIndex), true};
+  return {r.get_at_least(direct, std::nullopt, 0, kMaxIndex), false};
+}
+
 void read_sensory(TableReader& r, Task& task) {
   SensorySpec spec;
-  spec.observation = r.get_at_least("observation", std::nullopt, 0, kMaxIndex);
+  std::tie(spec.observation, spec.projected) = read_channel_index(r, "observation");
   spec.positive = r.get<std::string>("positive");
   spec.negative = r.get_or<std::string>("negative", "");
   std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
@@ -128,11 +140,44 @@ void read_sensory(TableReader& r, Task& task) {
 
 void read_motor(TableReader& r, Task& task) {
   MotorSpec spec;
-  spec.action = r.get_at_least("action", std::nullopt, 0, kMaxIndex);
+  std::tie(spec.action, spec.projected) = read_channel_index(r, "action");
   spec.positive = r.get<std::string>("positive");
   spec.negative = r.get_or<std::string>("negative", "");
   std::tie(spec.lower, spec.upper) = read_bounds(r, spec.negative.empty());
   task.motor.push_back(spec);
+}
+
+void read_projection(TableReader& r, Task& task) {
+  task.projection.inputs = r.get_at_least("inputs", 0, 0, kMaxIndex);
+  task.projection.outputs = r.get_at_least("outputs", 0, 0, kMaxIndex);
+}
+
+// Channels and the [projection] table agree: projected channels name existing inputs and
+// outputs, and with an output projection every motor channel goes through it.
+void check_projected_channels(const Task& task) {
+  const auto& p = task.projection;
+  const auto fail = [&](const std::string& what) {
+    throw Error(fmt::format("{}: {}", task.source, what));
+  };
+  for (const auto& s : task.sensory)
+    if (s.projected && s.observation >= p.inputs)
+      fail(
+          fmt::format("a [[sensory]] channel reads projected input {}, but [projection] has "
+                      "inputs = {}",
+                      s.observation, p.inputs));
+  for (const auto& m : task.motor) {
+    if (m.projected && m.action >= p.outputs)
+      fail(
+          fmt::format("a [[motor]] channel writes projected output {}, but [projection] has "
+                      "outputs = {}",
+                      m.action, p.outputs));
+    if (!m.projected && p.outputs > 0)
+      fail(
+          fmt::format("a [[motor]] channel writes action {} directly, but with [projection] "
+                      "outputs the actions are the outputs times the projection: use "
+                      "'projected = OUTPUT'",
+                      m.action));
+  }
 }
 
 void read_trap(TableReader& r, Task& task) {
@@ -191,6 +236,8 @@ void read_task(TableReader& r, Task& task) {
   in("model", read_model);
   read_each(r, "sensory", [&](TableReader& s) { read_sensory(s, task); });
   read_each(r, "motor", [&](TableReader& m) { read_motor(m, task); });
+  if (r.has("projection")) in("projection", read_projection);
+  check_projected_channels(task);
   if (r.has("shaping")) in("shaping", read_shaping);
   in("objective", read_objective);
   if (r.has("search")) in("search", read_search);
@@ -264,6 +311,36 @@ std::string builtin_task_text(std::string_view name) {
   return file ? std::string(file->data, file->size) : std::string();
 }
 
+namespace {
+
+std::string shape_text(const Matrix& m) {
+  return m.empty() && m.rows == 0 ? std::string("none") : fmt::format("{} x {}", m.rows, m.cols);
+}
+
+// The circuit carries the projection the task maps through, of its shape, and no other.
+void check_circuit_projection(const Task& task, const Circuit& circuit, const Environment& env) {
+  const Projection want = projection_shape(task, env);
+  const Projection& have = circuit.projection();
+  if (!task.projection.used() && !have.empty())
+    throw Error(fmt::format(
+        "task {}: the circuit has a projection (input {}, output {}), but the task maps its "
+        "channels directly",
+        task.name, shape_text(have.input), shape_text(have.output)));
+  if (task.projection.used() && have.empty())
+    throw Error(fmt::format(
+        "task {}: the task maps through a projection (input {}, output {}) that the circuit "
+        "does not have: train one (ncp train draws it), or load a circuit that carries it (a "
+        ".ncp 'projection' section, or a .projection file beside a .bnn)",
+        task.name, shape_text(want.input), shape_text(want.output)));
+  for (const auto& [w, h, which] : {std::tuple{&want.input, &have.input, "input"},
+                                    std::tuple{&want.output, &have.output, "output"}})
+    if (w->rows != h->rows || w->cols != h->cols)
+      throw Error(fmt::format("task {}: the {} projection must be {}, the circuit's is {}",
+                              task.name, which, shape_text(*w), shape_text(*h)));
+}
+
+}  // namespace
+
 Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env) {
   const auto neuron = [&](const std::string& name) {
     if (auto i = circuit.find(name)) return *i;
@@ -276,6 +353,7 @@ Interface make_interface(const Task& task, const Circuit& circuit, const Environ
   for (const auto& s : task.sensory) {
     SensoryChannel c;
     c.observation = s.observation;
+    c.projected = s.projected;
     c.transform = s.transform;
     c.positive = neuron(s.positive);
     c.negative = s.negative.empty() ? -1 : neuron(s.negative);
@@ -289,12 +367,30 @@ Interface make_interface(const Task& task, const Circuit& circuit, const Environ
                    m.lower, m.upper};
     motor.push_back(c);
   }
+  check_circuit_projection(task, circuit, env);
   try {
     return Interface(std::move(sensory), std::move(motor), task.mapping, env.observation_size(),
-                     env.action_size());
+                     env.action_size(), circuit.projection());
   } catch (const Error& e) {
     throw Error(fmt::format("task {}: {}", task.name, e.what()));
   }
+}
+
+Projection projection_shape(const Task& task, const Environment& env) {
+  Projection p;
+  if (task.projection.inputs > 0) p.input = {env.observation_size(), task.projection.inputs, {}};
+  if (task.projection.outputs > 0) p.output = {task.projection.outputs, env.action_size(), {}};
+  return p;
+}
+
+Circuit with_task_projection(const Task& task, const Circuit& circuit, const Environment& env) {
+  if (!task.projection.used() || !circuit.projection().empty()) return circuit;
+  Projection p = projection_shape(task, env);
+  for (Matrix* m : {&p.input, &p.output})
+    m->values.assign(static_cast<std::size_t>(m->rows) * m->cols, 0.0);
+  Circuit out = circuit;
+  out.set_projection(std::move(p));
+  return out;
 }
 
 Circuit load_task_circuit(const Task& task) {

@@ -49,7 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::check(state.theta.size() == layout.size(), "theta of the wrong size");
   for (std::size_t i = 0; i < layout.size(); ++i)
     fuzz::check(layout[i].bounds.contains(state.theta[i]), "theta out of bounds");
-  for (int k = 0; k < kParameterKinds; ++k)
+  for (int k = 0; k < kScheduledKinds; ++k)
     fuzz::check(state.counts[k] >= 0 && state.counts[k] <= std::max(task.search.schedule[k].cap,
                                                                     task.search.schedule[k].start),
                 "counts out of range");

@@ -43,7 +43,7 @@ inline void check_task(const Task& t) {
         "search counts");
   check_finite(s.restart_min_gain, "search.restart_min_gain");
   check(s.restart_min_gain >= 0 && s.restart_min_gain <= 1, "search.restart_min_gain range");
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& sched = s.schedule[k];
     check_finite(sched.std_low, "search.KIND.std_low");
     check_finite(sched.std_high, "search.KIND.std_high");

@@ -32,7 +32,7 @@ TEST(ObjectiveEstimate, MeanOfTheWorstK) {
 int check_count_rules(const Task& task, int iterations) {
   RandomSearchAgent agent(task, load_circuit("tw"), {}, 7, 0);
   const auto& s = agent.state();
-  for (int k = 0; k < kParameterKinds; ++k) EXPECT_EQ(s.counts[k], task.search.schedule[k].start);
+  for (int k = 0; k < kScheduledKinds; ++k) EXPECT_EQ(s.counts[k], task.search.schedule[k].start);
   EXPECT_NE(s.theta, load_circuit("tw").parameters());  // symmetry broken
   int accepted = 0, reevaluated = 0, wrapped = 0;
   for (int i = 0; i < iterations; ++i) {
@@ -43,7 +43,7 @@ int check_count_rules(const Task& task, int iterations) {
     const bool reevaluate = !accept && s.stall == 0;
     accepted += accept;
     reevaluated += reevaluate;
-    for (int k = 0; k < kParameterKinds; ++k) {
+    for (int k = 0; k < kScheduledKinds; ++k) {
       const auto& sched = task.search.schedule[k];
       const bool past_cap = counts[k] + 1 > sched.cap;
       const int raised = !past_cap             ? counts[k] + 1

@@ -60,7 +60,7 @@ TEST(Task, MountainCarHasItsScriptsPerturbationSchedule) {
   // Every other task keeps the pendulum's schedule (search.md).
   const Task pendulum = load_task("invpend-roboschool");
   const SearchSettings defaults;
-  for (int k = 0; k < kParameterKinds; ++k) {
+  for (int k = 0; k < kScheduledKinds; ++k) {
     EXPECT_EQ(pendulum.search.schedule[k].start, defaults.schedule[k].start) << k;
     EXPECT_EQ(pendulum.search.schedule[k].cap, defaults.schedule[k].cap) << k;
     EXPECT_EQ(pendulum.search.schedule[k].std_high, defaults.schedule[k].std_high) << k;
