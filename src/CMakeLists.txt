@@ -15,6 +15,7 @@ set(ncp_sources
   engine/kernels_scalar.cpp
   # env: the environments, their registry and pool, the embedded data
   env/embedded_data.cpp
+  env/half_cheetah.cpp
   env/inverted_pendulum.cpp
   env/mountain_car.cpp
   env/mujoco_model.cpp

@@ -25,6 +25,7 @@ set(ncp_unit_test_sources
   unit/test_early_rejection.cpp
   unit/test_engine.cpp
   unit/test_env_cartpole_rllab.cpp
+  unit/test_env_half_cheetah.cpp
   unit/test_env_invpend_roboschool.cpp
   unit/test_env_invpend_v5.cpp
   unit/test_env_mountaincar_rllab.cpp

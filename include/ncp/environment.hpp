@@ -25,6 +25,7 @@ enum class Scene {
   gym_mountain_car,     // a car on y = 0.45 sin(3 x) + 0.55; observations x, v
   rllab_mountain_car,   // a car on y = 1 - cos(pi x / 2); observations x, v
   rover,                // a vehicle in the plane; observations x, y, heading; landmarks()
+  half_cheetah,         // planar runner; observations rootz, rooty, 6 joint angles, 9 velocities
 };
 
 struct StepResult {

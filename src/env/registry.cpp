@@ -3,6 +3,7 @@
 #include <array>
 #include <functional>
 
+#include "env/half_cheetah.hpp"
 #include "env/inverted_pendulum.hpp"
 #include "env/mountain_car.hpp"
 #include "env/parking.hpp"
@@ -36,6 +37,12 @@ const auto& registry() {
       Entry{{"CartPole-rllab", "rllab cart-pole balancing on Box2D"}, &make<env::CartPoleRllab>},
       Entry{{"Parking", "the paper's rover parking simulator (float32, deterministic)"},
             &make<env::Parking>},
+      Entry{{"HalfCheetah-v5", "Gymnasium HalfCheetah-v5 on MuJoCo"}, &make<env::HalfCheetah>},
+      // Gym's v2 is the same environment (model, reward, reset, observation): an alias.
+      Entry{{"HalfCheetah-v2", "Gym HalfCheetah-v2: an alias of HalfCheetah-v5 (identical)"},
+            []() -> std::unique_ptr<Environment> {
+              return std::make_unique<env::HalfCheetah>("HalfCheetah-v2");
+            }},
   };
   return entries;
 }

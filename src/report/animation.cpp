@@ -130,6 +130,7 @@ SceneSetup setup_for(Scene scene, const Environment& env, const Trace& trace,
                           gnuplot_string(checkpoints_file.filename()),
                           gnuplot_string(path_file.filename()))};
     }
+    case Scene::half_cheetah:  // not drawn (yet): see drawn()
     case Scene::none:
       break;
   }
@@ -168,10 +169,16 @@ std::string frame(Scene scene, const Trace& trace, int t) {
              caption(trace, t,
                      fmt::format("t {:.1f} s  heading {:+.2f}", 0.1 * trace.steps[t], theta));
     }
+    case Scene::half_cheetah:  // not drawn (yet): see drawn()
     case Scene::none:
       break;
   }
   return {};
+}
+
+// The cheetah names its scene (its observation layout) but has no drawing yet.
+bool drawn(Scene scene) {
+  return scene != Scene::none && scene != Scene::half_cheetah;
 }
 
 // The environment, if it is a built-in one (an environment written in Python is not).
@@ -187,14 +194,14 @@ std::unique_ptr<Environment> built_in(std::string_view environment) {
 
 bool has_scene(std::string_view environment) {
   const auto env = built_in(environment);
-  return env && env->scene() != Scene::none;
+  return env && drawn(env->scene());
 }
 
 Animation animate_episode(const Tools& tools, const Trace& trace, const Task& task,
                           const fs::path& stem, int max_frames) {
   const auto env = built_in(task.environment);
   const Scene scene = env ? env->scene() : Scene::none;
-  if (scene == Scene::none)
+  if (!drawn(scene))
     throw Error(
         fmt::format("no animation scene for environment '{}' (the built-in environments name "
                     "their scenes: the pendulums, cart-pole, both mountain cars, parking)",
