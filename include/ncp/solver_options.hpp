@@ -13,9 +13,10 @@ enum class GapJunctionMode {
 inline constexpr int kMaxUnfolds = 10000;
 
 // The arithmetic of the fast engine (`model.precision`). The reference ncp::Solver always
-// computes in double, the C export (ncp/export.hpp) in float32 of its own. float32: the synapses and sums in 32-bit floats (twice the
-// SIMD lanes), each step's change added to potentials kept in double (docs/performance.md
-// gives the measured difference from the reference); float64: double throughout.
+// computes in double, the C export (ncp/export.hpp) in float32 of its own. float32: the synapses
+// and sums in 32-bit floats (twice the SIMD lanes), each step's change added to potentials kept in
+// double (docs/performance.md gives the measured difference from the reference); float64: double
+// throughout.
 enum class Precision { float32, float64 };
 
 struct SolverOptions {

@@ -339,5 +339,44 @@ TEST(ProjectedTask, ResumingGivesTheUninterruptedRun) {
   EXPECT_EQ(best.projection(), resumed.agents[resumed.best_agent].circuit.projection());
 }
 
+// The release's HalfCheetah circuit with its projection (tasks.md): it runs the cheetah
+// forward, the same seed gives the same return, and the reference solver agrees.
+TEST(HalfCheetahTask, TheReleasesCircuitRunsForward) {
+  const Task task = load_task("halfcheetah");
+  const Circuit circuit = load_circuit(test::reference("halfcheetah_tw_optimized.bnn").string());
+  const Evaluator evaluator(task, circuit);
+  const auto seeds = episode_seeds(1, 4);
+  const auto results = evaluator.episodes(seeds);
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    EXPECT_EQ(results[i].steps, 1000);
+    EXPECT_GT(results[i].environment_return, 2500) << i;  // measured: 3064 +- 38 over 100
+    EXPECT_EQ(results[i].environment_return, evaluator.episode(seeds[i]).environment_return);
+  }
+  // float64 engine against the scalar reference solver: the chaotic body amplifies the last
+  // bits, so the same episode agrees in return only approximately.
+  const Task exact =
+      load_task("halfcheetah", std::vector<std::string>{"model.precision=\"float64\""});
+  const Evaluator reference(exact, circuit);
+  EXPECT_NEAR(reference.reference_episode(seeds[0]).environment_return,
+              reference.episode(seeds[0]).environment_return, 100.0);
+}
+
+TEST(HalfCheetahTask, ShortTrainingFromTheUntrainedCircuitImproves) {
+  const Task task = load_task(
+      "halfcheetah",
+      std::vector<std::string>{"horizon=100", "objective.rollouts=4", "objective.filter=2",
+                               "search.eval_interval=10", "search.eval_episodes=2"});
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 2, 0);
+  EXPECT_EQ(agent.circuit().projection().input.rows, 17);
+  EXPECT_EQ(agent.circuit().projection().output.cols, 6);
+  const double start = agent.state().objective;
+  double best = start;
+  for (int i = 0; i < 30; ++i) {
+    agent.iterate();
+    best = std::max(best, agent.state().objective);
+  }
+  EXPECT_GT(best, start);
+}
+
 }  // namespace
 }  // namespace ncp
