@@ -35,6 +35,7 @@ set(ncp_sources
   # report: analysis, figures, traces, `ncp reproduce`
   report/analysis.cpp
   report/animation.cpp
+  report/cheetah_pose.cpp
   report/circuit_figures.cpp
   report/figures.cpp
   report/html.cpp

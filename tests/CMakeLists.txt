@@ -21,6 +21,7 @@ target_compile_definitions(ncp_test_support PUBLIC
 
 set(ncp_unit_test_sources
   unit/test_atomic_write.cpp
+  unit/test_cheetah_pose.cpp
   unit/test_circuit_io.cpp
   unit/test_early_rejection.cpp
   unit/test_engine.cpp

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/environment.hpp"
 #include "ncp/error.hpp"
+#include "report/cheetah_pose.hpp"
 #include "report/tools.hpp"
 
 namespace ncp::report {
@@ -27,6 +29,8 @@ double step_seconds(Scene scene) {
       return 0.05;
     case Scene::rover:
       return 0.1;
+    case Scene::half_cheetah:
+      return 0.05;
     default:
       return 0.02;  // Gym's mountain car has no time unit; 50 steps per second
   }
@@ -61,6 +65,25 @@ std::string pendulum_frame(double x, double theta, double theta_sign, double pol
 std::string car_frame(double x, double y, double size) {
   return fmt::format("set object 1 circle at {},{} size {} fc rgb '#1f77b4' fs solid front\n", x,
                      y + size, size);
+}
+
+// The cheetah's eight capsules and a camera that follows it (the x axis's labels show its
+// speed). Its x is not observed: the observed forward velocity (obs[8]) summed over
+// the steps so far, times the 0.05 s step, which is close to but not exactly the body's x.
+std::string cheetah_frame(const Trace& trace, int t) {
+  double x = 0;
+  for (int s = 0; s < t; ++s) x += 0.05 * obs(trace, s, 8);
+  std::vector<double> pose(8);
+  for (int i = 0; i < 8; ++i) pose[i] = obs(trace, t, i);
+  std::string out = fmt::format("set xrange [{}:{}]\n", x - 2, x + 2);
+  const auto segments = cheetah_segments(x, pose);
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const auto& g = segments[i];
+    const char* colour = i < 2 ? "#1f77b4" : (i < 5 ? "#d62728" : "#2ca02c");  // body, back, front
+    out += fmt::format("set arrow {} from {},{} to {},{} nohead lw 6 lc rgb '{}' front\n", i + 1,
+                       g.x0, g.z0, g.x1, g.z1, colour);
+  }
+  return out + caption(trace, t, fmt::format("x {:+.2f} m  v {:+.2f} m/s", x, obs(trace, t, 8)));
 }
 
 // The static part of the scene and the plot command drawn on every frame.
@@ -130,7 +153,11 @@ SceneSetup setup_for(Scene scene, const Environment& env, const Trace& trace,
                           gnuplot_string(checkpoints_file.filename()),
                           gnuplot_string(path_file.filename()))};
     }
-    case Scene::half_cheetah:  // not drawn (yet): see drawn()
+    case Scene::half_cheetah:
+      return {
+          "set yrange [-0.3:1.5]\nset size ratio -1\nunset ytics\n"
+          "set xlabel 'x [m], summed from the observed velocity'\n",
+          "plot 0 with lines lw 2 lc rgb 'gray' notitle\n"};
     case Scene::none:
       break;
   }
@@ -169,16 +196,16 @@ std::string frame(Scene scene, const Trace& trace, int t) {
              caption(trace, t,
                      fmt::format("t {:.1f} s  heading {:+.2f}", 0.1 * trace.steps[t], theta));
     }
-    case Scene::half_cheetah:  // not drawn (yet): see drawn()
+    case Scene::half_cheetah:
+      return cheetah_frame(trace, t);
     case Scene::none:
       break;
   }
   return {};
 }
 
-// The cheetah names its scene (its observation layout) but has no drawing yet.
 bool drawn(Scene scene) {
-  return scene != Scene::none && scene != Scene::half_cheetah;
+  return scene != Scene::none;
 }
 
 // The environment, if it is a built-in one (an environment written in Python is not).
@@ -202,10 +229,10 @@ Animation animate_episode(const Tools& tools, const Trace& trace, const Task& ta
   const auto env = built_in(task.environment);
   const Scene scene = env ? env->scene() : Scene::none;
   if (!drawn(scene))
-    throw Error(
-        fmt::format("no animation scene for environment '{}' (the built-in environments name "
-                    "their scenes: the pendulums, cart-pole, both mountain cars, parking)",
-                    task.environment));
+    throw Error(fmt::format(
+        "no animation scene for environment '{}' (the built-in environments name "
+        "their scenes: the pendulums, cart-pole, both mountain cars, parking, the cheetah)",
+        task.environment));
   tools.require_gnuplot();
   if (trace.size() == 0) throw Error("cannot animate an empty trace");
   const int stride = std::max(1, (trace.size() + max_frames - 1) / std::max(1, max_frames));

@@ -128,6 +128,13 @@ TEST(CliPlot, DrawsUserFigures) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_gif(dir / "e.gif", 10);
 
+  // The cheetah, with the release's circuit and its projection (read beside the .bnn).
+  r = test::run_cli("plot episode halfcheetah --circuit " +
+                    test::reference("halfcheetah_tw_optimized.bnn").string() +
+                    " --frames 12 --out " + (dir / "cheetah").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_gif(dir / "cheetah.gif", 10);
+
   // A trace recorded with another circuit is refused with a clear message.
   r = test::run_cli("plot activity parking --trace " + (dir / "trace.csv").string() + " --out " +
                     (dir / "x").string());
