@@ -146,3 +146,29 @@ def test_file_errors_are_ncp_errors(tmp_path):
     bad.write_text("size 2\nfrobnicate 1 2\n")
     with pytest.raises(ncp.Error, match="bad.bnn:2"):
         ncp.load_circuit(str(bad))
+
+
+def test_projections_as_2d_arrays(reference, tmp_path):
+    c = ncp.load_circuit(reference("halfcheetah_tw_optimized.bnn"))  # with its .projection
+    assert c.input_projection.shape == (17, 2) and c.output_projection.shape == (2, 6)
+    assert c.input_projection[0, 0] == -3.6470038953200667
+    assert c.parameters.shape == (11 * 3 + 26 * 2 + 2 + 34 + 12,)
+    assert c.parameter_kinds[-1] == "projection"
+    plain = ncp.tw_circuit()
+    assert plain.input_projection is None and plain.output_projection is None
+    plain.output_projection = np.eye(2, 6)
+    c.save(tmp_path / "c.ncp")
+    back = ncp.load_circuit(tmp_path / "c.ncp")
+    np.testing.assert_array_equal(back.input_projection, c.input_projection)
+    with pytest.raises(ncp.Error, match="expected a 2-D array"):
+        plain.input_projection = [1.0, 2.0]
+    with pytest.raises(ncp.Error, match="outside"):
+        plain.input_projection = np.full((2, 2), np.nan)
+    plain.input_projection = None
+    assert plain.input_projection is None
+
+
+def test_the_release_cheetah_runs_forward_from_python(reference):
+    result = ncp.evaluate("halfcheetah", reference("halfcheetah_tw_optimized.bnn"), episodes=3,
+                          seed=1)
+    assert result.mean > 2500
