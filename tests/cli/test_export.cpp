@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "ncp/error.hpp"
+#include "ncp/circuit_io.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
 
@@ -145,10 +146,20 @@ void expect_same_outputs(const Table& simulated, const Table& exported,
     testing::Test::RecordProperty(what + "." + simulated.header[c], std::to_string(worst[c]));
 }
 
-// Largest |bound| of each action's motor channels.
-std::vector<double> action_bounds(const std::string& task_name) {
+// Largest |bound| of each action's motor channels; through an output projection, the most
+// each action can reach: the sum over outputs of |bound x entry|.
+std::vector<double> action_bounds(const std::string& task_name, const std::string& circuit) {
   const auto task = ncp::load_task(task_name);
   std::vector<double> bounds;
+  if (task.projection.outputs > 0) {
+    const ncp::Circuit loaded = ncp::load_circuit(circuit);
+    const auto& out = loaded.projection().output;
+    bounds.assign(out.cols, 0.0);
+    for (const auto& m : task.motor)
+      for (int a = 0; a < out.cols; ++a)
+        bounds[a] += std::max(std::abs(m.lower), std::abs(m.upper)) * std::abs(out.at(m.action, a));
+    return bounds;
+  }
   for (const auto& m : task.motor) {
     if (static_cast<std::size_t>(m.action) >= bounds.size()) bounds.resize(m.action + 1, 0.0);
     bounds[m.action] = std::max({bounds[m.action], std::abs(m.lower), std::abs(m.upper)});
@@ -179,8 +190,8 @@ void check_against_simulate(const Case& c, const std::string& simulate_flags = "
                   dir / "run.log"),
             0)
       << slurp(dir / "run.log");
-  expect_same_outputs(read_csv(dir / "sim.csv"), read_csv(dir / "c.csv"), action_bounds(c.task),
-                      c.name);
+  expect_same_outputs(read_csv(dir / "sim.csv"), read_csv(dir / "c.csv"),
+                      action_bounds(c.task, c.circuit), c.name);
 }
 
 void PrintTo(const Case& c, std::ostream* os) {
@@ -200,7 +211,9 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(
         Case{"mountaincar-gym", reference("mountaincar_gym_tw_optimized.bnn"), "mountaincar", ""},
         Case{"invpend-roboschool", reference("invpend_roboschool_tw_optimized.bnn"), "invpend", ""},
-        Case{"parking", reference("parking_tw_13neurons.bnn"), "parking", ""}),
+        Case{"parking", reference("parking_tw_13neurons.bnn"), "parking", ""},
+        // Both projections, the release's (its .projection beside the .bnn).
+        Case{"halfcheetah", reference("halfcheetah_tw_optimized.bnn"), "halfcheetah", ""}),
     [](const testing::TestParamInfo<Case>& param) { return param.param.name; });
 
 // The readings of the model that the reference circuits do not exercise.
