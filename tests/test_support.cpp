@@ -56,7 +56,7 @@ CommandResult run_cli(const std::string& args) {
   return {code, slurp(out), slurp(err)};
 }
 
-Task small_task(std::vector<std::string> extra) {
+std::vector<std::string> small_settings(std::vector<std::string> extra) {
   std::vector<std::string> set{"horizon=150",
                                "objective.rollouts=6",
                                "objective.filter=3",
@@ -67,7 +67,11 @@ Task small_task(std::vector<std::string> extra) {
                                "sensory[1].bound=0.05",
                                "search.method=paper"};
   set.insert(set.end(), extra.begin(), extra.end());
-  return load_task("mountaincar-gym", set);
+  return set;
+}
+
+Task small_task(std::vector<std::string> extra) {
+  return load_task("mountaincar-gym", small_settings(std::move(extra)));
 }
 
 }  // namespace ncp::test

@@ -51,6 +51,8 @@ CommandResult run_cli(const std::string& args);
 // A small budget on the real mountain car: short episodes, few rollouts; Algorithm 1 exactly.
 // `extra` settings (KEY=VALUE, as `--set` takes them) are appended to these.
 Task small_task(std::vector<std::string> extra = {});
+// Those settings (for a task written like mountaincar-gym), then `extra`.
+std::vector<std::string> small_settings(std::vector<std::string> extra = {});
 
 // A test environment of mountain car's shape (2 observations and 1 action, each in [-1, 1]),
 // without a time limit of its own; tests write reset() and step().

@@ -95,7 +95,9 @@ std::vector<std::string> builtin_task_names();
 std::string builtin_task_text(std::string_view name);  // empty if unknown
 
 // Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron, and
-// when the circuit's projection is missing or has another shape than the task's.
+// when the circuit's projection is missing or has another shape than the task's. A circuit
+// with none of the task's neuron names (a generated wiring) gets the channels on its sensory
+// and motor neurons in index order, a pair per two-sided channel.
 Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env);
 // The shape of the projection `task` maps through on `env` (empty matrices with their sizes).
 Projection projection_shape(const Task& task, const Environment& env);

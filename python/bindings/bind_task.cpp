@@ -10,6 +10,7 @@ namespace {
 py::dict sensory_dict(const SensorySpec& s) {
   py::dict d;
   d["observation"] = s.observation;
+  d["projected"] = s.projected;  // `observation` is then a column of the input projection
   d["transform"] = s.transform == InputTransform::arcsin ? "arcsin" : "identity";
   d["positive"] = s.positive;
   d["negative"] = s.negative.empty() ? py::object(py::none()) : py::str(s.negative);
@@ -21,6 +22,7 @@ py::dict sensory_dict(const SensorySpec& s) {
 py::dict motor_dict(const MotorSpec& s) {
   py::dict d;
   d["action"] = s.action;
+  d["projected"] = s.projected;  // `action` is then a row of the output projection
   d["positive"] = s.positive;
   d["negative"] = s.negative.empty() ? py::object(py::none()) : py::str(s.negative);
   d["lower"] = s.lower;
@@ -56,6 +58,15 @@ void bind_task(py::module_& m) {
                                for (const auto& s : t.motor) out.append(motor_dict(s));
                                return out;
                              })
+      .def_property_readonly(
+          "projection",
+          [](const Task& t) {
+            py::dict d;
+            d["inputs"] = t.projection.inputs;
+            d["outputs"] = t.projection.outputs;
+            return d;
+          },
+          "Sizes of the learned projections the channels go through (0: none)")
       .def_property_readonly("rollouts", [](const Task& t) { return t.objective.rollouts; })
       .def_property_readonly("filter", [](const Task& t) { return t.objective.filter; })
       .def_property_readonly("iterations", [](const Task& t) { return t.search.iterations; })

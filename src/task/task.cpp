@@ -341,32 +341,84 @@ void check_circuit_projection(const Task& task, const Circuit& circuit, const En
 
 }  // namespace
 
-Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env) {
-  const auto neuron = [&](const std::string& name) {
-    if (auto i = circuit.find(name)) return *i;
+namespace {
+
+// The neurons of a task's channels: by name; or, in a circuit that has none of the task's
+// neuron names (a generated wiring, docs/wiring.md), its sensory and motor neurons in index
+// order, a pair per two-sided channel.
+class ChannelNeurons {
+ public:
+  ChannelNeurons(const Task& task, const Circuit& circuit) : task_(task), circuit_(circuit) {
+    by_position_ = true;
+    const auto known = [&](const std::string& n) { return !n.empty() && circuit.find(n); };
+    for (const auto& c : task.sensory) by_position_ &= !known(c.positive) && !known(c.negative);
+    for (const auto& c : task.motor) by_position_ &= !known(c.positive) && !known(c.negative);
+    sensory_ = circuit.neurons_with_role(Role::sensory);
+    motor_ = circuit.neurons_with_role(Role::motor);
+  }
+
+  int sensory(const std::string& name) { return pick(name, sensory_, next_sensory_); }
+  int motor(const std::string& name) { return pick(name, motor_, next_motor_); }
+
+ private:
+  int pick(const std::string& name, const std::vector<int>& in_order, std::size_t& next) {
+    if (name.empty()) return -1;
+    if (!by_position_) return by_name(name);
+    if (next < in_order.size()) return in_order[next++];
+    throw Error(fmt::format(
+        "task {}: the circuit has none of the task's neuron names, so its channels go onto its "
+        "sensory and motor neurons in order, and it has too few: the task needs {} sensory and "
+        "{} motor neurons, the circuit has {} and {}",
+        task_.name, needed(true), needed(false), sensory_.size(), motor_.size()));
+  }
+
+  int by_name(const std::string& name) const {
+    if (auto i = circuit_.find(name)) return *i;
     std::string names;
-    for (const auto& n : circuit.neurons()) names += (names.empty() ? "" : ", ") + n.name;
-    throw Error(
-        fmt::format("task {}: the circuit has no neuron '{}' (it has {})", task.name, name, names));
-  };
+    for (const auto& n : circuit_.neurons()) names += (names.empty() ? "" : ", ") + n.name;
+    throw Error(fmt::format("task {}: the circuit has no neuron '{}' (it has {})", task_.name, name,
+                            names));
+  }
+
+  int needed(bool sensory) const {
+    int count = 0;
+    const auto add = [&](const auto& channels) {
+      for (const auto& c : channels) count += c.negative.empty() ? 1 : 2;
+    };
+    if (sensory)
+      add(task_.sensory);
+    else
+      add(task_.motor);
+    return count;
+  }
+
+  const Task& task_;
+  const Circuit& circuit_;
+  bool by_position_;
+  std::vector<int> sensory_, motor_;
+  std::size_t next_sensory_ = 0, next_motor_ = 0;
+};
+
+}  // namespace
+
+Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env) {
+  ChannelNeurons neurons(task, circuit);
   std::vector<SensoryChannel> sensory;
   for (const auto& s : task.sensory) {
     SensoryChannel c;
     c.observation = s.observation;
     c.projected = s.projected;
     c.transform = s.transform;
-    c.positive = neuron(s.positive);
-    c.negative = s.negative.empty() ? -1 : neuron(s.negative);
+    c.positive = neurons.sensory(s.positive);
+    c.negative = neurons.sensory(s.negative);
     c.lower = s.lower;
     c.upper = s.upper;
     sensory.push_back(c);
   }
   std::vector<MotorChannel> motor;
-  for (const auto& m : task.motor) {
-    MotorChannel c{m.action, neuron(m.positive), m.negative.empty() ? -1 : neuron(m.negative),
-                   m.lower, m.upper};
-    motor.push_back(c);
-  }
+  for (const auto& m : task.motor)
+    motor.push_back(
+        {m.action, neurons.motor(m.positive), neurons.motor(m.negative), m.lower, m.upper});
   check_circuit_projection(task, circuit, env);
   try {
     return Interface(std::move(sensory), std::move(motor), task.mapping, env.observation_size(),

@@ -89,8 +89,14 @@ def test_tasks_and_their_errors(tmp_path):
     assert "mountaincar-gym" in ncp.tasks()
     task = ncp.load_task("mountaincar-gym")
     assert task.environment == "MountainCarContinuous-v0" and task.warmup_step
-    assert task.sensory[1] == {"observation": 1, "transform": "identity", "positive": "ALM",
-                               "negative": "PVD", "lower": -0.02, "upper": 0.02}
+    assert task.sensory[1] == {"observation": 1, "projected": False, "transform": "identity",
+                               "positive": "ALM", "negative": "PVD", "lower": -0.02,
+                               "upper": 0.02}
+    assert task.projection == {"inputs": 0, "outputs": 0}
+    cheetah = ncp.load_task("halfcheetah")
+    assert cheetah.projection == {"inputs": 2, "outputs": 2}
+    assert cheetah.sensory[0]["projected"] and not cheetah.sensory[1]["projected"]
+    assert cheetah.motor[1]["projected"] and cheetah.motor[1]["action"] == 1
     assert ncp.parse_task(ncp.task_text("mountaincar-gym")).name == "mountaincar-gym"
     with pytest.raises(ncp.Error, match="no such task file or built-in task"):
         ncp.load_task("no-such-task")

@@ -144,7 +144,12 @@ def test_bad_options_raise_ncp_errors():
         ncp.train("mountaincar-gym", iterations=1, overrides=dict(SMALL, **{"objective.filter": 9}))
     with pytest.raises(ncp.Error, match="threads must be at least 0"):
         ncp.train("mountaincar-gym", threads=-2)
-    with pytest.raises(ncp.Error, match="the circuit has no neuron 'PLM'"):
+    with pytest.raises(ncp.Error, match="the circuit has no neuron 'AVM'"):
+        c = ncp.Circuit()
+        c.add_neuron("PLM", role="sensory")
+        ncp.train("mountaincar-gym", c, iterations=1, overrides=SMALL)
+    with pytest.raises(ncp.Error, match="the task needs 4 sensory and 2 motor neurons, the "
+                                        "circuit has 1 and 0"):
         c = ncp.Circuit()
         c.add_neuron("X", role="sensory")
         ncp.train("mountaincar-gym", c, iterations=1, overrides=SMALL)

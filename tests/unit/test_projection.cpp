@@ -187,16 +187,7 @@ std::string projected_mountain_car() {
 }
 
 Task projected_task(std::vector<std::string> extra = {}) {
-  std::vector<std::string> set{"horizon=150",
-                               "objective.rollouts=6",
-                               "objective.filter=3",
-                               "search.eval_interval=10",
-                               "search.eval_episodes=4",
-                               "search.stall_limit=5",
-                               "success.episodes=8",
-                               "search.method=paper"};
-  set.insert(set.end(), extra.begin(), extra.end());
-  return parse_task(projected_mountain_car(), "projected.toml", set);
+  return parse_task(projected_mountain_car(), "projected.toml", test::small_settings(extra));
 }
 
 TEST(ProjectedTask, ReadsTheProjectionTable) {

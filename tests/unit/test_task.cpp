@@ -1,9 +1,11 @@
 // Task files: the built-in preset, overrides, and errors naming the file and key.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <functional>
 
+#include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
@@ -217,10 +219,35 @@ TEST(Task, InterfaceResolvesNeuronNames) {
   const Task t = load_task("mountaincar-gym");
   Circuit c;
   Neuron n;
-  n.name = "ONLY";
+  n.name = "PLM";
   c.add_neuron(n);
   const auto env = make_environment(t.environment);
-  EXPECT_THAT(error_of([&] { make_interface(t, c, *env); }), HasSubstr("has no neuron 'PLM'"));
+  EXPECT_THAT(error_of([&] { make_interface(t, c, *env); }), HasSubstr("has no neuron 'AVM'"));
+}
+
+// A circuit with none of the task's names (a generated wiring) takes the channels on its
+// sensory and motor neurons in index order, a pair per two-sided channel.
+TEST(Task, ACircuitWithoutTheTasksNamesIsMappedInOrder) {
+  const Task t = load_task("mountaincar-gym");
+  Circuit c = load_circuit("tw");
+  for (int i = 0; i < c.size(); ++i) c.rename_neuron(i, fmt::format("N{}", i));
+  const auto env = make_environment(t.environment);
+  const Interface io = make_interface(t, c, *env);
+  // TW's sensory neurons in index order: PVD 0, PLM 1, AVM 6, ALM 7; motor FWD 9, REV 10.
+  EXPECT_EQ(io.clamped_neurons(), (std::vector<int>{0, 1, 6, 7}));
+  EXPECT_EQ(io.motor_neurons(), (std::vector<int>{9, 10}));
+  EXPECT_EQ(io.sensory()[1].positive, 6);
+  EXPECT_EQ(io.sensory()[1].negative, 7);
+  // And it trains: the interface is what the evaluator and trainer use.
+  const auto result = Evaluator(t, c).episode(3);
+  EXPECT_GT(result.steps, 0);
+  Circuit small;
+  Neuron s;
+  s.name = "S0";
+  s.role = Role::sensory;
+  small.add_neuron(s);
+  EXPECT_THAT(error_of([&] { make_interface(t, small, *env); }),
+              HasSubstr("the task needs 4 sensory and 2 motor neurons, the circuit has 1 and 0"));
 }
 
 }  // namespace
