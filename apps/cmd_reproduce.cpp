@@ -1,5 +1,4 @@
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 
 #include <memory>
 
@@ -15,15 +14,12 @@ struct ReproduceCliOptions {
   std::vector<std::string> tasks;
   std::string out = "reproduce";
   std::uint64_t seed = 1;
-  int threads = 0;
+  ThreadOption threads;
   std::string reference = "../shared/reference";
 };
 
 int reproduce_command(const ReproduceCliOptions& o) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (o.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  o.threads);
+  const auto limit = o.threads.apply();
   report::ReproduceOptions options;
   options.budget = o.full   ? report::Budget::full
                    : o.tiny ? report::Budget::tiny
@@ -72,8 +68,7 @@ void add_reproduce_command(CLI::App& app, Action& action) {
                       "Report directory (default: reproduce); an interrupted "
                       "run continues where it stopped");
   command->add_option("--seed", o->seed, "Seed of every training run");
-  command->add_option("--threads", o->threads, "Worker threads (0: all cores)")
-      ->check(CLI::Range(0, 4096));
+  o->threads.add_to(*command);
   command->add_option("--reference", o->reference,
                       "Directory of the original release's circuits: parking starts from its "
                       "parking_tw_13neurons.bnn as in the paper when it is there (default: "

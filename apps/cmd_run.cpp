@@ -1,6 +1,5 @@
 #include <fmt/format.h>
 
-#include <tbb/global_control.h>
 #include <algorithm>
 
 #include <memory>
@@ -17,15 +16,12 @@ struct RunOptions {
   TaskOptions task;
   int episodes = 0;  // 0: the task's success.episodes (100; 1 for the deterministic parking)
   std::uint64_t seed = 1;
-  int threads = 0;
+  ThreadOption threads;
   bool json = false;
 };
 
 int run(RunOptions o) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (o.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  o.threads);
+  const auto limit = o.threads.apply();
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   if (o.episodes == 0) o.episodes = std::max(1, task.success.episodes);
@@ -95,8 +91,7 @@ void add_run_command(CLI::App& app, Action& action) {
                    "Number of episodes (default: the task's success.episodes, 100 for most)")
       ->check(CLI::Range(1, 10000000));
   command->add_option("--seed", options->seed, "Seed of the episode seeds");
-  command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
-      ->check(CLI::Range(0, 4096));
+  options->threads.add_to(*command);
   command->add_flag("--json", options->json, "Print one JSON object");
   command->callback([options, &action] { action = [options] { return run(*options); }; });
 }

@@ -1,5 +1,4 @@
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -31,7 +30,7 @@ struct TrainCliOptions {
   TaskOptions task;
   int agents = 0;
   int iterations = -1;
-  int threads = 0;
+  ThreadOption threads;
   std::uint64_t seed = 1;
   std::string out;
   bool resume = false;
@@ -178,10 +177,7 @@ struct Session {
 #endif
 
 int train_command(TrainCliOptions& o, const Session* session) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (o.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  o.threads);
+  const auto limit = o.threads.apply();
   if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
@@ -272,8 +268,7 @@ void add_train_command(CLI::App& app, Action& action) {
       ->add_option("--iterations", options->iterations,
                    "Iterations per agent (default: the task's)")
       ->check(CLI::Range(0, 100000000));
-  command->add_option("--threads", options->threads, "Worker threads (0: all cores)")
-      ->check(CLI::Range(0, 4096));
+  options->threads.add_to(*command);
   command->add_option("--seed", options->seed, "Seed of the run");
   command->add_option("--out", options->out,
                       "Directory for circuits, curves, checkpoints, summary (default: "

@@ -1,8 +1,10 @@
 #pragma once
 // The `ncp` subcommands. Each registers its options on the CLI11 app and runs when chosen.
+#include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,14 @@ struct TaskOptions {
   void add_to(CLI::App& command);
   Task load_task() const;
   Circuit load_circuit(const Task& task) const;
+};
+
+// --threads N: at most N worker threads while the command runs (0: every core).
+struct ThreadOption {
+  int threads = 0;
+  void add_to(CLI::App& command);
+  // The limit, held for as long as the returned object lives (none for 0).
+  std::unique_ptr<tbb::global_control> apply() const;
 };
 
 void add_run_command(CLI::App& app, Action& action);

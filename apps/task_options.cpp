@@ -1,3 +1,4 @@
+// What several commands share: the TASK/--circuit/--set options and --threads.
 #include "commands.hpp"
 #include "ncp/circuit_io.hpp"
 
@@ -21,6 +22,17 @@ Task TaskOptions::load_task() const {
 
 Circuit TaskOptions::load_circuit(const Task& t) const {
   return load_circuit_for_task(t, circuit);
+}
+
+void ThreadOption::add_to(CLI::App& command) {
+  command.add_option("--threads", threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0, 4096));
+}
+
+std::unique_ptr<tbb::global_control> ThreadOption::apply() const {
+  if (threads == 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               threads);
 }
 
 }  // namespace ncp::cli
