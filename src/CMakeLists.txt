@@ -4,9 +4,10 @@
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
   ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models)
 set(ncp_sources
-  # circuit: the Circuit type and its .ncp/.bnn readers and writers
+  # circuit: the Circuit type, its .ncp/.bnn readers and writers, the wiring generators
   circuit/circuit.cpp
   circuit/circuit_io.cpp
+  circuit/generate.cpp
   # engine: the compiled circuit and its SIMD kernels (options below)
   engine/compile_registers.cpp
   engine/engine.cpp

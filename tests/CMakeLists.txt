@@ -35,6 +35,7 @@ set(ncp_unit_test_sources
   unit/test_environment_pool.cpp
   unit/test_export_text.cpp
   unit/test_fuzz_findings.cpp
+  unit/test_generate.cpp
   unit/test_input_limits.cpp
   unit/test_integer_fields.cpp
   unit/test_interface.cpp

@@ -9,6 +9,7 @@
 #include <map>
 #include <system_error>
 
+#include "circuit/tw_neurons.hpp"
 #include "ncp/error.hpp"
 #include "util/embedded.hpp"
 #include "util/text.hpp"
@@ -107,21 +108,7 @@ std::string format_matrix_rows(const Matrix& m) {
 
 // --- the original .bnn format ----------------------------------------------------------
 
-struct TwNeuron {
-  std::string_view name;
-  Role role;
-};
-constexpr std::array<TwNeuron, 11> kTwNeurons{{{"PVD", Role::sensory},
-                                               {"PLM", Role::sensory},
-                                               {"AVA", Role::command},
-                                               {"AVD", Role::inter},
-                                               {"PVC", Role::inter},
-                                               {"AVB", Role::command},
-                                               {"AVM", Role::sensory},
-                                               {"ALM", Role::sensory},
-                                               {"DVA", Role::inter},
-                                               {"FWD", Role::motor},
-                                               {"REV", Role::motor}}};
+using detail::kTwNeurons;
 
 struct BnnSynapse {
   Synapse synapse;

@@ -112,5 +112,43 @@ TEST(CliCircuit, ShowAndConvert) {
   EXPECT_THAT(template_text.out, HasSubstr("[objective]"));
 }
 
+TEST(CliCircuit, GenerateWritesACircuitThatLoads) {
+  test::TempDir dir;
+  const auto out = (dir / "random.ncp").string();
+  const auto r = test::run_cli("circuit generate random --seed 3 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("11 neurons (4 sensory, 3 inter, 2 command, 2 motor), 28 synapses"));
+  const Circuit c = load_circuit(out);
+  EXPECT_EQ(c.size(), 11);
+  EXPECT_EQ(c.synapses().size(), 28u);
+  EXPECT_EQ(c.neurons()[1].name, "PLM");  // TW-sized: the TW names, so TW's tasks map onto it
+  const auto again = (dir / "again.ncp").string();
+  ASSERT_EQ(test::run_cli("circuit generate random --seed 3 --out " + again).exit_code, 0);
+  EXPECT_EQ(test::slurp(out), test::slurp(again));
+  const auto ncp = test::run_cli(
+      "circuit generate ncp --sensory 6 --inter 5 --command 4 "
+      "--motor 2 --sensory-fanout 3 --out " +
+      (dir / "ncp.ncp").string());
+  ASSERT_EQ(ncp.exit_code, 0) << ncp.err;
+  EXPECT_EQ(load_circuit((dir / "ncp.ncp").string()).neurons()[0].name, "S0");
+}
+
+TEST(CliCircuit, GenerateRefusesBadInputWithOneMessage) {
+  test::TempDir dir;
+  const auto out = (dir / "x.ncp").string();
+  const auto fanout =
+      test::run_cli("circuit generate ncp --inter 3 --sensory-fanout 4 --out " + out);
+  EXPECT_NE(fanout.exit_code, 0);
+  EXPECT_EQ(fanout.err,
+            "ncp: error: the sensory fan-out 4 is larger than the 3 inter neurons it picks from\n");
+  const auto kind = test::run_cli("circuit generate lattice --out " + out);
+  EXPECT_NE(kind.exit_code, 0);
+  EXPECT_THAT(kind.err, HasSubstr("lattice"));
+  const auto foreign = test::run_cli("circuit generate full --synapses 3 --out " + out);
+  EXPECT_NE(foreign.exit_code, 0);
+  EXPECT_THAT(foreign.err, HasSubstr("--synapses does not apply to KIND full"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace ncp
