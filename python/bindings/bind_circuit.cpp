@@ -12,6 +12,7 @@
 #include "ncp/circuit.hpp"
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
+#include "ncp/generate.hpp"
 
 namespace ncp::python {
 namespace {
@@ -236,6 +237,72 @@ void bind_projection(py::class_<Circuit>& c) {
           "projected outputs x actions, or None");
 }
 
+NeuronNaming naming(bool generic_names) {
+  return generic_names ? NeuronNaming::generic : NeuronNaming::tw_when_tw_sized;
+}
+
+// The wiring generators (docs/wiring.md), as `ncp circuit generate` takes them.
+void bind_generators(py::module_& m) {
+  m.def(
+      "generate_ncp",
+      [](int sensory, int inter, int command, int motor, int sensory_fanout, int inter_fanout,
+         int recurrent, int motor_fanin, std::uint64_t seed, bool generic_names) {
+        NcpWiringOptions o;
+        o.sizes = {sensory, inter, command, motor};
+        o.sensory_fanout = sensory_fanout;
+        o.inter_fanout = inter_fanout;
+        o.recurrent_command_synapses = recurrent;
+        o.motor_fanin = motor_fanin;
+        o.naming = naming(generic_names);
+        return generate_ncp_wiring(o, seed);
+      },
+      py::arg("sensory") = 4, py::arg("inter") = 3, py::arg("command") = 2, py::arg("motor") = 2,
+      py::arg("sensory_fanout") = 2, py::arg("inter_fanout") = 2, py::arg("recurrent") = 2,
+      py::arg("motor_fanin") = 2, py::arg("seed") = 1, py::arg("generic_names") = false,
+      "A layered neural circuit policy (ncps' NCP wiring)");
+  m.def(
+      "generate_auto_ncp",
+      [](int units, int motor, int sensory, double sparsity, std::uint64_t seed,
+         bool generic_names) {
+        AutoNcpOptions o;
+        o.units = units;
+        o.motor = motor;
+        o.sensory = sensory;
+        o.sparsity = sparsity;
+        o.naming = naming(generic_names);
+        return generate_auto_ncp(o, seed);
+      },
+      py::arg("units") = 7, py::arg("motor") = 2, py::arg("sensory") = 4, py::arg("sparsity") = 0.5,
+      py::arg("seed") = 1, py::arg("generic_names") = false,
+      "An NCP sized by ncps' AutoNCP from its units and motor neurons");
+  m.def(
+      "generate_random_circuit",
+      [](int sensory, int inter, int command, int motor, int synapses, std::uint64_t seed,
+         bool generic_names) {
+        RandomCircuitOptions o;
+        o.sizes = {sensory, inter, command, motor};
+        o.synapses = synapses;
+        o.naming = naming(generic_names);
+        return generate_random_circuit(o, seed);
+      },
+      py::arg("sensory") = 4, py::arg("inter") = 3, py::arg("command") = 2, py::arg("motor") = 2,
+      py::arg("synapses") = 28, py::arg("seed") = 1, py::arg("generic_names") = false,
+      "The original release's random circuit (TW's size by default)");
+  m.def(
+      "generate_full_circuit",
+      [](int sensory, int inter, int command, int motor, bool self_connections, std::uint64_t seed,
+         bool generic_names) {
+        FullCircuitOptions o;
+        o.sizes = {sensory, inter, command, motor};
+        o.self_connections = self_connections;
+        o.naming = naming(generic_names);
+        return generate_full_circuit(o, seed);
+      },
+      py::arg("sensory") = 4, py::arg("inter") = 3, py::arg("command") = 2, py::arg("motor") = 2,
+      py::arg("self_connections") = false, py::arg("seed") = 1, py::arg("generic_names") = false,
+      "Every non-sensory neuron with a synapse from every other neuron");
+}
+
 }  // namespace
 
 void bind_circuit(py::module_& m) {
@@ -256,6 +323,7 @@ void bind_circuit(py::module_& m) {
   bind_wiring(c);
   bind_parameters(c);
   bind_projection(c);
+  bind_generators(m);
 }
 
 }  // namespace ncp::python

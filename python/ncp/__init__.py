@@ -25,6 +25,10 @@ from ._ncp import (  # noqa: F401  (re-exported)
     TrainResult,
     environments,
     episode_seeds,
+    generate_auto_ncp,
+    generate_full_circuit,
+    generate_ncp,
+    generate_random_circuit,
     make,
     task_text,
     tasks,
@@ -35,7 +39,8 @@ from .spaces import Box
 __all__ = [
     "AgentResult", "Box", "Circuit", "Env", "Error", "Evaluation", "MeanStd", "Neuron", "Policy",
     "Progress", "ReturnStats", "Synapse", "Task", "TrainResult", "environments", "episode_seeds",
-    "evaluate", "load_circuit", "load_task", "make", "parse_task", "spaces", "task_text", "tasks",
+    "evaluate", "generate_auto_ncp", "generate_full_circuit", "generate_ncp",
+    "generate_random_circuit", "load_circuit", "load_task", "make", "parse_task", "spaces", "task_text", "tasks",
     "trace", "train", "tw_circuit",
 ]
 

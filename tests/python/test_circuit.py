@@ -172,3 +172,21 @@ def test_the_release_cheetah_runs_forward_from_python(reference):
     result = ncp.evaluate("halfcheetah", reference("halfcheetah_tw_optimized.bnn"), episodes=3,
                           seed=1)
     assert result.mean > 2500
+
+
+def test_wiring_generators_match_the_cli(cli, tmp_path):
+    import subprocess
+    subprocess.run([cli, "circuit", "generate", "auto", "--units", "19", "--motor", "2",
+                    "--seed", "3", "--out", str(tmp_path / "a.ncp")], check=True,
+                   capture_output=True)
+    assert ncp.generate_auto_ncp(units=19, motor=2, seed=3) == ncp.load_circuit(tmp_path / "a.ncp")
+    random = ncp.generate_random_circuit(seed=2)
+    assert len(random) == 11 and len(random.synapses) == 28
+    assert random.neuron_names == ncp.tw_circuit().neuron_names
+    assert ncp.generate_random_circuit(seed=2) == random
+    assert ncp.generate_ncp(sensory=6, inter=5, command=3, motor=2, generic_names=True
+                            ).neuron_names[:2] == ["S0", "S1"]
+    full = ncp.generate_full_circuit(seed=1)
+    assert len(full.synapses) == 7 * 10  # 7 non-sensory neurons, each from the 10 others
+    with pytest.raises(ncp.Error, match="fan-out"):
+        ncp.generate_ncp(inter=3, sensory_fanout=4)
