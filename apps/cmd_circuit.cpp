@@ -15,6 +15,20 @@
 namespace ncp::cli {
 namespace {
 
+// The learned projections, a row a line (docs/task-format.md "Projections").
+void show_projection(const Projection& p) {
+  for (const auto& [m, what] : {std::pair{&p.input, "input projection (observation x inputs)"},
+                                std::pair{&p.output, "output projection (outputs x actions)"}}) {
+    if (m->empty()) continue;
+    fmt::print("\n  {}: {} x {}\n", what, m->rows, m->cols);
+    for (int r = 0; r < m->rows; ++r) {
+      fmt::print("  {:>3}", r);
+      for (int c = 0; c < m->cols; ++c) fmt::print(" {:>10.4g}", m->at(r, c));
+      fmt::print("\n");
+    }
+  }
+}
+
 int show(const std::string& path) {
   const Circuit c = load_circuit(path);
   fmt::print("circuit {}: {} neurons, {} synapses, {} parameters\n", c.name.empty() ? path : c.name,
@@ -33,6 +47,7 @@ int show(const std::string& path) {
                c.neurons()[s.target].name, to_string(s.kind), s.weight,
                s.is_chemical() ? fmt::format("{:.6g}", s.sigma) : "-");
   }
+  show_projection(c.projection());
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "util/text.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace ncp {
 namespace {
@@ -99,6 +100,17 @@ TEST(CliCircuit, ShowAndConvert) {
   const auto show = test::run_cli("circuit show tw");
   ASSERT_EQ(show.exit_code, 0) << show.err;
   EXPECT_THAT(show.out, HasSubstr("11 neurons, 28 synapses"));
+  EXPECT_THAT(show.out, Not(HasSubstr("projection")));
+  const auto cheetah = test::reference("halfcheetah_tw_optimized.bnn").string();
+  const auto projected = test::run_cli("circuit show " + cheetah);
+  EXPECT_THAT(projected.out, HasSubstr("input projection (observation x inputs): 17 x 2"));
+  EXPECT_THAT(projected.out, HasSubstr("    1      18.42     -4.452\n"));
+  EXPECT_THAT(projected.out, HasSubstr("output projection (outputs x actions): 2 x 6"));
+  // A .bnn converted to .ncp keeps the projection it brought from its .projection file.
+  ASSERT_EQ(test::run_cli("circuit convert " + cheetah + " " + (dir / "hc.ncp").string()).exit_code,
+            0);
+  EXPECT_EQ(load_circuit((dir / "hc.ncp").string()).projection(),
+            load_circuit(cheetah).projection());
   const auto convert =
       test::run_cli("circuit convert " + kCircuit + " " + (dir / "mc.ncp").string());
   ASSERT_EQ(convert.exit_code, 0) << convert.err;
