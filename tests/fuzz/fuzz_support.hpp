@@ -84,6 +84,9 @@ inline void check_circuit(const Circuit& c) {
 // Everything a circuit file records, bit for bit (names, roles, wiring, values).
 inline bool same_circuit(const Circuit& a, const Circuit& b, bool names_and_roles = true) {
   if (a.size() != b.size() || a.synapses().size() != b.synapses().size()) return false;
+  for (const auto& [x, y] : {std::pair{&a.projection().input, &b.projection().input},
+                             std::pair{&a.projection().output, &b.projection().output}})
+    if (x->rows != y->rows || x->cols != y->cols) return false;
   if (!same_bits(a.parameters(), b.parameters())) return false;
   for (int i = 0; i < a.size(); ++i) {
     const auto& x = a.neurons()[i];
@@ -133,6 +136,10 @@ inline void check_bnn_round_trip(const Circuit& c) {
     check_rejection(e, {"round-trip.bnn:"});
     return;
   }
+  // A .bnn file keeps its projection in the .projection file beside it (circuit_io.hpp).
+  if (!c.projection().empty())
+    back.set_projection(
+        parse_projection(format_projection(c.projection()), "round-trip.projection"));
   check(same_circuit(c, back, false), "the .bnn round trip changed the circuit", text);
   // The first line is a comment naming the neurons, which the reader does not keep.
   const auto body = [](const std::string& t) { return t.substr(t.find('\n')); };
