@@ -91,7 +91,8 @@ INSTANTIATE_TEST_SUITE_P(
                       ShortRun{"invpend-v5", with({"horizon=200"}), 60},
                       ShortRun{"mountaincar-rllab", with({"horizon=200"}), 100},
                       ShortRun{"cartpole-rllab", with({"horizon=200"}), 60},
-                      ShortRun{"parking", with({}), 30}, ShortRun{"parking-4dof", with({}), 30}),
+                      ShortRun{"parking", with({}), 30}, ShortRun{"parking-4dof", with({}), 30},
+                      ShortRun{"halfcheetah", with({"horizon=100"}), 30}),
     [](const ::testing::TestParamInfo<ShortRun>& param) {
       std::string name = param.param.task;
       for (char& c : name)
