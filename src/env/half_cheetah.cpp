@@ -31,26 +31,14 @@ void MujocoCheetah::set_state(std::span<const double> qpos, std::span<const doub
   });
 }
 
-int MujocoCheetah::instability_warnings() const {
-  return data_->warning[mjWARN_BADQPOS].number + data_->warning[mjWARN_BADQVEL].number +
-         data_->warning[mjWARN_BADQACC].number;
-}
-
 bool MujocoCheetah::finite() const {
   const auto is_finite = [](double v) { return std::isfinite(v); };
   return std::ranges::all_of(qpos(), is_finite) && std::ranges::all_of(qvel(), is_finite);
 }
 
 bool MujocoCheetah::advance(std::span<const double> controls, int substeps) {
-  const int unstable_before = instability_warnings();
   for (int i = 0; i < kMotors; ++i) data_->ctrl[i] = controls[static_cast<std::size_t>(i)];
-  mujoco_call([&] {
-    for (int i = 0; i < substeps; ++i) mj_step(model_.get(), data_.get());
-  });
-  // The model sizes its constraint buffers tightly (see its <size>); running out would
-  // silently drop contacts and change the physics.
-  if (data_->warning[mjWARN_CNSTRFULL].number > 0 || data_->warning[mjWARN_CONTACTFULL].number > 0)
-    throw Error("MuJoCo: the model's constraint or contact buffer is full (raise njmax/nconmax)");
+  const bool stable = step_mujoco(*model_, *data_, substeps);
   if (!finite()) {
     // MuJoCo resets mjData for the bad states it flags; do the same for one it has not
     // checked yet (the last substep's), so that the final observation is finite.
@@ -60,7 +48,7 @@ bool MujocoCheetah::advance(std::span<const double> controls, int substeps) {
     });
     return false;
   }
-  return instability_warnings() == unstable_before;
+  return stable;
 }
 
 // ---- environment -------------------------------------------------------------------------

@@ -31,8 +31,6 @@ class MujocoCheetah {
   bool advance(std::span<const double> controls, int substeps);
 
  private:
-  // MuJoCo counts bad positions, velocities and accelerations (and then resets mjData).
-  int instability_warnings() const;
   bool finite() const;
   MjModelPtr model_;
   MjDataPtr data_;

@@ -23,24 +23,12 @@ void MujocoCartPole::set_state(double x, double theta, double x_dot, double thet
   });
 }
 
-int MujocoCartPole::instability_warnings() const {
-  return data_->warning[mjWARN_BADQPOS].number + data_->warning[mjWARN_BADQVEL].number +
-         data_->warning[mjWARN_BADQACC].number;
-}
-
 bool MujocoCartPole::advance(double control, int substeps) {
-  const int unstable_before = instability_warnings();
   data_->ctrl[0] = control;
-  mujoco_call([&] {
-    for (int i = 0; i < substeps; ++i) mj_step(model_.get(), data_.get());
-  });
-  // The models size their constraint buffers tightly (see their <size>); running out would
-  // silently drop constraints and change the physics.
-  if (data_->warning[mjWARN_CNSTRFULL].number > 0 || data_->warning[mjWARN_CONTACTFULL].number > 0)
-    throw Error("MuJoCo: the model's constraint or contact buffer is full (raise njmax/nconmax)");
+  const bool stable = step_mujoco(*model_, *data_, substeps);
   const bool finite = std::isfinite(x()) && std::isfinite(theta()) && std::isfinite(x_dot()) &&
                       std::isfinite(theta_dot());
-  return finite && instability_warnings() == unstable_before;
+  return finite && stable;
 }
 
 // ---- Roboschool ---------------------------------------------------------------------------

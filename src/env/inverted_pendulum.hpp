@@ -24,8 +24,6 @@ class MujocoCartPole {
   bool advance(double control, int substeps);
 
  private:
-  // MuJoCo counts bad positions, velocities and accelerations (and then resets mjData).
-  int instability_warnings() const;
   MjModelPtr model_;
   MjDataPtr data_;
 };

@@ -91,6 +91,25 @@ MjModelPtr embedded_model(std::string_view path) {
   return model;
 }
 
+namespace {
+
+int instability_warnings(const mjData& data) {
+  return data.warning[mjWARN_BADQPOS].number + data.warning[mjWARN_BADQVEL].number +
+         data.warning[mjWARN_BADQACC].number;
+}
+
+}  // namespace
+
+bool step_mujoco(const mjModel& model, mjData& data, int substeps) {
+  const int unstable_before = instability_warnings(data);
+  mujoco_call([&] {
+    for (int i = 0; i < substeps; ++i) mj_step(&model, &data);
+  });
+  if (data.warning[mjWARN_CNSTRFULL].number > 0 || data.warning[mjWARN_CONTACTFULL].number > 0)
+    throw Error("MuJoCo: the model's constraint or contact buffer is full (raise njmax/nconmax)");
+  return instability_warnings(data) == unstable_before;
+}
+
 MjDataPtr make_data(const mjModel& model) {
   mjData* raw = nullptr;
   mujoco_call([&] { raw = mj_makeData(&model); });

@@ -27,6 +27,12 @@ MjModelPtr embedded_model(std::string_view path);
 // A fresh mjData for `model`; throws ncp::Error if MuJoCo cannot allocate it.
 MjDataPtr make_data(const mjModel& model);
 
+// Runs `substeps` physics steps of `data`; false if MuJoCo flagged a bad position, velocity or
+// acceleration on the way (it then resets mjData, so the caller must end the episode). Throws
+// ncp::Error if a constraint or contact buffer ran full: the models size them tightly (see
+// their <size>), and running out would silently drop constraints and change the physics.
+bool step_mujoco(const mjModel& model, mjData& data, int substeps);
+
 // Routes MuJoCo's mju_error to the innermost mujoco_call() of the thread and makes its
 // warnings silent (environments check mjData::warning themselves). Idempotent, thread-safe.
 void install_mujoco_handlers();
