@@ -398,8 +398,10 @@ class NcpParser {
   MatrixReader matrix_;
 };
 
+}  // namespace
+
 // The original's .projection text: `w_in ROWS COLS` and `w_out ROWS COLS` blocks.
-Projection parse_projection_text(std::string_view text, std::string_view source) {
+Projection parse_projection(std::string_view text, std::string_view source) {
   LineContext context{source, 0};
   Projection projection;
   MatrixReader matrix;
@@ -420,8 +422,6 @@ Projection parse_projection_text(std::string_view text, std::string_view source)
   if (projection.empty()) context.fail("no 'w_in' or 'w_out' matrix");
   return projection;
 }
-
-}  // namespace
 
 Circuit parse_bnn(std::string_view text, std::string_view source) {
   return BnnParser(source).parse(text);
@@ -467,10 +467,6 @@ std::string format_projection(const Projection& projection) {
     if (!m->empty())
       out += fmt::format("{} {} {}\n", which, m->rows, m->cols) + format_matrix_rows(*m);
   return out;
-}
-
-Projection parse_projection(std::string_view text, std::string_view source) {
-  return parse_projection_text(text, source);
 }
 
 std::string format_bnn(const Circuit& circuit) {

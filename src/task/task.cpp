@@ -339,10 +339,6 @@ void check_circuit_projection(const Task& task, const Circuit& circuit, const En
                               task.name, which, shape_text(*w), shape_text(*h)));
 }
 
-}  // namespace
-
-namespace {
-
 // The neurons of a task's channels: by name; or, in a circuit that has none of the task's
 // neuron names (a generated wiring, docs/wiring.md), its sensory and motor neurons in index
 // order, a pair per two-sided channel.

@@ -344,12 +344,17 @@ TEST(HalfCheetahTask, TheReleasesCircuitRunsForward) {
     EXPECT_EQ(results[i].environment_return, evaluator.episode(seeds[i]).environment_return);
   }
   // float64 engine against the scalar reference solver: the chaotic body amplifies the last
-  // bits, so the same episode agrees in return only approximately.
+  // bits, so the same episode agrees in return only approximately (measured: 16 to 38 apart,
+  // of about 3000, on these four seeds).
   const Task exact =
       load_task("halfcheetah", std::vector<std::string>{"model.precision=\"float64\""});
   const Evaluator reference(exact, circuit);
-  EXPECT_NEAR(reference.reference_episode(seeds[0]).environment_return,
-              reference.episode(seeds[0]).environment_return, 100.0);
+  for (const auto seed : seeds) {
+    const double gap = reference.reference_episode(seed).environment_return -
+                       reference.episode(seed).environment_return;
+    RecordProperty("gap" + std::to_string(seed % 1000), std::to_string(gap));
+    EXPECT_NEAR(gap, 0.0, 100.0);
+  }
 }
 
 TEST(HalfCheetahTask, ShortTrainingFromTheUntrainedCircuitImproves) {
