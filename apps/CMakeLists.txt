@@ -2,6 +2,7 @@
 set(ncp_cli_sources
   cmd_bench.cpp
   cmd_circuit.cpp
+  cmd_evaluate.cpp
   cmd_export.cpp
   cmd_plot.cpp
   cmd_reproduce.cpp
@@ -9,6 +10,7 @@ set(ncp_cli_sources
   cmd_simulate.cpp
   cmd_tasks.cpp
   cmd_train.cpp
+  cmd_view.cpp
   csv.cpp
   main.cpp
   task_options.cpp)

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "ncp/distributed.hpp"
 #include "ncp/error.hpp"
+#include "ncp/report.hpp"
 #include "ncp/search.hpp"
 
 namespace ncp::cli {
@@ -156,6 +157,20 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
     fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
 }
 
+// OUT/view.html: the best agent's episode (seed 1) in the browser (docs/viewer.md). A
+// convenience: a page that cannot be written is a warning, never a failed run.
+void write_best_view(const Task& task, const TrainResult& r, const std::string& out) {
+  const auto page = std::filesystem::path(out) / "view.html";
+  try {
+    const auto& best = r.agents.at(r.best_agent).circuit;
+    report::write_viewer(page, task, best, report::record_trace(task, best, 1), nullptr,
+                         fmt::format("{}: agent {} (best.ncp), seed 1", task.name, r.best_agent));
+    fmt::print("the best agent's episode: {}\n", page.string());
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "ncp: warning: {} not written: {}\n", page.string(), e.what());
+  }
+}
+
 // runs/TASK-YYYYmmdd-HHMMSS: a long run is never kept only in memory.
 std::string default_out_dir(const std::string& task) {
   const std::time_t now = std::time(nullptr);
@@ -223,6 +238,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
     return 130;
   }
   print_summary(task, result, o.out);
+  if (!result.agents.empty()) write_best_view(task, result, o.out);
 #if defined(NCP_WITH_MPI)
   if (cluster) {
     const auto t = cluster->traffic();

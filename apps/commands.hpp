@@ -34,6 +34,7 @@ struct ThreadOption {
 };
 
 void add_run_command(CLI::App& app, Action& action);
+void add_evaluate_command(CLI::App& app, Action& action);
 void add_simulate_command(CLI::App& app, Action& action);
 void add_trace_command(CLI::App& app, Action& action);
 void add_circuit_command(CLI::App& app, Action& action);
@@ -43,5 +44,6 @@ void add_export_command(CLI::App& app, Action& action);
 void add_train_command(CLI::App& app, Action& action);
 void add_reproduce_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
+void add_view_command(CLI::App& app, Action& action);
 
 }  // namespace ncp::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "ncp 0.1.0");
   ncp::cli::Action action;
   ncp::cli::add_run_command(app, action);
+  ncp::cli::add_evaluate_command(app, action);
   ncp::cli::add_simulate_command(app, action);
   ncp::cli::add_trace_command(app, action);
   ncp::cli::add_circuit_command(app, action);
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   ncp::cli::add_train_command(app, action);
   ncp::cli::add_reproduce_command(app, action);
   ncp::cli::add_plot_command(app, action);
+  ncp::cli::add_view_command(app, action);
   // A usage error is one line, as every other error (CLI11's default adds a second one).
   app.failure_message([](const CLI::App* root, const CLI::Error& e) {
     std::string command = "ncp";

@@ -25,6 +25,7 @@ set(ncp_binding_sources
   bindings/bind_environment.cpp
   bindings/bind_evaluate.cpp
   bindings/bind_policy.cpp
+  bindings/bind_population.cpp
   bindings/bind_task.cpp
   bindings/bind_train.cpp
   bindings/module.cpp
@@ -41,6 +42,10 @@ set_target_properties(ncp_python PROPERTIES OUTPUT_NAME _ncp LIBRARY_OUTPUT_DIRE
 # every build.
 set(ncp_python_sources
   ${CMAKE_CURRENT_SOURCE_DIR}/ncp/__init__.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/_loading.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/circuit_policy.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/envs.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/ncp/rendering.py
   ${CMAKE_CURRENT_SOURCE_DIR}/ncp/spaces.py)
 set(ncp_python_copies)
 foreach(source IN LISTS ncp_python_sources)

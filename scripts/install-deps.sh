@@ -9,6 +9,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest
   gnuplot-nox ffmpeg
+  chromium chromium-driver  # the browser test of `ncp view` (tests/browser, WebDriver)
   clang-14 libclang-rt-14-dev  # the fuzz harnesses (tests/fuzz, scripts/fuzz.sh)
 )
 missing=()

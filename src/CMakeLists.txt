@@ -1,8 +1,10 @@
 # One library, one folder per module. Every source is listed here (no globbing): a new file
 # is added to its module's group below. distributed/ is not in the core: it is its own library.
-# Compiled-in copies of circuits/ and tasks/, so build/ncp works from any directory.
+# Compiled-in copies of circuits/ and tasks/, so build/ncp works from any directory, and the
+# episode viewer's page code (report/viewer/: `ncp view` writes it into every page).
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
-  ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models)
+  ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models
+  ${CMAKE_CURRENT_SOURCE_DIR}/report/viewer)
 set(ncp_sources
   # circuit: the Circuit type, its .ncp/.bnn readers and writers, the wiring generators
   circuit/circuit.cpp
@@ -33,8 +35,9 @@ set(ncp_sources
   interface/interface.cpp
   # model: a circuit compiled once for every back end (solver, engine, exporter)
   model/model.cpp
-  # report: analysis, figures, traces, `ncp reproduce`
+  # report: analysis, figures, traces, `ncp reproduce`, the episode viewer (`ncp view`)
   report/analysis.cpp
+  report/analysis_file.cpp
   report/animation.cpp
   report/cheetah_pose.cpp
   report/circuit_figures.cpp
@@ -44,7 +47,11 @@ set(ncp_sources
   report/tools.cpp
   report/trace.cpp
   report/trace_record.cpp
-  # rollout: episodes of a policy and the objective estimate
+  report/viewer.cpp
+  report/viewer_scene.cpp
+  # rollout: episodes of a policy, the objective estimate, populations of parameter vectors
+  rollout/population.cpp
+  rollout/population_file.cpp
   rollout/rollout.cpp
   # search: the random-search agents, checkpoints, train()
   search/agent.cpp

@@ -6,6 +6,7 @@ include(GoogleTest)
 #   unit      unit/      in-process tests of the library (seconds)
 #   cli       cli/       tests that run build/ncp (test::run_cli) or build and run other programs
 #   training  training/  tests that run the trainer end to end (minutes)
+#   browser   browser/   `ncp view`'s page in headless chromium over WebDriver (Python, stdlib)
 # (python_tests, python/CMakeLists.txt, is labelled python; the fuzz corpus runs, fuzz.)
 # Every file is listed: a new test file goes into its kind's list.
 
@@ -45,6 +46,7 @@ set(ncp_unit_test_sources
   unit/test_mountain_car.cpp
   unit/test_nonfinite_steps.cpp
   unit/test_policy.cpp
+  unit/test_population.cpp
   unit/test_projection.cpp
   unit/test_report.cpp
   unit/test_search.cpp
@@ -52,12 +54,14 @@ set(ncp_unit_test_sources
   unit/test_task.cpp)
 set(ncp_cli_test_sources
   cli/test_cli_bench.cpp
+  cli/test_cli_evaluate.cpp
   cli/test_cli_files.cpp
   cli/test_cli_messages.cpp
   cli/test_cli_report.cpp
   cli/test_cli_run.cpp
   cli/test_cli_tools.cpp
   cli/test_cli_train.cpp
+  cli/test_cli_view.cpp
   cli/test_export.cpp
   cli/test_observation_csv.cpp
   cli/test_smoke.cpp)
@@ -84,3 +88,18 @@ add_dependencies(ncp_training_tests ncp_cli)
 if(TARGET ncp_distributed)  # training/test_distributed.cpp runs the CLI under mpirun
   target_compile_definitions(ncp_training_tests PRIVATE NCP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The episode viewer's page in a real browser (tests/browser/test_viewer.py): Debian's chromium
+# and chromedriver (scripts/install-deps.sh), driven over the W3C WebDriver protocol with
+# Python's standard library. It exits 77 (skipped) only when they are not installed.
+if(EXISTS /usr/bin/python3)
+  set(ncp_browser_python /usr/bin/python3)
+else()
+  find_program(ncp_browser_python NAMES python3 REQUIRED)
+endif()
+add_test(NAME browser_viewer
+         COMMAND ${ncp_browser_python} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_viewer.py
+                 --ncp $<TARGET_FILE:ncp_cli> --source-dir ${PROJECT_SOURCE_DIR}
+                 --reference-dir ${NCP_REFERENCE_DIR} --out-dir ${CMAKE_BINARY_DIR}/browser-test)
+set_tests_properties(browser_viewer PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600
+                     ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

@@ -8,11 +8,15 @@ built in.
 
 import sys
 
+import numpy as np
+
 import ncp
 
 task = ncp.load_task("mountaincar-gym")
 circuit = task.load_circuit(sys.argv[1] if len(sys.argv) > 1 else "trained")
-env = ncp.make(task.environment)
+# The task's environment, truncated at its horizon; float64 observations are the exact values
+# ncp's rollouts see (Gym's float32, the default, rounds them: returns then differ slightly).
+env = ncp.make("mountaincar-gym", dtype=np.float64)
 policy = ncp.Policy(task, circuit)
 print(env, "observations", env.observation_space, "actions", env.action_space)
 
@@ -24,7 +28,7 @@ for seed in ncp.episode_seeds(1, 3):  # the seeds `ncp run --seed 1` uses
         obs, reward, terminated, truncated, info = env.step(policy.step(obs))
         total += reward
         steps += 1
-        if terminated or truncated or steps == task.horizon:
+        if terminated or truncated:
             break
     print(f"seed {seed}: return {total:.3f} in {steps} steps; "
           f"motor neurons at {policy.potentials[9]:.1f} / {policy.potentials[10]:.1f} mV")

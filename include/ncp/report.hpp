@@ -55,6 +55,12 @@ struct TimeConstantRange {
 };
 std::vector<TimeConstantRange> time_constants(const Trace& trace, const Circuit& circuit,
                                               GapJunctionMode gap_junctions);
+// That denominator at every step, [step][neuron] (tau now = C_m / it).
+std::vector<std::vector<double>> total_conductances(const Trace& trace, const Circuit& circuit,
+                                                    GapJunctionMode gap_junctions);
+// Each synapse's current into its target at every step, [step][synapse] (model.md: chemical
+// g(v_pre) (E - v_post), gap junction w (v_source - v_target)).
+std::vector<std::vector<double>> synapse_currents(const Trace& trace, const Circuit& circuit);
 
 // The learning curves of an ensemble run directory (agent-NN/curve.csv): the evaluation
 // column where logged, per iteration: median, minimum and maximum over the agents.
@@ -104,19 +110,59 @@ Animation animate_episode(const Tools& tools, const Trace& trace, const Task& ta
 bool has_scene(std::string_view environment);
 
 // Writes the files of trace-based figures and the wiring for one circuit on one task:
-// trace.csv, activity.*, time-constants.*, wiring.*, episode.gif/mp4 in `dir`.
+// trace.csv, activity.*, time-constants.*, wiring.*, episode.gif/mp4, view.html in `dir`.
 struct CircuitFigures {
   Trace trace;
   EpisodeResult episode;
   std::vector<TimeConstantRange> taus;
   Figure activity, time_constants, wiring;
   Animation animation;
+  fs::path view;                   // the episode viewer's page (write_viewer); empty if not written
   std::vector<std::string> notes;  // what was skipped and why
 };
 // Records one episode (seed) and draws every per-circuit picture; a missing tool or an
 // environment without a scene becomes a note, the data files are written regardless.
 CircuitFigures make_circuit_figures(const Tools& tools, const Task& task, const Circuit& circuit,
                                     const fs::path& dir, std::uint64_t seed, int max_frames);
+
+// ---- The episode viewer (docs/viewer.md) ----
+// What silencing each neuron and removing each synapse does to the mean return (the JSON of
+// `ncp analyze`); `change` = that mean minus the baseline's.
+struct NeuronEffect {
+  std::string neuron;
+  double mean = 0, std = 0, change = 0;
+};
+struct SynapseEffect {
+  std::string source, target;
+  SynapseKind kind = SynapseKind::excitatory;
+  double mean = 0, std = 0, change = 0;
+};
+struct Analysis {
+  std::string task, circuit;
+  int episodes = 0;
+  std::uint64_t seed = 0;
+  double baseline_mean = 0, baseline_std = 0;
+  std::vector<NeuronEffect> neurons;
+  std::vector<SynapseEffect> synapses;
+};
+// Throws ncp::Error naming `source` when the text is not such a file, or names a neuron or
+// synapse `circuit` does not have (an analysis of another circuit).
+Analysis parse_analysis(std::string_view text, std::string_view source, const Circuit& circuit);
+Analysis read_analysis(const fs::path& path, const Circuit& circuit);
+
+// Throws ncp::Error naming `source` unless `trace` can be an episode of `circuit` on `task`:
+// the same neurons (by name) and the task's observation and action sizes.
+void check_trace_matches(const Trace& trace, const Task& task, const Circuit& circuit,
+                         std::string_view source);
+
+// One self-contained HTML page (scripts, styles and data inline; nothing fetched): the
+// episode drawn, the wiring coloured by potentials and currents, every potential over time,
+// synchronised on one time axis. `analysis` (may be null) adds the importance colouring.
+std::string render_viewer(const Task& task, const Circuit& circuit, const Trace& trace,
+                          const Analysis* analysis, std::string_view title);
+// The same written atomically to `path` (never a half-written page).
+void write_viewer(const fs::path& path, const Task& task, const Circuit& circuit,
+                  const Trace& trace, const Analysis* analysis, std::string_view title);
 
 // ---- Reproducing the paper ----
 enum class Budget { tiny, quick, full };

@@ -1,4 +1,4 @@
-// ncp.Env: the built-in environments with the Gymnasium conventions.
+// The built-in environments as ncp._ncp._Env, under ncp.Env (python/ncp/envs.py).
 #include <fmt/format.h>
 
 #include <pybind11/stl.h>
@@ -13,13 +13,35 @@
 namespace ncp::python {
 namespace {
 
-py::object make_box(const std::vector<Bounds>& bounds) {
+py::tuple bounds_arrays(const std::vector<Bounds>& bounds) {
   std::vector<double> low, high;
   for (const auto& b : bounds) {
     low.push_back(b.lower);
     high.push_back(b.upper);
   }
-  return py::module_::import("ncp.spaces").attr("Box")(to_numpy(low), to_numpy(high));
+  return py::make_tuple(to_numpy(low), to_numpy(high));
+}
+
+const char* scene_name(Scene scene) {
+  switch (scene) {
+    case Scene::roboschool_pendulum:
+      return "roboschool_pendulum";
+    case Scene::mujoco_pendulum:
+      return "mujoco_pendulum";
+    case Scene::rllab_cart_pole:
+      return "rllab_cart_pole";
+    case Scene::gym_mountain_car:
+      return "gym_mountain_car";
+    case Scene::rllab_mountain_car:
+      return "rllab_mountain_car";
+    case Scene::rover:
+      return "rover";
+    case Scene::half_cheetah:
+      return "half_cheetah";
+    case Scene::none:
+      break;
+  }
+  return "none";
 }
 
 // One built-in environment and where its episode stands.
@@ -69,34 +91,34 @@ class Env {
 }  // namespace
 
 void bind_environment(py::module_& m) {
-  py::class_<Env>(m, "Env", "A built-in environment with the Gymnasium reset/step conventions")
+  // The C++ side of ncp.Env (python/ncp/envs.py), which adds the spaces, dtypes, rendering
+  // and Gymnasium's attributes.
+  py::class_<Env>(m, "_Env", "A built-in environment: reset(seed) and step(action) in float64")
       .def(py::init<const std::string&>(), py::arg("name"))
       .def(
-          "reset",
-          [](Env& e, std::optional<std::uint64_t> seed, const py::object& /*options*/) {
-            return e.reset(seed);
-          },
-          py::kw_only(), py::arg("seed") = py::none(), py::arg("options") = py::none(),
-          "-> (observation, info)")
+          "reset", [](Env& e, std::optional<std::uint64_t> seed) { return e.reset(seed); },
+          py::arg("seed") = py::none(), "-> (observation, info)")
       .def("step", &Env::step, py::arg("action"),
            "-> (observation, reward, terminated, truncated, info)")
-      .def("close", [](Env&) {})
       .def_property_readonly("name",
                              [](const Env& e) { return std::string(e.environment().name()); })
       .def_property_readonly(
-          "observation_space",
-          [](const Env& e) { return make_box(e.environment().observation_bounds()); })
-      .def_property_readonly("action_space",
-                             [](const Env& e) { return make_box(e.environment().action_bounds()); })
+          "observation_bounds",
+          [](const Env& e) { return bounds_arrays(e.environment().observation_bounds()); },
+          "(low, high) float64 arrays")
+      .def_property_readonly(
+          "action_bounds",
+          [](const Env& e) { return bounds_arrays(e.environment().action_bounds()); },
+          "(low, high) float64 arrays")
       .def_property_readonly(
           "time_limit", [](const Env& e) { return e.environment().time_limit(); },
           "Steps after which the environment truncates (0: none of its own)")
-      .def_property_readonly("unwrapped", [](py::object self) { return self; })
-      .def("__repr__",
-           [](const Env& e) { return fmt::format("<ncp.Env {}>", e.environment().name()); });
-  m.def(
-      "make", [](const std::string& name) { return Env(name); }, py::arg("name"),
-      "A built-in environment by name (see environments())");
+      .def_property_readonly(
+          "scene", [](const Env& e) { return scene_name(e.environment().scene()); },
+          "What the environment shows (python/ncp/rendering.py draws it)")
+      .def_property_readonly(
+          "landmarks", [](const Env& e) { return e.environment().landmarks(); },
+          "Fixed points of the scene (x, y), e.g. the parking checkpoints");
   m.def(
       "environments",
       [] {

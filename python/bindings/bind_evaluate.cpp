@@ -1,6 +1,4 @@
 // ncp.evaluate / ncp.trace: episodes of a circuit on a task, on the C++ engine, GIL released.
-#include <tbb/global_control.h>
-
 #include <pybind11/stl.h>
 
 #include <memory>
@@ -24,22 +22,15 @@ struct Evaluation {
   bool success = false;
 };
 
-std::unique_ptr<tbb::global_control> limit_threads(int threads) {
-  if (threads <= 0) return nullptr;
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<std::size_t>(threads));
-}
-
 Evaluation evaluate(const Task& task, const std::optional<Circuit>& circuit, int episodes,
                     std::uint64_t seed, const py::object& env, int threads) {
   if (episodes < 1) throw Error("evaluate: episodes must be at least 1");
-  if (threads < 0) throw Error("evaluate: threads must be at least 0 (0: all cores)");
+  const auto limit = limit_threads(threads, "evaluate");
   const Evaluator evaluator(task, circuit ? *circuit : load_task_circuit(task),
                             factory_or_default(env));
   std::vector<EpisodeResult> results;
   {
     py::gil_scoped_release release;
-    const auto limit = limit_threads(threads);
     results = evaluator.episodes(episode_seeds(seed, episodes));
   }
   Evaluation e;

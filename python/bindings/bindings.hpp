@@ -1,8 +1,11 @@
 #pragma once
 // The pieces of the `ncp._ncp` extension, one per area of the library (docs/python.md).
+#include <tbb/global_control.h>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,6 +19,7 @@ void bind_environment(py::module_& m);
 void bind_task(py::module_& m);
 void bind_policy(py::module_& m);
 void bind_evaluate(py::module_& m);
+void bind_population(py::module_& m);
 void bind_train(py::module_& m);
 
 // A new float64 numpy array holding a copy of `values`.
@@ -25,5 +29,8 @@ py::array_t<double> to_numpy(std::span<const double> values);
 // expected < 0) and none is NaN or, unless `allow_infinite`, infinite.
 std::vector<double> to_vector(const py::handle& object, long expected, const std::string& what,
                               bool allow_infinite = false);
+// At most `threads` worker threads while the result lives (none for 0: every core); throws
+// ncp::Error naming `who` for a negative count.
+std::unique_ptr<tbb::global_control> limit_threads(int threads, const std::string& who);
 
 }  // namespace ncp::python

@@ -40,6 +40,13 @@ std::vector<double> to_vector(const py::handle& object, long expected, const std
   return values;
 }
 
+std::unique_ptr<tbb::global_control> limit_threads(int threads, const std::string& who) {
+  if (threads < 0) throw Error(fmt::format("{}: threads must be at least 0 (0: all cores)", who));
+  if (threads == 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
+}
+
 }  // namespace ncp::python
 
 PYBIND11_MODULE(_ncp, m) {
@@ -54,5 +61,6 @@ PYBIND11_MODULE(_ncp, m) {
   bind_task(m);
   bind_policy(m);
   bind_evaluate(m);
+  bind_population(m);
   bind_train(m);
 }

@@ -1,19 +1,21 @@
 """Neuronal circuit policies (Lechner, Hasani, Grosu 2018) from Python.
 
-The C++ library ``ncp`` through pybind11: circuits, built-in environments with the Gymnasium
-conventions, tasks, evaluation and the random-search trainer. See docs/python.md.
+The C++ library ``ncp`` through pybind11: circuits, built-in environments with Gymnasium's API
+(``gymnasium.Env`` subclasses when gymnasium is importable), tasks, circuit policies,
+evaluation of single circuits and of populations, and the random-search trainer. See
+docs/python.md.
 
 Every error ncp reports (a malformed file, an unknown name, an out-of-range option) is raised
 as :class:`ncp.Error`, a subclass of :class:`ValueError`, with the C++ message.
 """
 
+import numbers
 import os
 
 from . import spaces
 from ._ncp import (  # noqa: F401  (re-exported)
     AgentResult,
     Circuit,
-    Env,
     Error,
     Evaluation,
     MeanStd,
@@ -29,19 +31,24 @@ from ._ncp import (  # noqa: F401  (re-exported)
     generate_full_circuit,
     generate_ncp,
     generate_random_circuit,
-    make,
+    population_seed,
     task_text,
     tasks,
 )
 from . import _ncp
+from ._loading import circuit_of as _circuit, load_task, parse_task, task_of as _task
+from ._loading import override_strings as _override_strings
+from .circuit_policy import CircuitPolicy
+from .envs import DTYPES, Env, EnvSpec, make
 from .spaces import Box
 
 __all__ = [
-    "AgentResult", "Box", "Circuit", "Env", "Error", "Evaluation", "MeanStd", "Neuron", "Policy",
-    "Progress", "ReturnStats", "Synapse", "Task", "TrainResult", "environments", "episode_seeds",
-    "evaluate", "generate_auto_ncp", "generate_full_circuit", "generate_ncp",
-    "generate_random_circuit", "load_circuit", "load_task", "make", "parse_task", "spaces", "task_text", "tasks",
-    "trace", "train", "tw_circuit",
+    "AgentResult", "Box", "CircuitPolicy", "Circuit", "DTYPES", "Env", "EnvSpec", "Error",
+    "Evaluation", "MeanStd", "Neuron", "Policy", "Progress", "ReturnStats", "Synapse", "Task",
+    "TrainResult", "environments", "episode_seeds", "evaluate", "evaluate_population",
+    "generate_auto_ncp", "generate_full_circuit", "generate_ncp", "generate_random_circuit",
+    "load_circuit", "load_task", "make", "parse_task", "population_circuit", "population_seed",
+    "spaces", "task_text", "tasks", "trace", "train", "tw_circuit",
 ]
 
 
@@ -53,57 +60,6 @@ def load_circuit(path_or_name):
 def tw_circuit():
     """The untrained tap-withdrawal (TW) circuit of C. elegans."""
     return Circuit.tw()
-
-
-def _override_strings(overrides):
-    """``{"model.sensory_saturation": True}`` or ``["key=value", ...]`` as the CLI's --set."""
-    if overrides is None:
-        return []
-    if isinstance(overrides, str):
-        return [overrides]
-    if isinstance(overrides, dict):
-        return [f"{key}={_toml_value(value)}" for key, value in overrides.items()]
-    return [str(o) for o in overrides]
-
-
-def _toml_value(value):
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    raise Error(f"override value {value!r}: expected a bool, number or string")
-
-
-def load_task(path_or_name, overrides=None):
-    """A task file or a built-in task (see :func:`tasks`), with optional overrides.
-
-    ``overrides`` are the CLI's ``--set`` assignments: a dict ``{"dotted.key": value}`` or a
-    list of ``"dotted.key=value"`` strings, applied to the TOML before it is read.
-    """
-    return _ncp._load_task(str(path_or_name), _override_strings(overrides))
-
-
-def parse_task(text, source="<string>", overrides=None):
-    """A task from TOML text."""
-    return _ncp._parse_task(text, source, _override_strings(overrides))
-
-
-def _task(task, overrides):
-    if isinstance(task, Task):
-        if overrides:
-            raise Error("overrides apply while loading a task: pass its name or path instead")
-        return task
-    return load_task(task, overrides)
-
-
-def _circuit(circuit, task):
-    """None (the task's own), a Circuit, "trained" (ncp's trained circuit of the task), or a
-    file or built-in name."""
-    if circuit is None or isinstance(circuit, Circuit):
-        return circuit
-    return task.load_circuit(os.fspath(circuit))
 
 
 def _env_factory(env):
@@ -187,3 +143,41 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
                        _threads(threads, env),
                        seed, None if out is None else str(out), resume, _env_factory(env),
                        progress)
+
+
+def population_circuit(task, circuit=None, *, overrides=None):
+    """The circuit whose parameters a row of :func:`evaluate_population` holds: ``circuit``
+    (None: the task's own), with a zero projection of the task's shape when the task maps
+    through one and the circuit has none. Its ``parameters``, ``parameter_kinds`` and
+    ``parameter_bounds`` say what each column is and where it may go."""
+    task = _task(task, overrides)
+    return _ncp._population_circuit(task, _circuit(circuit, task))
+
+
+def _whole(value, name, minimum):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise Error(f"evaluate_population: {name} must be a whole number of at least {minimum}, "
+                    f"got {value!r}")
+    return int(value)
+
+
+def evaluate_population(task, thetas, *, episodes=None, seed=0, circuit=None, threads=None,
+                        common_seeds=False, overrides=None):
+    """The objective estimate of every row of ``thetas``, a ``(P, D)`` array of parameter
+    vectors of ``circuit`` (D = ``len(population_circuit(task, circuit).parameters)``): a
+    ``(P,)`` float64 array, each the mean of the worst k of its N training returns, as the
+    trainer estimates a candidate (N = ``episodes``, None: the task's ``rollouts``; k its
+    ``filter``, at most N).
+
+    Candidate ``i`` runs the episodes of ``ncp.evaluate(task, ..., seed=population_seed(seed,
+    i))`` (with ``common_seeds=True`` every candidate those of ``seed`` itself), so the results
+    depend on ``seed`` and the rows only: not on ``threads`` (None or 0: every core). The
+    candidates run in parallel on the C++ engine with the GIL released. A row that is not
+    finite or leaves its parameter's bounds raises :class:`ncp.Error` naming its row and column.
+    """
+    task = _task(task, overrides)
+    episodes = 0 if episodes is None else _whole(episodes, "episodes", 1)
+    seed = _whole(seed, "seed", 0)
+    threads = 0 if threads is None else _whole(threads, "threads", 0)
+    return _ncp._evaluate_population(task, _circuit(circuit, task), thetas, episodes, seed,
+                                     bool(common_seeds), threads)

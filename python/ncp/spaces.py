@@ -1,10 +1,11 @@
-"""A tiny stand-in for ``gymnasium.spaces.Box`` (gymnasium is not a dependency)."""
+"""A tiny stand-in for ``gymnasium.spaces.Box``, used when gymnasium is not importable."""
 
 import numpy as np
 
 
 class Box:
-    """A box of float64 vectors: ``low <= x <= high`` element by element.
+    """A box of vectors of ``dtype`` (float64 unless told): ``low <= x <= high`` element by
+    element.
 
     ``low``/``high`` may hold ``-inf``/``inf`` for unbounded entries. Environments written in
     Python may use this class or gymnasium's Box: ncp reads only ``low`` and ``high``.
@@ -33,7 +34,11 @@ class Box:
         return self.low.shape
 
     def contains(self, x):
-        x = np.asarray(x, dtype=self.dtype).reshape(-1)
+        # As gymnasium's Box: an array must cast safely to the dtype (a float64 array is not
+        # in a float32 box); other sequences are converted.
+        if isinstance(x, np.ndarray) and not np.can_cast(x.dtype, self.dtype):
+            return False
+        x = np.asarray(x, dtype=self.dtype)
         return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
 
     __contains__ = contains
@@ -44,7 +49,7 @@ class Box:
         finite = np.isfinite(self.low) & np.isfinite(self.high)
         x = rng.standard_normal(self.shape)
         x[finite] = rng.uniform(self.low[finite], self.high[finite])
-        return np.clip(x, self.low, self.high)
+        return np.clip(x.astype(self.dtype), self.low, self.high)
 
     def __eq__(self, other):
         return (isinstance(other, Box) and np.array_equal(self.low, other.low)

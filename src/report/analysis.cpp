@@ -83,15 +83,15 @@ std::vector<std::vector<double>> normalised_potentials(const Trace& trace, const
   return out;
 }
 
-std::vector<TimeConstantRange> time_constants(const Trace& trace, const Circuit& circuit,
-                                              GapJunctionMode gap_junctions) {
-  if (trace.potentials.empty()) throw Error("time constants need a trace with at least one step");
+std::vector<std::vector<double>> total_conductances(const Trace& trace, const Circuit& circuit,
+                                                    GapJunctionMode gap_junctions) {
   const auto columns = neuron_columns(trace, circuit);
   const auto& neurons = circuit.neurons();
   const std::size_t n = neurons.size();
-  std::vector<TimeConstantRange> out(n, {INFINITY, -INFINITY, INFINITY, -INFINITY});
-  std::vector<double> conductance(n);
+  std::vector<std::vector<double>> out;
+  out.reserve(trace.potentials.size());
   for (const auto& row : trace.potentials) {
+    std::vector<double> conductance(n);
     for (std::size_t i = 0; i < n; ++i) conductance[i] = neurons[i].gleak;
     for (const auto& s : circuit.synapses()) {
       if (s.is_chemical()) {
@@ -102,6 +102,37 @@ std::vector<TimeConstantRange> time_constants(const Trace& trace, const Circuit&
         if (gap_junctions == GapJunctionMode::bidirectional) conductance[s.source] += s.weight;
       }
     }
+    out.push_back(std::move(conductance));
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> synapse_currents(const Trace& trace, const Circuit& circuit) {
+  const auto columns = neuron_columns(trace, circuit);
+  std::vector<std::vector<double>> out;
+  out.reserve(trace.potentials.size());
+  for (const auto& row : trace.potentials) {
+    std::vector<double> currents;
+    currents.reserve(circuit.synapses().size());
+    for (const auto& s : circuit.synapses()) {
+      const double pre = row[columns[s.source]], post = row[columns[s.target]];
+      currents.push_back(s.is_chemical()
+                             ? s.weight / (1.0 + std::exp(-s.sigma * (pre - kSynapseMu))) *
+                                   (s.reversal() - post)
+                             : s.weight * (pre - post));
+    }
+    out.push_back(std::move(currents));
+  }
+  return out;
+}
+
+std::vector<TimeConstantRange> time_constants(const Trace& trace, const Circuit& circuit,
+                                              GapJunctionMode gap_junctions) {
+  if (trace.potentials.empty()) throw Error("time constants need a trace with at least one step");
+  const auto& neurons = circuit.neurons();
+  const std::size_t n = neurons.size();
+  std::vector<TimeConstantRange> out(n, {INFINITY, -INFINITY, INFINITY, -INFINITY});
+  for (const auto& conductance : total_conductances(trace, circuit, gap_junctions)) {
     for (std::size_t i = 0; i < n; ++i) {
       auto& r = out[i];
       r.conductance_min = std::min(r.conductance_min, conductance[i]);

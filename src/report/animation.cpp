@@ -12,12 +12,11 @@
 #include "ncp/environment.hpp"
 #include "ncp/error.hpp"
 #include "report/cheetah_pose.hpp"
+#include "report/drawing.hpp"
 #include "report/tools.hpp"
 
 namespace ncp::report {
-namespace {
 
-// Seconds of simulated time per environment step, for a real-time animation.
 double step_seconds(Scene scene) {
   switch (scene) {
     case Scene::mujoco_pendulum:
@@ -35,6 +34,8 @@ double step_seconds(Scene scene) {
       return 0.02;  // Gym's mountain car has no time unit; 50 steps per second
   }
 }
+
+namespace {
 
 double obs(const Trace& trace, int t, int i) {
   if (i >= trace.observation_size)
@@ -208,8 +209,9 @@ bool drawn(Scene scene) {
   return scene != Scene::none;
 }
 
-// The environment, if it is a built-in one (an environment written in Python is not).
-std::unique_ptr<Environment> built_in(std::string_view environment) {
+}  // namespace
+
+std::unique_ptr<Environment> built_in_environment(std::string_view environment) {
   try {
     return make_environment(environment);
   } catch (const Error&) {
@@ -217,16 +219,14 @@ std::unique_ptr<Environment> built_in(std::string_view environment) {
   }
 }
 
-}  // namespace
-
 bool has_scene(std::string_view environment) {
-  const auto env = built_in(environment);
+  const auto env = built_in_environment(environment);
   return env && drawn(env->scene());
 }
 
 Animation animate_episode(const Tools& tools, const Trace& trace, const Task& task,
                           const fs::path& stem, int max_frames) {
-  const auto env = built_in(task.environment);
+  const auto env = built_in_environment(task.environment);
   const Scene scene = env ? env->scene() : Scene::none;
   if (!drawn(scene))
     throw Error(fmt::format(

@@ -1,4 +1,5 @@
-// Every per-circuit picture of one task: Fig. 6 activity, time constants, wiring, animation.
+// Every per-circuit picture of one task: Fig. 6 activity, time constants, wiring, animation,
+// and the episode viewer's page.
 #include <fmt/format.h>
 
 #include "ncp/circuit_io.hpp"
@@ -33,6 +34,11 @@ CircuitFigures make_circuit_figures(const Tools& tools, const Task& task, const 
   attempt("wiring", [&] { out.wiring = plot_wiring(tools, circuit, dir / "wiring"); });
   attempt("animation", [&] {
     out.animation = animate_episode(tools, out.trace, task, dir / "episode", max_frames);
+  });
+  attempt("episode viewer", [&] {
+    write_viewer(dir / "view.html", task, circuit, out.trace, nullptr,
+                 fmt::format("{}: the best circuit, seed {}", task.name, seed));
+    out.view = dir / "view.html";
   });
   if (tools.ffmpeg.empty())
     out.notes.push_back(

@@ -9,6 +9,7 @@
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
+#include "report/drawing.hpp"
 #include "report/tools.hpp"
 
 namespace ncp::report {
@@ -25,29 +26,6 @@ std::string file_name(const fs::path& stem, std::string_view suffix) {
 std::string pair_label(std::string_view positive, std::string_view negative) {
   return negative.empty() ? fmt::format("{}", positive)
                           : fmt::format("{}+ / {}-", positive, negative);
-}
-
-// "obs 0 -> PLM+ / AVM-" for the observations a task maps, "obs 2" otherwise.
-std::vector<std::string> observation_labels(const Task& task, int count) {
-  std::vector<std::string> labels;
-  for (int i = 0; i < count; ++i) {
-    std::string label = fmt::format("obs {}", i);
-    for (const auto& s : task.sensory)
-      if (s.observation == i) label += fmt::format(" -> {}", pair_label(s.positive, s.negative));
-    labels.push_back(label);
-  }
-  return labels;
-}
-
-std::vector<std::string> action_labels(const Task& task, int count) {
-  std::vector<std::string> labels;
-  for (int i = 0; i < count; ++i) {
-    std::string label = fmt::format("action {}", i);
-    for (const auto& m : task.motor)
-      if (m.action == i) label += fmt::format(" <- {}", pair_label(m.positive, m.negative));
-    labels.push_back(label);
-  }
-  return labels;
 }
 
 constexpr std::string_view kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
@@ -73,13 +51,36 @@ std::string activity_panel(const std::string& data, const std::vector<int>& colu
   return body + "\n";
 }
 
-struct Node {
-  double x = 0, y = 0;
-};
+using Node = WiringPosition;
 
-// Layers top to bottom: sensory, inter, command, motor; within a layer ordered by the mean
-// position of the neurons they connect to in the layers above (fewer crossings).
-std::vector<Node> layered_layout(const Circuit& circuit, std::vector<std::vector<int>>& layers) {
+}  // namespace
+
+std::vector<std::string> observation_labels(const Task& task, int count) {
+  std::vector<std::string> labels;
+  for (int i = 0; i < count; ++i) {
+    std::string label = fmt::format("obs {}", i);
+    for (const auto& s : task.sensory)  // a projected channel reads a projected input, not obs i
+      if (s.observation == i && !s.projected)
+        label += fmt::format(" -> {}", pair_label(s.positive, s.negative));
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+std::vector<std::string> action_labels(const Task& task, int count) {
+  std::vector<std::string> labels;
+  for (int i = 0; i < count; ++i) {
+    std::string label = fmt::format("action {}", i);
+    for (const auto& m : task.motor)  // a projected channel writes a row of the projection
+      if (m.action == i && !m.projected)
+        label += fmt::format(" <- {}", pair_label(m.positive, m.negative));
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+std::vector<WiringPosition> layered_layout(const Circuit& circuit,
+                                           std::vector<std::vector<int>>& layers) {
   const Role roles[] = {Role::sensory, Role::inter, Role::command, Role::motor};
   std::vector<Node> nodes(circuit.size());
   std::vector<bool> placed(circuit.size(), false);
@@ -114,8 +115,6 @@ std::vector<Node> layered_layout(const Circuit& circuit, std::vector<std::vector
   }
   return nodes;
 }
-
-}  // namespace
 
 Figure plot_curves(const Tools& tools, const EnsembleCurve& curve, std::string_view title,
                    const fs::path& stem, double reference_line) {

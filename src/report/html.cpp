@@ -143,6 +143,10 @@ std::string task_section(const TaskReport& t, const fs::path& out_dir) {
          image(f.time_constants.png, "image/png", "time constants");
   out += "<h3>Wiring of the learned circuit</h3>\n" + image(f.wiring.png, "image/png", "wiring");
   out += "<h3>The episode</h3>\n" + image(f.animation.gif, "image/gif", "episode animation");
+  if (!f.view.empty())
+    out += fmt::format(
+        "<p>The episode step by step, with the circuit's potentials and currents: {}</p>\n",
+        link(f.view, out_dir));
   const fs::path dir = out_dir / t.task.name;
   out += fmt::format(
       "<p class=\"files\">Data: {}, {}, {}, {}, {}, {}{}. Run: {}.</p>\n",

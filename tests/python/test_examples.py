@@ -28,6 +28,20 @@ def test_gymnasium_loop(reference):
     assert "100 episodes: mean 99.15" in run("gymnasium_loop.py")
 
 
+def test_circuit_policy(tmp_path):
+    out = run("circuit_policy.py", str(tmp_path / "frame.ppm"))
+    assert "equal: True" in out and "(float32, as the action space)" in out
+    assert (tmp_path / "frame.ppm").read_bytes().startswith(b"P6 600 400 255\n")
+
+
+def test_openai_es(tmp_path):
+    # 2 generations of 4 candidates, 2 episodes each.
+    out = run("openai_es.py", "2", "4", "2", str(tmp_path / "es.ncp"))
+    assert "generation 1: best" in out
+    assert re.search(r"worst 2 of 2 returns\): untrained \d+\.\d, after ES \d+\.\d", out)
+    assert (tmp_path / "es.ncp").is_file()
+
+
 def test_train_builtin(tmp_path):
     out = run("train_builtin.py", "5", str(tmp_path / "run"))
     assert "best agent" in out and (tmp_path / "run" / "summary.json").is_file()

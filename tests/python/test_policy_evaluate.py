@@ -41,7 +41,7 @@ def test_policy_stepped_from_python_gives_the_same_returns(reference):
     task = ncp.load_task("mountaincar-gym")
     circuit = ncp.load_circuit(reference(MOUNTAIN_CAR))
     policy = ncp.Policy(task, circuit)
-    env = ncp.make(task.environment)
+    env = ncp.make(task.environment, dtype=np.float64)  # the values the C++ evaluator sees
     seeds = ncp.episode_seeds(1, 5)
     returns = [python_episode(task, policy, env, s) for s in seeds]
     expected = ncp.evaluate(task, circuit, episodes=5, seed=1).returns
