@@ -1,5 +1,6 @@
 # The `ncp` command line: main.cpp, one cmd_*.cpp per subcommand, and their shared helpers.
 set(ncp_cli_sources
+  cmd_analyze.cpp
   cmd_bench.cpp
   cmd_circuit.cpp
   cmd_export.cpp

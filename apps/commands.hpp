@@ -43,5 +43,6 @@ void add_export_command(CLI::App& app, Action& action);
 void add_train_command(CLI::App& app, Action& action);
 void add_reproduce_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
+void add_analyze_command(CLI::App& app, Action& action);
 
 }  // namespace ncp::cli

@@ -34,6 +34,8 @@ set(ncp_sources
   # model: a circuit compiled once for every back end (solver, engine, exporter)
   model/model.cpp
   # report: analysis, figures, traces, `ncp reproduce`
+  report/ablation.cpp
+  report/ablation_output.cpp
   report/analysis.cpp
   report/animation.cpp
   report/cheetah_pose.cpp

@@ -20,6 +20,7 @@ target_compile_definitions(ncp_test_support PUBLIC
   NCP_CLI="$<TARGET_FILE:ncp_cli>")
 
 set(ncp_unit_test_sources
+  unit/test_ablation.cpp
   unit/test_atomic_write.cpp
   unit/test_cheetah_pose.cpp
   unit/test_circuit_io.cpp

@@ -93,8 +93,11 @@ struct AgentState {
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
   // best evaluation of the current run, the start of its progress window with the run's best
   // evaluation then (-inf: at the run's first evaluation), and the restarts so far.
+  // elite_evaluation is the elite's score: its evaluation, or the mean of its check on
+  // search.confirm_episodes more episodes when the evaluation reached the threshold.
   std::vector<double> elite_theta;
   double elite_evaluation = -std::numeric_limits<double>::infinity();
+  int confirmations = 0;  // evaluations checked on search.confirm_episodes more episodes
   double run_best_evaluation = -std::numeric_limits<double>::infinity();
   int window_iteration = 0;
   double window_evaluation = -std::numeric_limits<double>::infinity();
@@ -114,6 +117,7 @@ struct AgentResult {
   bool success = false;
   int iterations = 0;
   int restarts = 0;
+  int confirmations = 0;  // evaluations checked on search.confirm_episodes more episodes
   std::int64_t environment_steps = 0;
   std::uint64_t estimates = 0, rejected_early = 0;  // objective estimates, those stopped early
   int first_success_iteration = -1;                 // first evaluation at the threshold; -1: never

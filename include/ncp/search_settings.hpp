@@ -63,6 +63,14 @@ struct SearchSettings {
   // for "restarts", off for "paper" (Algorithm 1 draws fresh seeds for every estimate).
   std::optional<bool> common_seeds;
   bool uses_common_seeds() const { return common_seeds.value_or(method == SearchMethod::restarts); }
+  // restarts: an evaluation that reaches the success threshold is checked on this many more
+  // fresh episodes, and the agent's result is the theta with the best such check (the
+  // evaluation alone saturates: every theta that holds the pendulum for 50 episodes scores
+  // 1000). 0: no check. Unset: the task's success.episodes for "restarts", 0 for "paper".
+  std::optional<int> confirm_episodes;
+  int confirmation_episodes(int success_episodes) const {
+    return confirm_episodes.value_or(method == SearchMethod::restarts ? success_episodes : 0);
+  }
   bool perturb_clamped_neurons = true;  // the original perturbs sensory neurons' parameters too
   // A task's learned projection (its [projection]): every iteration N(0, projection_std) is
   // added to every entry, and a run whose circuit brought none starts from entries drawn from

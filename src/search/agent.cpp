@@ -15,6 +15,10 @@ namespace {
 constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;    // "obje"
 constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
 constexpr std::uint64_t kCommonSeedStream = 0x636f6d6dULL;  // "comm"
+// Salts of evaluate(): 0 the periodic evaluations, 1 the final one (train.cpp), 2 the checks of
+// evaluations that reached the threshold, so that a check never sees the final episodes.
+constexpr std::uint64_t kPeriodicSalt = 0;
+constexpr std::uint64_t kConfirmationSalt = 2;
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
@@ -73,7 +77,7 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
   random_.reseed(seed_);
   start_run();
   state_.random = random_.state();
-  const double evaluation = evaluate(task_.search.eval_episodes, 0);
+  const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt);
   record_curve_point(evaluation);
   after_evaluation(evaluation);
 }
@@ -268,14 +272,21 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
   if (task_.search.method != SearchMethod::restarts) return;
   // Ties go to the later theta: evaluations saturate (the pendulum's 1000 steps held), and the
   // search keeps improving theta's objective after its first perfect evaluation, so the later
-  // of two equally evaluated thetas is the more robust one on fresh episodes.
-  if (evaluation >= state_.elite_evaluation || state_.elite_theta.empty()) {
-    state_.elite_evaluation = evaluation;
+  // of two equally scored thetas is the more robust one on fresh episodes. A check on more
+  // episodes separates the thetas whose evaluations saturate.
+  const int check = task_.search.confirmation_episodes(task_.success.episodes);
+  double score = evaluation;
+  if (reached && check > 0) {
+    score = evaluate(check, kConfirmationSalt);
+    ++state_.confirmations;
+  }
+  if (score >= state_.elite_evaluation || state_.elite_theta.empty()) {
+    state_.elite_evaluation = score;
     state_.elite_theta = state_.theta;
   }
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;
-  if (state_.elite_evaluation >= task_.success.threshold) return;  // solved: refine, no restart
+  if (state_.first_success_iteration >= 0) return;  // solved: refine, no restart
   if (std::isinf(state_.window_evaluation)) {  // the run's first evaluation opens its window
     state_.window_iteration = state_.iteration;
     state_.window_evaluation = state_.run_best_evaluation;
@@ -309,7 +320,7 @@ void RandomSearchAgent::iterate() {
   state_.elapsed_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (state_.iteration % task_.search.eval_interval == 0) {
-    const double evaluation = evaluate(task_.search.eval_episodes, 0);
+    const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt);
     record_curve_point(evaluation);
     after_evaluation(evaluation);                    // may restart the run, drawing from random_
     state_.curve.back().restarts = state_.restarts;  // with the one this evaluation caused

@@ -46,6 +46,7 @@ json to_json(const AgentState& s) {
       {"window_iteration", s.window_iteration},
       {"window_evaluation", finite_or_null(s.window_evaluation)},
       {"restarts", s.restarts},
+      {"confirmations", s.confirmations},
       {"rejected_early", s.rejected_early},
       {"seed_set", s.seed_set},
       {"seed_set_age", s.seed_set_age},
@@ -196,6 +197,8 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
   s.window_iteration = integer_field(j, "window_iteration", 0, s.iteration);
   s.window_evaluation = real_or(field(j, "window_evaluation"), "window_evaluation", kNone);
   s.restarts = integer_field(j, "restarts", 0, kMaxInt);
+  // Checkpoints from before the confirmation of evaluations have none.
+  if (j.contains("confirmations")) s.confirmations = integer_field(j, "confirmations", 0, kMaxInt);
   s.first_success_iteration = integer_field(j, "first_success_iteration", -1, s.iteration);
   s.first_success_steps =
       integer(field(j, "first_success_steps"), "first_success_steps", -1, s.environment_steps);

@@ -95,6 +95,7 @@ json resolved_task(const Task& t) {
          {"success.return", t.success.on_environment_return ? "environment" : "training"}};
   add_mapping(j, t);
   add_search(j, t.search);
+  j["search.confirm_episodes"] = t.search.confirmation_episodes(t.success.episodes);
   return j;
 }
 
@@ -122,6 +123,9 @@ json with_settings_of_older_runs(json recorded) {
   // Runs from before early rejection (2026-12-18) ran every episode to its end.
   if (!settings.contains("search.early_rejection")) settings["search.early_rejection"] = false;
   if (!settings.contains("search.common_seeds")) settings["search.common_seeds"] = false;
+  // Runs from before the confirmation of evaluations (2026-12-21) picked their result by the
+  // evaluation alone.
+  if (!settings.contains("search.confirm_episodes")) settings["search.confirm_episodes"] = 0;
   return recorded;
 }
 

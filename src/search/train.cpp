@@ -174,6 +174,7 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"trap", r.trap ? json(*r.trap) : json()},
          {"iterations", r.iterations},
          {"restarts", r.restarts},
+         {"confirmations", r.confirmations},
          {"environment_steps", r.environment_steps},
          {"objective_estimates", r.estimates},
          {"rejected_early", r.rejected_early},
@@ -211,6 +212,7 @@ void record_training(const RandomSearchAgent& agent, AgentResult& r) {
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.restarts = s.restarts;
+  r.confirmations = s.confirmations;
   r.estimates = s.estimates;
   r.rejected_early = s.rejected_early;
   r.first_success_iteration = s.first_success_iteration;

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -320,6 +321,53 @@ TEST(Train, OfEquallyEvaluatedThetasTheResultIsTheLatest) {
   for (const auto& point : agent.state().curve) EXPECT_EQ(point.evaluation, 10.0);
   ASSERT_NE(agent.state().theta, first);  // moves were taken
   EXPECT_EQ(agent.state().elite_theta, agent.state().theta);  // evaluated at iteration 100
+}
+
+// An evaluation at the threshold is checked on search.confirm_episodes more episodes (salt 2,
+// never the final evaluation's episodes), and the best check, not the saturated evaluation,
+// picks the result; the search itself is the one without checks.
+TEST(Train, EvaluationsAtTheThresholdAreCheckedAndTheBestCheckIsTheResult) {
+  const std::vector<std::string> set{"success.threshold=60", "search.restart_patience=1000"};
+  auto checked_set = set;
+  checked_set.push_back("search.confirm_episodes=6");
+  const Task checked = pendulum_task(checked_set);
+  const Task unchecked = pendulum_task([&] {
+    auto s = set;
+    s.push_back("search.confirm_episodes=0");
+    return s;
+  }());
+  ASSERT_EQ(pendulum_task(set).search.confirmation_episodes(4), 4);  // restarts: success.episodes
+  RandomSearchAgent agent(checked, load_circuit("tw"), {}, 5, 0);
+  RandomSearchAgent plain(unchecked, load_circuit("tw"), {}, 5, 0);
+  double best = -std::numeric_limits<double>::infinity();
+  std::vector<double> expected;
+  int reached = 0, differing = 0;
+  const auto follow = [&] {
+    const double evaluation = agent.state().curve.back().evaluation;
+    double score = evaluation;
+    if (evaluation >= 60) {
+      score = agent.evaluate(6, 2);
+      ++reached;
+      differing += score != evaluation;
+    }
+    if (score >= best) {
+      best = score;
+      expected = agent.state().theta;
+    }
+  };
+  follow();
+  for (int i = 1; i <= 150; ++i) {
+    agent.iterate();
+    plain.iterate();
+    ASSERT_EQ(agent.state().theta, plain.state().theta) << i;
+    if (i % checked.search.eval_interval == 0) follow();
+  }
+  ASSERT_GT(reached, 2);
+  EXPECT_GT(differing, 0);
+  EXPECT_EQ(agent.state().confirmations, reached);
+  EXPECT_EQ(plain.state().confirmations, 0);
+  EXPECT_EQ(agent.state().elite_evaluation, best);
+  EXPECT_EQ(agent.state().elite_theta, expected);
 }
 
 // A restart with less than restart_patience iterations of the budget left could not show
