@@ -35,7 +35,10 @@ set(ncp_sources
   interface/interface.cpp
   # model: a circuit compiled once for every back end (solver, engine, exporter)
   model/model.cpp
-  # report: analysis, figures, traces, `ncp reproduce`, the episode viewer (`ncp view`)
+  # report: analysis, ablations (`ncp analyze`), figures, traces, `ncp reproduce`, the episode
+  # viewer (`ncp view`)
+  report/ablation.cpp
+  report/ablation_output.cpp
   report/analysis.cpp
   report/analysis_file.cpp
   report/animation.cpp

@@ -21,6 +21,7 @@ target_compile_definitions(ncp_test_support PUBLIC
   NCP_CLI="$<TARGET_FILE:ncp_cli>")
 
 set(ncp_unit_test_sources
+  unit/test_ablation.cpp
   unit/test_atomic_write.cpp
   unit/test_cheetah_pose.cpp
   unit/test_circuit_io.cpp
@@ -53,6 +54,7 @@ set(ncp_unit_test_sources
   unit/test_solver.cpp
   unit/test_task.cpp)
 set(ncp_cli_test_sources
+  cli/test_cli_analyze.cpp
   cli/test_cli_bench.cpp
   cli/test_cli_evaluate.cpp
   cli/test_cli_files.cpp
