@@ -91,10 +91,11 @@ int analyze(const AnalyzeOptions& o) {
                              ablation_json(task, circuit, name, ablation, sensitivity, o.seed));
   write_text_file_atomically(out / "sensitivity.csv", sensitivity_csv(circuit, sensitivity));
   fmt::print(
-      "{}, circuit {}: {} episodes (seed {}), {} return of the intact circuit {:.4f} +- "
+      "{}, circuit {}: {} episode{} (seed {}), {} return of the intact circuit {:.4f} +- "
       "{:.4f}\n",
-      task.name, name, episodes, o.seed, ablation.environment_return ? "environment" : "training",
-      ablation.intact.mean, ablation.intact.std);
+      task.name, name, episodes, episodes == 1 ? "" : "s", o.seed,
+      ablation.environment_return ? "environment" : "training", ablation.intact.mean,
+      ablation.intact.std);
   fmt::print("each neuron silenced (held at its leak potential), largest change first:\n");
   print_effects(ablation.neurons, ablation.neurons.size(),
                 [&](int i) { return circuit.neurons()[static_cast<std::size_t>(i)].name; });

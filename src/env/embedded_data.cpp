@@ -11,8 +11,8 @@ std::string_view embedded_text(std::string_view path) {
   for (const auto& file : detail::embedded_files())
     if (path == file.path) return {file.data, file.size};
   throw Error(
-      fmt::format("{}: no such compiled-in data file (the build embeds models/, tasks/ "
-                  "and circuits/)",
+      fmt::format("{}: no such compiled-in data file (the build embeds models/, tasks/, "
+                  "circuits/ and src/report/viewer/)",
                   path));
 }
 
