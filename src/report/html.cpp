@@ -9,9 +9,8 @@
 #include <sstream>
 
 namespace ncp::report {
-namespace {
 
-std::string escape(std::string_view text) {
+std::string html_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
@@ -34,6 +33,8 @@ std::string escape(std::string_view text) {
   return out;
 }
 
+namespace {
+
 std::string read_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buffer;
@@ -45,13 +46,13 @@ std::string read_bytes(const fs::path& path) {
 std::string image(const fs::path& path, std::string_view mime, std::string_view alt) {
   std::error_code ec;
   if (path.empty() || !fs::exists(path, ec)) return {};
-  return fmt::format("<img alt=\"{}\" src=\"data:{};base64,{}\">\n", escape(alt), mime,
+  return fmt::format("<img alt=\"{}\" src=\"data:{};base64,{}\">\n", html_escape(alt), mime,
                      base64(read_bytes(path)));
 }
 
 std::string link(const fs::path& path, const fs::path& out_dir) {
   const auto relative = fs::relative(path, out_dir).generic_string();
-  return fmt::format("<a href=\"{0}\">{0}</a>", escape(relative));
+  return fmt::format("<a href=\"{0}\">{0}</a>", html_escape(relative));
 }
 
 std::string mean_std(double mean, double std, int decimals = 1) {
@@ -61,7 +62,7 @@ std::string mean_std(double mean, double std, int decimals = 1) {
 std::string notes_list(const std::vector<std::string>& notes) {
   if (notes.empty()) return {};
   std::string out = "<ul class=\"notes\">\n";
-  for (const auto& n : notes) out += fmt::format("<li>{}</li>\n", escape(n));
+  for (const auto& n : notes) out += fmt::format("<li>{}</li>\n", html_escape(n));
   return out + "</ul>\n";
 }
 
@@ -88,7 +89,7 @@ std::string table2(const ReportData& data) {
     out += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0f}% "
         "({} of {})</td><td>{}</td><td>{} &times; {}, N = {}, k = {}</td></tr>\n",
-        escape(t.paper ? std::string(t.paper->label) : t.task.name),
+        html_escape(t.paper ? std::string(t.paper->label) : t.task.name),
         t.paper ? mean_std(t.paper->final_mean, t.paper->final_std, decimals) : "-",
         final_return ? mean_std(final_return->mean, final_return->std, decimals) : "none solved",
         t.paper ? mean_std(t.paper->average_mean, t.paper->average_std, decimals) : "-",
@@ -114,7 +115,7 @@ std::string time_constant_table(const TaskReport& t) {
     out += fmt::format(
         "<tr><td>{}</td><td>{}</td><td>{:.4g}</td><td>{:.4g}</td><td>{:.2f}</td><td>{:.4g} .. "
         "{:.4g}</td><td>{:.4g}</td><td>{:.4g}</td></tr>\n",
-        escape(n.name), to_string(n.role), n.cm, n.gleak, n.vleak, tau.conductance_min,
+        html_escape(n.name), to_string(n.role), n.cm, n.gleak, n.vleak, tau.conductance_min,
         tau.conductance_max, tau.tau_min, tau.tau_max);
   }
   return out + "</table>\n";
@@ -122,8 +123,8 @@ std::string time_constant_table(const TaskReport& t) {
 
 std::string task_section(const TaskReport& t, const fs::path& out_dir) {
   const auto& f = t.figures;
-  std::string out = fmt::format("<h2 id=\"{0}\">{0}</h2>\n<p>{1}</p>\n", escape(t.task.name),
-                                escape(t.task.description));
+  std::string out = fmt::format("<h2 id=\"{0}\">{0}</h2>\n<p>{1}</p>\n", html_escape(t.task.name),
+                                html_escape(t.task.description));
   out += fmt::format(
       "<p>Budget: {} agents &times; {} iterations, N = {} rollouts, filter k = {}, evaluation "
       "every {} iterations over {} episodes, final return over {} episodes, success threshold "
@@ -169,7 +170,7 @@ std::string filter_section(const std::vector<FilterStudy>& studies, const fs::pa
       "k slightly.</p>\n";
   for (const auto& s : studies) {
     out += fmt::format("<h3>{}</h3>\n<p>N = {}, {} iterations, {} runs per k ({:.0f} s).</p>\n",
-                       escape(s.task), s.rollouts, s.iterations, s.runs, s.seconds);
+                       html_escape(s.task), s.rollouts, s.iterations, s.runs, s.seconds);
     out += image(s.figure.png, "image/png", "filter study");
     std::map<int, std::vector<double>> by_k;
     for (const auto& p : s.points) by_k[p.k].push_back(p.final_return);
@@ -211,7 +212,7 @@ std::string render_html(const ReportData& data, const fs::path& out_dir) {
       "are not expected to match. Table 2 takes its final return and average return over "
       "training over the successful agents, as the paper does; the column \"all agents\" shows "
       "the ensemble as a whole.</p>\n",
-      kStyle, escape(data.budget), data.budget_scale, data.seed, data.total_seconds);
+      kStyle, html_escape(data.budget), data.budget_scale, data.seed, data.total_seconds);
   out += notes_list(data.notes);
   out += "<h2 id=\"table2\">Table 2</h2>\n" + table2(data);
   out += fmt::format("<p class=\"files\">Data: {}, {}</p>\n", link(out_dir / "table2.csv", out_dir),

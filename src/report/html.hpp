@@ -52,6 +52,9 @@ struct ReportData {
   double total_seconds = 0;
 };
 
+// `text` with < > & " as HTML entities, for element text and attribute values.
+std::string html_escape(std::string_view text);
+
 // One self-contained page: pictures inline (base64), links to the data files under `out_dir`.
 std::string render_html(const ReportData& data, const fs::path& out_dir);
 

@@ -9,6 +9,7 @@
 #include "ncp/error.hpp"
 #include "ncp/files.hpp"
 #include "report/drawing.hpp"
+#include "report/html.hpp"
 #include "report/tools.hpp"
 #include "report/viewer.hpp"
 
@@ -19,29 +20,6 @@ using nlohmann::json;
 
 // Values that only colour a picture; those the page prints stay exact.
 constexpr int kColourDigits = 4;
-
-std::string html_escape(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::string names_list(const std::vector<std::string>& names) {
   constexpr std::size_t kShown = 6;
