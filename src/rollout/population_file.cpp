@@ -99,41 +99,12 @@ ParameterTable parse_npy(std::string_view bytes, std::string_view source) {
 
 ParameterTable parse_population_csv(std::string_view text, std::string_view source) {
   ParameterTable table;
-  bool first_row = true;
-  int line_number = 0;
-  for (const auto line : detail::split_lines(text)) {
-    ++line_number;
-    if (detail::trim(line).empty()) continue;
-    const auto fields = detail::split(line, ',');
-    std::vector<double> row;
-    bool words = false;
-    for (std::size_t c = 0; c < fields.size(); ++c) {
-      auto field = detail::trim(fields[c]);
-      if (field.starts_with('+')) field.remove_prefix(1);
-      double value = 0;
-      const auto [end, error] = std::from_chars(field.data(), field.data() + field.size(), value);
-      const bool number = !field.empty() && end == field.data() + field.size() &&
-                          (error == std::errc() || error == std::errc::result_out_of_range);
-      if (!number) {
-        words = true;
-        continue;
-      }
-      if (error != std::errc() || !std::isfinite(value))
-        throw Error(fmt::format("{}:{}: column {} ('{}') is not a finite number", source,
-                                line_number, c, detail::trim(fields[c])));
-      row.push_back(value);
-    }
-    const bool header = first_row && row.empty();  // a first row of column names
-    first_row = false;
-    if (header) continue;
-    if (words)
-      throw Error(fmt::format("{}:{}: not a row of numbers: '{}'", source, line_number,
-                              detail::trim(line)));
-    if (table.rows > 0 && row.size() != table.columns)
-      throw Error(fmt::format("{}:{}: {} values, the rows above have {}", source, line_number,
-                              row.size(), table.columns));
-    table.columns = row.size();
-    table.values.insert(table.values.end(), row.begin(), row.end());
+  for (const auto& row : detail::parse_number_rows(text, source)) {
+    if (table.rows > 0 && row.values.size() != table.columns)
+      throw Error(fmt::format("{}:{}: {} values, the rows above have {}", source, row.line,
+                              row.values.size(), table.columns));
+    table.columns = row.values.size();
+    table.values.insert(table.values.end(), row.values.begin(), row.values.end());
     ++table.rows;
   }
   return table;

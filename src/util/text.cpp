@@ -1,7 +1,11 @@
 #include "util/text.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
+
+#include "ncp/error.hpp"
 
 namespace ncp::detail {
 
@@ -58,6 +62,63 @@ std::optional<long long> parse_integer(std::string_view text) {
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (ec != std::errc() || ptr != end) return std::nullopt;
   return value;
+}
+
+namespace {
+
+// What a field reads as: a word (such as a column name) or a number, finite or not ("nan",
+// "-inf" and "1e999", beyond a double's range, all read as numbers, to be refused as such).
+struct NumberField {
+  bool number = false;
+  bool in_range = true;
+  double value = 0;
+};
+
+NumberField read_number_field(std::string_view field) {
+  field = trim(field);
+  if (!field.empty() && field.front() == '+') field.remove_prefix(1);
+  NumberField f;
+  const auto* end = field.data() + field.size();
+  const auto [ptr, ec] = std::from_chars(field.data(), end, f.value);
+  f.number =
+      !field.empty() && ptr == end && (ec == std::errc() || ec == std::errc::result_out_of_range);
+  f.in_range = ec == std::errc();
+  return f;
+}
+
+}  // namespace
+
+std::vector<NumberRow> parse_number_rows(std::string_view text, std::string_view source) {
+  std::vector<NumberRow> rows;
+  bool first_row = true;
+  int line_number = 0;
+  for (const auto line : split_lines(text)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    const auto fields = split(line, ',');
+    NumberRow row{line_number, {}};
+    bool any_word = false;
+    for (std::size_t c = 0; c < fields.size(); ++c) {
+      const auto field = read_number_field(fields[c]);
+      if (!field.number) {
+        any_word = true;
+        continue;
+      }
+      if (!field.in_range || !std::isfinite(field.value))
+        throw Error(
+            fmt::format("{}:{}: column {} ('{}') is {}", source, line_number, c, trim(fields[c]),
+                        field.in_range ? "not a finite number" : "out of a double's range"));
+      row.values.push_back(field.value);
+    }
+    const bool header = first_row && row.values.empty();  // a first row of names only
+    first_row = false;
+    if (header) continue;
+    if (any_word)
+      throw Error(
+          fmt::format("{}:{}: not a row of numbers: '{}'", source, line_number, trim(line)));
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace ncp::detail

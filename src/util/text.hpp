@@ -15,4 +15,15 @@ std::string_view trim(std::string_view text);
 std::optional<double> parse_double(std::string_view text);
 std::optional<long long> parse_integer(std::string_view text);
 
+// One row of a numeric CSV table and the line it came from (1-based).
+struct NumberRow {
+  int line = 0;
+  std::vector<double> values;
+};
+// The rows of finite numbers of a CSV text. A first row of names only (no field reads as a
+// number) is a header and skipped; a row mixing numbers and words, and a nan, inf or number
+// beyond a double's range anywhere, are errors (ncp::Error) naming SOURCE:LINE. Row widths are
+// the caller's to check.
+std::vector<NumberRow> parse_number_rows(std::string_view text, std::string_view source);
+
 }  // namespace ncp::detail

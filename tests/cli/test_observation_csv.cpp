@@ -22,20 +22,20 @@ TEST(ObservationCsv, NanOrInfOnTheFirstLineIsAnErrorNotAHeader) {
   test::TempDir dir;
   const auto nan = simulate(dir, "0.1,nan\n0.2,0.3\n");
   EXPECT_NE(nan.exit_code, 0);
-  EXPECT_THAT(nan.err, HasSubstr("obs.csv:1: 'nan' is not a finite number"));
+  EXPECT_THAT(nan.err, HasSubstr("obs.csv:1: column 1 ('nan') is not a finite number"));
   const auto inf = simulate(dir, "-inf,0.1\n0.2,0.3\n");
   EXPECT_NE(inf.exit_code, 0);
-  EXPECT_THAT(inf.err, HasSubstr("obs.csv:1: '-inf' is not a finite number"));
+  EXPECT_THAT(inf.err, HasSubstr("obs.csv:1: column 0 ('-inf') is not a finite number"));
 }
 
 TEST(ObservationCsv, NanOrInfInALaterRowNamesItsLine) {
   test::TempDir dir;
   const auto r = simulate(dir, "position,velocity\n0.1,0.2\n0.3,INF\n");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_THAT(r.err, HasSubstr("obs.csv:3: 'INF' is not a finite number"));
+  EXPECT_THAT(r.err, HasSubstr("obs.csv:3: column 1 ('INF') is not a finite number"));
   const auto huge = simulate(dir, "position,velocity\n0.1,1e999\n");
   EXPECT_NE(huge.exit_code, 0);
-  EXPECT_THAT(huge.err, HasSubstr("obs.csv:2: '1e999' is out of a double's range"));
+  EXPECT_THAT(huge.err, HasSubstr("obs.csv:2: column 1 ('1e999') is out of a double's range"));
 }
 
 TEST(ObservationCsv, AFirstRowMixingNumbersAndNamesIsAnError) {

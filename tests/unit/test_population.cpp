@@ -193,7 +193,7 @@ TEST(PopulationFile, ReadsCsvAndNamesTheLine) {
       {"1,2\n3\n", "p.csv:2: 1 values, the rows above have 2"},
       {"1,nan\n", "p.csv:1: column 1 ('nan') is not a finite number"},
       {"1,2\n3,x\n", "p.csv:2: not a row of numbers: '3,x'"},
-      {"1,1e999\n", "column 1 ('1e999') is not a finite number"},
+      {"1,1e999\n", "column 1 ('1e999') is out of a double's range"},
   };
   for (const auto& c : cases)
     EXPECT_THAT(test::error_of([&] { parse_population_csv(c.text, "p.csv"); }),
