@@ -38,11 +38,12 @@ std::string text(const json& object, std::string_view where, const char* key) {
   return v.get<std::string>();
 }
 
-std::int64_t integer(const json& object, std::string_view where, const char* key) {
+std::uint64_t integer(const json& object, std::string_view where, const char* key) {
   const auto& v = member(object, where, key);
-  if (!v.is_number_integer() || (v.is_number_integer() && v.get<std::int64_t>() < 0))
+  // Seeds take all 64 bits: an unsigned value is read as one, a negative one is refused.
+  if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<std::int64_t>() >= 0))
     throw Error(fmt::format("{}'{}' must be a non-negative integer, not {}", where, key, v.dump()));
-  return v.get<std::int64_t>();
+  return v.get<std::uint64_t>();
 }
 
 const json& array(const json& object, std::string_view where, const char* key) {
@@ -110,8 +111,8 @@ Analysis analysis_from_json(const json& j, const Circuit& circuit) {
   out.task = text(j, "", "task");
   out.circuit = text(j, "", "circuit");
   out.episodes = static_cast<int>(
-      std::min<std::int64_t>(integer(j, "", "episodes"), std::numeric_limits<int>::max()));
-  out.seed = static_cast<std::uint64_t>(integer(j, "", "seed"));
+      std::min<std::uint64_t>(integer(j, "", "episodes"), std::numeric_limits<int>::max()));
+  out.seed = integer(j, "", "seed");
   const auto& baseline = member(j, "", "baseline");
   if (!baseline.is_object()) throw Error("'baseline' must be an object {mean, std}");
   out.baseline_mean = number(baseline, "baseline: ", "mean");

@@ -53,6 +53,19 @@ TEST(CliAnalyze, WritesEveryOutputAndTheViewerReadsIt) {
   EXPECT_TRUE(fs::exists(page));
 }
 
+// Seeds take all 64 bits, in the file too.
+TEST(CliAnalyze, TheViewerReadsTheLargestSeed) {
+  test::TempDir dir;
+  const auto r =
+      test::run_cli("analyze parking --circuit trained --seed 18446744073709551615 --out " +
+                    (dir / "a").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto v =
+      test::run_cli("view parking --circuit trained --analysis " +
+                    (dir / "a" / "ablation.json").string() + " --out " + (dir / "v.html").string());
+  EXPECT_EQ(v.exit_code, 0) << v.err;
+}
+
 TEST(CliAnalyze, BadInputGivesOneLineAndNonzeroExit) {
   struct Case {
     std::string args, expected;
