@@ -7,6 +7,7 @@ ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/report/viewer)
 set(ncp_sources
   # circuit: the Circuit type, its .ncp/.bnn readers and writers, the wiring generators
+  circuit/bnn_io.cpp
   circuit/circuit.cpp
   circuit/circuit_io.cpp
   circuit/generate.cpp
@@ -85,6 +86,7 @@ set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(NCP_FUZZ)
   add_library(ncp_fuzz_core STATIC
     circuit/circuit.cpp circuit/circuit_io.cpp util/files.cpp util/text.cpp task/overrides.cpp
+    circuit/bnn_io.cpp
     task/task.cpp
     interface/interface.cpp search/checkpoint.cpp report/trace.cpp ${NCP_EMBEDDED_SOURCE})
   target_include_directories(ncp_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include

@@ -72,6 +72,7 @@ set(ncp_training_test_sources
   training/test_quickstart.cpp
   training/test_train.cpp
   training/test_train_interrupt.cpp
+  training/test_train_resume.cpp
   training/test_train_tasks.cpp)
 
 ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR}

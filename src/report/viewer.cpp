@@ -196,6 +196,7 @@ std::string render_viewer(const Task& task, const Circuit& circuit, const Trace&
        {"/*@NCP_STYLE@*/", std::string(env::embedded_text("viewer/viewer.css"))},
        {"@NCP_DATA@", script_safe(data.dump())},
        {"/*@NCP_SCRIPT@*/", std::string(env::embedded_text("viewer/scene.js")) + "\n" +
+                                std::string(env::embedded_text("viewer/wiring.js")) + "\n" +
                                 std::string(env::embedded_text("viewer/viewer.js"))}});
 }
 

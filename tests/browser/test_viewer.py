@@ -87,8 +87,9 @@ def load(browser, page):
     return ready, stats, time.time() - begin
 
 
-def test_pendulum(browser, binary, source, out):
-    """Every control of the page, on the TW circuit trained for the roboschool pendulum."""
+def pendulum_page(binary, source, out):
+    """The page of an episode of the TW circuit trained for the roboschool pendulum, with a
+    made-up analysis; also the trace's neurons and rows, and the circuit's parameters."""
     trace = out / "invpend.csv"
     ncp(binary, "trace", "invpend-roboschool", "--circuit", "trained", "--seed", "3",
         "--out", str(trace))
@@ -100,7 +101,10 @@ def test_pendulum(browser, binary, source, out):
     ncp(binary, "view", "invpend-roboschool", "--circuit", "trained", "--trace", str(trace),
         "--analysis", str(analysis), "--out", str(page))
     print("page: %s, %.0f KiB, %d steps" % (page, page.stat().st_size / 1024, len(rows)))
+    return page, names, rows, circuit, synapses
 
+
+def check_loading(browser, page, rows):
     # Ready within 1 s of the navigation's start: the best of three loads, since a test run
     # shares the machine with others (the first load also starts the browser's renderer).
     loads = []
@@ -115,6 +119,9 @@ def test_pendulum(browser, binary, source, out):
     state = browser.run("return window.ncpView.state();")
     check(state["steps"] == len(rows), "steps %s == %d" % (state["steps"], len(rows)))
 
+
+def check_seeking(browser, names, rows):
+    """At a few steps, the state and the numbers shown are the trace's."""
     for step in sorted({0, 1, 17, len(rows) // 2, len(rows) - 1}):
         browser.run("window.ncpView.seek(arguments[0]);", step)
         state = browser.run("return window.ncpView.state();")
@@ -130,6 +137,9 @@ def test_pendulum(browser, binary, source, out):
             check(abs(float(shown[name]) - expected) <= 0.0005 + 1e-9,
                   "step %d %s: shown %s == trace %.3f" % (step, name, shown[name], expected))
 
+
+def check_neuron_panel(browser, circuit, synapses):
+    """Clicking a neuron shows its parameters and highlights its synapses."""
     neuron = "AVA"
     browser.click('#wiring .neuron[data-neuron="%s"]' % neuron)
     panel = browser.run(
@@ -146,6 +156,9 @@ def test_pendulum(browser, binary, source, out):
     check(panel["highlighted"] == linked, "%d synapses highlighted, %d expected" %
           (panel["highlighted"], linked))
 
+
+def check_playback(browser, rows):
+    """The play button, then the keys: End, Home, the arrows, space."""
     browser.run("window.ncpView.seek(0);")
     browser.click("#play")
     time.sleep(1.0)
@@ -169,6 +182,8 @@ def test_pendulum(browser, binary, source, out):
     browser.press("space")
     check(not browser.run("return window.ncpView.state().playing;"), "space pauses")
 
+
+def check_importance_toggle(browser, names):
     fill = "return document.querySelector('#wiring .neuron[data-neuron=\"%s\"] circle')" \
            ".getAttribute('fill');" % names[-1]
     before = browser.run(fill)
@@ -176,6 +191,16 @@ def test_pendulum(browser, binary, source, out):
     check(browser.run("return window.ncpView.state().importance;"), "the importance toggle")
     check(browser.run(fill) != before, "importance recolours the neurons")
     browser.click("#importance")
+
+
+def test_pendulum(browser, binary, source, out):
+    """Every control of the page, on the TW circuit trained for the roboschool pendulum."""
+    page, names, rows, circuit, synapses = pendulum_page(binary, source, out)
+    check_loading(browser, page, rows)
+    check_seeking(browser, names, rows)
+    check_neuron_panel(browser, circuit, synapses)
+    check_playback(browser, rows)
+    check_importance_toggle(browser, names)
 
     browser.run("window.ncpView.seek(arguments[0]);", len(rows) // 3)
     png = browser.screenshot()

@@ -21,11 +21,14 @@ def test_circuit_basics(tmp_path):
     assert (tmp_path / "reflex.ncp").is_file()
 
 
-def test_gymnasium_loop(reference):
-    out = run("gymnasium_loop.py", reference("mountaincar_gym_tw_optimized.bnn"))
-    assert "100 episodes: mean 99.285" in out
+def test_gymnasium_loop():
     # Without an argument: ncp's own trained circuit, built in (no ../shared needed).
     assert "100 episodes: mean 99.15" in run("gymnasium_loop.py")
+
+
+def test_gymnasium_loop_on_the_release_circuit(reference):
+    out = run("gymnasium_loop.py", reference("mountaincar_gym_tw_optimized.bnn"))
+    assert "100 episodes: mean 99.285" in out
 
 
 def test_circuit_policy(tmp_path):

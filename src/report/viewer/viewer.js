@@ -31,32 +31,6 @@
   const finite = (v) => typeof v === 'number' && isFinite(v);
   const fixed = (v, digits) => (finite(v) ? v.toFixed(digits) : '\u2014');
   const signed = (v, digits) => (finite(v) && v >= 0 ? '+' : '') + fixed(v, digits);
-  const clamp01 = (v) => Math.min(1, Math.max(0, v));
-
-  // ---- Colours: potentials on a viridis-like scale over the episode's range, importance
-  // from light grey to dark red, synapses in their polarity's colour (as the wiring figure).
-  const VIRIDIS = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
-  const HEAT = [[240, 240, 240], [253, 187, 132], [227, 74, 51], [127, 0, 0]];
-  function ramp(stops, t) {
-    if (!finite(t)) return 'rgb(255,255,255)';
-    const x = clamp01(t) * (stops.length - 1);
-    const i = Math.min(stops.length - 2, Math.floor(x));
-    const f = x - i;
-    const c = stops[i].map((a, k) => Math.round(a + (stops[i + 1][k] - a) * f));
-    return 'rgb(' + c.join(',') + ')';
-  }
-  const rampCss = (stops) =>
-    'linear-gradient(to right,' + stops.map((_, i) => ramp(stops, i / (stops.length - 1))).join(',') + ')';
-
-  // One fixed scale for every page: the inhibitory to the excitatory reversal potential, where
-  // a neuron's potential stays unless an input drives it beyond (saturated then).
-  const lowest = -90, highest = 0;
-  let largestCurrent = 0;
-  for (const row of data.currents)
-    for (const v of row) if (finite(v)) largestCurrent = Math.max(largestCurrent, Math.abs(v));
-  const potentialShade = (v) => ramp(VIRIDIS, (v - lowest) / (highest - lowest));
-  const potentialText = (v) => (finite(v) && (v - lowest) / (highest - lowest) > 0.6 ? '#000' : '#fff');
-  const synapseColour = (s) => data.colours[s.kind];
 
   function cumulative(values) {
     let sum = 0;
@@ -70,133 +44,18 @@
     return ncpBuildScene($('scene'), data, { el: el, finite: finite, fixed: fixed, signed: signed });
   }
 
-  // ---- The wiring: the layout of `ncp plot wiring`, scaled to 100 units per layout unit.
-  const RADIUS = 20;
-  const at = (n) => [100 * n.x, 100 * (3 - n.y)];
-  const wiring = { circles: [], labels: [], groups: [], synapseParts: [] };
-
-  function arrowHead(kind, x, y, dx, dy, parent) {
-    if (kind === 'excitatory') {
-      const px = -dy, py = dx;
-      return el('polygon', { points: [x, y, x - 9 * dx + 4.5 * px, y - 9 * dy + 4.5 * py,
-        x - 9 * dx - 4.5 * px, y - 9 * dy - 4.5 * py].join(' ') }, parent);
-    }
-    if (kind === 'inhibitory') return el('circle', { cx: x - 3.5 * dx, cy: y - 3.5 * dy, r: 3.5 }, parent);
-    return null;
-  }
-
-  function buildSynapse(s, index, parent, largestWeight) {
-    const g = el('g', { class: 'synapse ' + s.kind, 'data-synapse': index }, parent);
-    const [ax, ay] = at(neurons[s.source]);
-    const [bx, by] = at(neurons[s.target]);
-    const width = 0.8 + 3.2 * s.weight / largestWeight;
-    let stroke;
-    if (s.source === s.target) {
-      stroke = el('path', { class: 'loop', d: 'M ' + (ax - 8) + ' ' + (ay - RADIUS + 2) + ' C ' + (ax - 30) + ' ' +
-        (ay - 60) + ' ' + (ax + 30) + ' ' + (ay - 60) + ' ' + (ax + 8) + ' ' + (ay - RADIUS + 2) }, g);
-      g.head = null;
-    } else {
-      const length = Math.hypot(bx - ax, by - ay);
-      const dx = (bx - ax) / length, dy = (by - ay) / length;
-      // A chemical synapse back the other way: the two drawn side by side (as the figure).
-      const back = synapses.some((r) => r.source === s.target && r.target === s.source &&
-        (r.kind === 'gap_junction') === (s.kind === 'gap_junction'));
-      const shift = back && s.kind !== 'gap_junction' ? 5 : 0;
-      const ox = -dy * shift, oy = dx * shift;
-      const ex = bx - dx * RADIUS + ox, ey = by - dy * RADIUS + oy;
-      stroke = el('line', { x1: ax + dx * RADIUS + ox, y1: ay + dy * RADIUS + oy, x2: ex, y2: ey }, g);
-      g.head = arrowHead(s.kind, ex, ey, dx, dy, g);
-    }
-    stroke.setAttribute('stroke-width', width);
-    if (s.kind === 'gap_junction') stroke.setAttribute('stroke-dasharray', '6 4');
-    const title = el('title', {}, g);
-    title.textContent = neurons[s.source].name + ' \u2192 ' + neurons[s.target].name + ' (' +
-      s.kind.replace('_', ' ') + ', w ' + fixed(s.weight, 3) + ')';
-    wiring.synapseParts.push({ group: g, stroke: stroke, head: g.head });
-  }
+  // ---- The circuit (wiring.js): drawn once, recoloured per step.
+  let wiring = null;
 
   function buildWiring() {
-    const svg = $('wiring');
-    const roles = ['sensory', 'inter', 'command', 'motor'];
-    roles.forEach((role, layer) => {
-      const label = el('text', { class: 'role-label', x: -88, y: 100 * layer, fill: data.colours.roles[layer] }, svg);
-      label.textContent = role;
-    });
-    const edges = el('g', {}, svg);
-    const largestWeight = synapses.reduce((a, s) => Math.max(a, s.weight), 1e-9);
-    synapses.forEach((s, i) => buildSynapse(s, i, edges, largestWeight));
-    neurons.forEach((n, i) => {
-      const [x, y] = at(n);
-      const g = el('g', { class: 'neuron', 'data-neuron': n.name, transform: 'translate(' + x + ',' + y + ')' }, svg);
-      const circle = el('circle', { r: RADIUS, stroke: data.colours.roles[roles.indexOf(n.role)] }, g);
-      const label = el('text', {}, g);
-      label.textContent = n.name;
-      const title = el('title', {}, g);
-      title.textContent = n.name + ' (' + n.role + ')';
-      g.addEventListener('click', (e) => { e.stopPropagation(); select(view.selected === i ? -1 : i); });
-      wiring.circles.push(circle);
-      wiring.labels.push(label);
-      wiring.groups.push(g);
-    });
-    svg.addEventListener('click', () => select(-1));
-  }
-
-  function drawWiring(t) {
-    const importance = view.importance && data.importance;
-    neurons.forEach((n, i) => {
-      let fill, text;
-      if (importance) {
-        const e = data.importance.neurons[i];
-        fill = e ? ramp(HEAT, e.importance) : '#fff';
-        text = e && e.importance > 0.55 ? '#fff' : '#000';
-      } else {
-        const v = data.potentials[t][i];
-        fill = potentialShade(v);
-        text = potentialText(v);
-      }
-      wiring.circles[i].setAttribute('fill', fill);
-      wiring.labels[i].setAttribute('fill', text);
-    });
-    synapses.forEach((s, i) => {
-      const part = wiring.synapseParts[i];
-      let colour, opacity;
-      if (importance) {
-        const e = data.importance.synapses[i];
-        colour = e ? ramp(HEAT, 0.15 + 0.85 * e.importance) : '#ccc';
-        opacity = e ? 1 : 0.5;
-      } else {
-        const current = data.currents[t][i];
-        colour = synapseColour(s);
-        opacity = finite(current) && largestCurrent > 0
-          ? 0.12 + 0.88 * Math.sqrt(Math.abs(current) / largestCurrent) : 0.12;
-      }
-      part.stroke.setAttribute('stroke', colour);
-      part.stroke.setAttribute('stroke-opacity', opacity);
-      if (part.head) {
-        part.head.setAttribute('fill', colour);
-        part.head.setAttribute('fill-opacity', opacity);
-      }
+    return ncpBuildWiring({ svg: $('wiring'), legend: $('wiring-legend'), scale: $('colour-scale') }, data, {
+      el: el, finite: finite, fixed: fixed,
+      onNeuronClick: (i) => select(view.selected === i ? -1 : i),
+      onBackgroundClick: () => select(-1),
     });
   }
-
-  function drawLegend() {
-    const c = data.colours;
-    const swatch = (colour, dashed) => '<span class="swatch" style="background:' +
-      (dashed ? 'repeating-linear-gradient(to right,' + colour + ' 0 6px,transparent 6px 10px)' : colour) + '"></span>';
-    $('wiring-legend').innerHTML = swatch(c.excitatory) + 'excitatory &#9654;' + swatch(c.inhibitory) +
-      'inhibitory &#9679;' + swatch(c.gap_junction, true) + 'gap junction';
-    const scale = $('colour-scale');
-    if (view.importance && data.importance) {
-      const a = data.importance;
-      scale.innerHTML = 'importance |&Delta; return| / max (neurons and synapses each)<span class="bar" style="background:' +
-        rampCss(HEAT) + '"></span>0 &hellip; 1; ' + 'baseline ' + fixed(a.baseline.mean, 3) + ' &plusmn; ' +
-        fixed(a.baseline.std, 3) + ' over ' + a.episodes + ' episodes; white: not analysed';
-    } else {
-      scale.innerHTML = 'neuron: potential now <span class="bar" style="background:' + rampCss(VIRIDIS) +
-        '"></span>' + lowest + ' &hellip; ' + highest + ' mV (beyond: saturated); synapse: opacity = ' +
-        '|current| now (largest ' + fixed(largestCurrent, 2) + ')';
-    }
-  }
+  const drawWiring = (t) => wiring.draw(t, view.importance);
+  const drawLegend = () => wiring.drawLegend(view.importance);
 
   // ---- Potential traces: each neuron's whole episode drawn once, one cursor over them all.
   const traces = { values: [], rows: [], canvases: [] };
@@ -321,18 +180,7 @@
     view.selected = i;
     const name = i >= 0 ? neurons[i].name : '';
     $('neuron-panel').dataset.neuron = name;
-    const svg = $('wiring');
-    svg.classList.toggle('focus', i >= 0);
-    const linked = new Set([i]);
-    synapses.forEach((s, k) => {
-      const on = i >= 0 && (s.source === i || s.target === i);
-      wiring.synapseParts[k].group.classList.toggle('highlight', on);
-      if (on) { linked.add(s.source); linked.add(s.target); }
-    });
-    wiring.groups.forEach((g, k) => {
-      g.classList.toggle('selected', k === i);
-      g.classList.toggle('highlight', i >= 0 && linked.has(k));
-    });
+    wiring.highlight(i);
     traces.rows.forEach((r, k) => r.classList.toggle('selected', k === i));
     buildDetails(i);
     drawDetails(view.step);
@@ -522,7 +370,7 @@
   try {
     header();
     drawScene = buildScene();
-    buildWiring();
+    wiring = buildWiring();
     buildIo();
     buildTraces();
     bindControls();
