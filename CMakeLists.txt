@@ -66,6 +66,7 @@ if(NCP_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/EmbedFiles.cmake)
 include(cmake/CheckListed.cmake)
 
@@ -86,3 +87,6 @@ endif()
 if(NCP_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+# `cmake --install`: the CLI, the headers, the libraries with a CMake package and pkg-config
+# files (docs/library.md).
+include(cmake/Install.cmake)

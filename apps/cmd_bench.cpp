@@ -390,7 +390,7 @@ int bench(BenchOptions o) {
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   const auto env = make_environment(task.environment);
-  const auto clamped = make_interface(task, circuit, *env).clamped_neurons();
+  const auto clamped = make_interface(task, circuit, env->sizes()).clamped_neurons();
   const CompiledCircuit compiled(circuit, clamped, task.solver);
   const int lanes = o.lanes > 0 ? o.lanes : task.objective.rollouts;
   const int threads = std::max(2, static_cast<int>(tbb::global_control::active_value(

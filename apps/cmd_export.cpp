@@ -24,7 +24,8 @@ std::string counts_text(const OperationCounts& c) {
 int export_controller(const ExportCommandOptions& o) {
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
-  const Interface interface = make_interface(task, circuit, *make_environment(task.environment));
+  const Interface interface =
+      make_interface(task, circuit, make_environment(task.environment)->sizes());
   const Model model(circuit, interface.clamped_neurons(), task.solver);
   ExportOptions options;
   options.name = o.name.empty() ? default_export_name(task.name) : o.name;

@@ -35,7 +35,7 @@ int simulate(const SimulateOptions& o) {
   const Task task = o.task.load_task();
   const Circuit circuit = o.task.load_circuit(task);
   const auto env = make_environment(task.environment);
-  Policy policy(circuit, make_interface(task, circuit, *env), task.solver,
+  Policy policy(circuit, make_interface(task, circuit, env->sizes()), task.solver,
                 task.warmup_step && !o.no_warmup);
   const auto rows = read_numeric_csv(o.observations, env->observation_size());
   std::vector<double> action(env->action_size());

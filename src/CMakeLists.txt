@@ -5,7 +5,10 @@
 ncp_embed_files(${CMAKE_BINARY_DIR}/generated/embedded_data.cpp
   ${PROJECT_SOURCE_DIR}/circuits ${PROJECT_SOURCE_DIR}/tasks ${PROJECT_SOURCE_DIR}/models
   ${CMAKE_CURRENT_SOURCE_DIR}/report/viewer)
-set(ncp_sources
+# Two libraries: ncp_core (ncp::core when installed) is the circuit and what runs it — model,
+# solver, engine, mappings, task files, C export — and needs neither MuJoCo nor Box2D nor TBB;
+# ncp (ncp::ncp) adds the environments, rollouts, the trainer and the reports on top of it.
+set(ncp_core_sources
   # circuit: the Circuit type, its .ncp/.bnn readers and writers, the wiring generators
   circuit/circuit.cpp
   circuit/circuit_io.cpp
@@ -16,6 +19,27 @@ set(ncp_sources
   engine/kernels_avx2.cpp
   engine/kernels_avx512.cpp
   engine/kernels_scalar.cpp
+  # export: the C code generator
+  export/c_text.cpp
+  export/c_header.cpp
+  export/export_c.cpp
+  export/stack_usage.cpp
+  # interface: the sensory and motor mappings between environment vectors and neurons
+  interface/interface.cpp
+  # model: a circuit compiled once for every back end (solver, engine, exporter)
+  model/model.cpp
+  # solver: the reference solver (model.md) and the circuit policy
+  solver/policy.cpp
+  solver/solver.cpp
+  # task: task files, and a task's mapping onto a circuit
+  task/overrides.cpp
+  task/mapping.cpp
+  task/task.cpp
+  # util: whole text files (bounded reads, atomic writes); parsing helpers of the readers
+  util/files.cpp
+  util/text.cpp
+)
+set(ncp_sources
   # env: the environments, their registry and pool, the embedded data
   env/embedded_data.cpp
   env/half_cheetah.cpp
@@ -26,15 +50,6 @@ set(ncp_sources
   env/pool.cpp
   env/registry.cpp
   env/rllab_box2d.cpp
-  # export: the C code generator
-  export/c_text.cpp
-  export/c_header.cpp
-  export/export_c.cpp
-  export/stack_usage.cpp
-  # interface: the sensory and motor mappings between environment vectors and neurons
-  interface/interface.cpp
-  # model: a circuit compiled once for every back end (solver, engine, exporter)
-  model/model.cpp
   # report: analysis, ablations (`ncp analyze`), figures, traces, `ncp reproduce`, the episode
   # viewer (`ncp view`)
   report/ablation.cpp
@@ -61,24 +76,27 @@ set(ncp_sources
   search/checkpoint.cpp
   search/run_identity.cpp
   search/train.cpp
-  # solver: the reference solver (model.md) and the circuit policy
-  solver/policy.cpp
-  solver/solver.cpp
-  # task: task files
-  task/overrides.cpp
-  task/task.cpp
-  # util: whole text files (bounded reads, atomic writes); parsing helpers of the readers
-  util/files.cpp
-  util/text.cpp
 )
-ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_sources}" distributed/)
-add_library(ncp STATIC ${ncp_sources} ${NCP_EMBEDDED_SOURCE})
-target_include_directories(ncp PUBLIC ${PROJECT_SOURCE_DIR}/include
-                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ncp PUBLIC fmt::fmt TBB::tbb
-                          PRIVATE ncp_warnings nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
-                          mujoco::mujoco box2d::box2d)
-set_target_properties(ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+ncp_check_listed(${CMAKE_CURRENT_SOURCE_DIR} "${ncp_core_sources};${ncp_sources}" distributed/)
+
+# The built-in circuits and tasks are the core's (load_circuit("tw")); the MuJoCo models and the
+# viewer's page code ride along in the same generated file.
+add_library(ncp_core STATIC ${ncp_core_sources} ${NCP_EMBEDDED_SOURCE})
+target_include_directories(ncp_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ncp_core PRIVATE $<BUILD_INTERFACE:ncp_warnings> fmt::fmt
+                                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+
+add_library(ncp STATIC ${ncp_sources})
+target_include_directories(ncp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ncp PUBLIC ncp_core
+                          fmt::fmt TBB::tbb
+                          PRIVATE $<BUILD_INTERFACE:ncp_warnings>
+                          nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus mujoco::mujoco
+                          box2d::box2d)
+set_target_properties(ncp_core ncp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(ncp_core PROPERTIES EXPORT_NAME core OUTPUT_NAME ncp_core)
 
 # The file readers alone, for the libFuzzer harnesses (tests/fuzz): a fraction of the library,
 # so that a fuzz build takes a minute, not ten.

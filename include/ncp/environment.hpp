@@ -40,6 +40,7 @@ class Environment {
   virtual std::string_view name() const = 0;
   virtual int observation_size() const = 0;
   virtual int action_size() const = 0;
+  VectorSizes sizes() const { return {observation_size(), action_size()}; }
   virtual std::vector<Bounds> observation_bounds() const = 0;
   virtual std::vector<Bounds> action_bounds() const = 0;
   // Steps after which the environment truncates by itself (0: no limit of its own).

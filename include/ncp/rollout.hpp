@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ncp/circuit.hpp"
+#include "ncp/environment.hpp"
 #include "ncp/policy.hpp"
 #include "ncp/task.hpp"
 

@@ -7,8 +7,8 @@
 #include <string_view>
 #include <vector>
 
-#include "ncp/environment.hpp"
 #include "ncp/interface.hpp"
+#include "ncp/policy.hpp"
 #include "ncp/search_settings.hpp"
 #include "ncp/solver.hpp"
 
@@ -97,13 +97,16 @@ std::string builtin_task_text(std::string_view name);  // empty if unknown
 // Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron, and
 // when the circuit's projection is missing or has another shape than the task's. A circuit
 // with none of the task's neuron names (a generated wiring) gets the channels on its sensory
-// and motor neurons in index order, a pair per two-sided channel.
-Interface make_interface(const Task& task, const Circuit& circuit, const Environment& env);
-// The shape of the projection `task` maps through on `env` (empty matrices with their sizes).
-Projection projection_shape(const Task& task, const Environment& env);
+// and motor neurons in index order, a pair per two-sided channel. `sizes` are those of the
+// task's environment (Environment::sizes()), or of whatever system the program steps.
+Interface make_interface(const Task& task, const Circuit& circuit, VectorSizes sizes);
+// The policy a task makes of a circuit: its mapping, solver options and warm-up rule.
+Policy make_policy(const Task& task, const Circuit& circuit, VectorSizes sizes);
+// The shape of the projection `task` maps through (empty matrices with their sizes).
+Projection projection_shape(const Task& task, VectorSizes sizes);
 // `circuit` when it has a projection or the task uses none; else a copy with a zero projection
 // of the task's shape, whose entries the trainer draws (search.projection_initial_std).
-Circuit with_task_projection(const Task& task, const Circuit& circuit, const Environment& env);
+Circuit with_task_projection(const Task& task, const Circuit& circuit, VectorSizes sizes);
 // The task's circuit (its `circuit` entry) when the user gives none.
 Circuit load_task_circuit(const Task& task);
 // The circuit a user names for a task: empty for the task's own, "trained" for ncp's own

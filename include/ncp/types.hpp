@@ -1,7 +1,8 @@
 #pragma once
-// The few types shared across modules: a closed interval, and the names of a circuit's
-// neuron roles, synapse kinds and parameter kinds. A leaf header, so that an environment
-// (which knows nothing of circuits) or a search setting can use them without the circuit.
+// The few types shared across modules: a closed interval, the sizes of an environment's
+// vectors, and the names of a circuit's neuron roles, synapse kinds and parameter kinds. A leaf
+// header, so that an environment (which knows nothing of circuits) or a search setting can use them
+// without the circuit.
 
 namespace ncp {
 
@@ -16,6 +17,13 @@ struct Bounds {
   double lower;
   double upper;
   bool contains(double v) const { return v >= lower && v <= upper; }
+};
+
+// What a mapping needs to know of an environment: the lengths of its observation and action
+// vectors (Environment::sizes(), or given by a program that steps its own system).
+struct VectorSizes {
+  int observation = 0;
+  int action = 0;
 };
 
 }  // namespace ncp

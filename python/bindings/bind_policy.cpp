@@ -14,7 +14,7 @@ namespace {
 RealtimePolicy make_policy(const Task& task, const Circuit& circuit, const py::object& env) {
   auto factory = factory_or_default(env);
   if (!factory) factory = environment_factory(task.environment);
-  auto interface = make_interface(task, circuit, *factory());
+  auto interface = make_interface(task, circuit, factory()->sizes());
   CompiledCircuit compiled(circuit, interface.clamped_neurons(), task.solver);
   return RealtimePolicy(std::move(compiled), std::move(interface), best_isa(), task.warmup_step);
 }

@@ -15,7 +15,7 @@ namespace {
 // mapped in index order (a generated wiring) can be edited by name like any other.
 Task with_resolved_names(const Task& task, const Circuit& circuit) {
   const auto env = make_environment(task.environment);
-  const Interface io = make_interface(task, circuit, *env);
+  const Interface io = make_interface(task, circuit, env->sizes());
   const auto name = [&](int neuron) {
     return neuron < 0 ? std::string() : circuit.neurons()[static_cast<std::size_t>(neuron)].name;
   };

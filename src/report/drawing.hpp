@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ncp/circuit.hpp"
+#include "ncp/environment.hpp"
 #include "ncp/task.hpp"
 
 namespace ncp::report {

@@ -50,7 +50,7 @@ Circuit population_circuit(const Task& task, const Circuit& circuit,
                            const EnvironmentFactory& environment) {
   if (!task.projection.used()) return circuit;
   const auto env = environment ? environment() : make_environment(task.environment);
-  return with_task_projection(task, circuit, *env);
+  return with_task_projection(task, circuit, env->sizes());
 }
 
 std::uint64_t population_seed(std::uint64_t seed, std::size_t index) {

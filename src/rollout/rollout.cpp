@@ -148,7 +148,7 @@ Evaluator::Evaluator(const Task& task, const Circuit& circuit,
     : task_(task),
       pool_(std::move(pool)),
       circuit_(circuit),
-      interface_(make_interface(task, circuit, *pool_->borrow())),
+      interface_(make_interface(task, circuit, pool_->borrow()->sizes())),
       compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
                                                         task.solver)) {}
 

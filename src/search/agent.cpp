@@ -28,7 +28,7 @@ Circuit with_projection_of(const Task& task, const Circuit& initial,
                            const EnvironmentFactory& environment) {
   if (!task.projection.used()) return initial;
   const auto env = environment ? environment() : make_environment(task.environment);
-  return with_task_projection(task, initial, *env);
+  return with_task_projection(task, initial, env->sizes());
 }
 
 }  // namespace
@@ -47,7 +47,7 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
       state_(std::move(state)) {
   // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
   // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
-  const auto io = make_interface(task_, base_, *pool_->borrow());
+  const auto io = make_interface(task_, base_, pool_->borrow()->sizes());
   const auto& clamped = io.clamped_neurons();
   for (std::size_t i = 0; i < layout_.size(); ++i) {
     const auto& p = layout_[i];
@@ -287,7 +287,7 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;
   if (state_.first_success_iteration >= 0) return;  // solved: refine, no restart
-  if (std::isinf(state_.window_evaluation)) {  // the run's first evaluation opens its window
+  if (std::isinf(state_.window_evaluation)) {       // the run's first evaluation opens its window
     state_.window_iteration = state_.iteration;
     state_.window_evaluation = state_.run_best_evaluation;
     return;

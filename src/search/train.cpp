@@ -111,9 +111,9 @@ AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOp
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
     const auto probe = env();
-    const AgentState state =
-        detail::parse_checkpoint(*checkpoint, file.string(), task,
-                                 with_task_projection(task, initial, *probe), agent, iterations);
+    const AgentState state = detail::parse_checkpoint(
+        *checkpoint, file.string(), task, with_task_projection(task, initial, probe->sizes()),
+        agent, iterations);
     try {
       out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
     } catch (const Error& e) {
@@ -242,7 +242,7 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       o.environment ? o.environment : environment_factory(task.environment);
   {  // mapping errors before any work
     const auto probe = env();
-    make_interface(task, with_task_projection(task, initial, *probe), *probe);
+    make_interface(task, with_task_projection(task, initial, probe->sizes()), probe->sizes());
   }
   const bool keep = !o.out_dir.empty() && o.write_outputs;
   if (keep)

@@ -49,7 +49,8 @@ TEST(CliSimulate, OpenLoopMatchesThePolicy) {
   EXPECT_EQ(out[0], "step,action0,PVD,PLM,AVA,AVD,PVC,AVB,AVM,ALM,DVA,FWD,REV");
   const Task task = load_task("mountaincar-gym");
   const Circuit c = load_circuit(kCircuit);
-  Policy policy(c, make_interface(task, c, *make_environment(task.environment)), task.solver);
+  Policy policy(c, make_interface(task, c, make_environment(task.environment)->sizes()),
+                task.solver);
   std::vector<double> action(1);
   std::vector<std::vector<double>> parsed;
   for (const auto& line : lines_of(obs))

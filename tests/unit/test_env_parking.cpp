@@ -164,7 +164,7 @@ TEST(EnvParking, ReferenceCircuitReproducesThePublishedReturn) {
   const auto circuit = ncp::load_circuit(ncp::test::reference("parking_tw_13neurons.bnn").string());
   // Step by hand to see the final state; the Evaluator must agree.
   Parking env;
-  ncp::Policy policy(circuit, ncp::make_interface(task, circuit, env), task.solver);
+  ncp::Policy policy(circuit, ncp::make_interface(task, circuit, env.sizes()), task.solver);
   std::vector<double> o(4), a(2);
   env.reset(0, o);
   policy.step(o, a);  // the warm-up step

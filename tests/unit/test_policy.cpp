@@ -1,5 +1,6 @@
 // A policy owns the task's warm-up step: its first step after reset runs one discarded step
 // on the same observation, so that stepping by hand gives the evaluator's episodes.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -9,6 +10,7 @@
 #include "ncp/environment.hpp"
 #include "ncp/policy.hpp"
 #include "ncp/task.hpp"
+#include "test_support.hpp"
 
 namespace ncp {
 namespace {
@@ -44,7 +46,7 @@ TEST(Policy, TheFirstStepAfterResetRunsTheWarmupStep) {
   const Task task = load_task("mountaincar-gym");
   ASSERT_TRUE(task.warmup_step);
   const Circuit c = load_circuit("tw");
-  const auto interface = make_interface(task, c, *make_environment(task.environment));
+  const auto interface = make_interface(task, c, make_environment(task.environment)->sizes());
   const auto rows = observations();
   Policy plain(c, interface, task.solver);
   const auto expected = by_hand(plain, rows);
@@ -71,6 +73,23 @@ TEST(Policy, TheFirstStepAfterResetRunsTheWarmupStep) {
     for (std::size_t t = 0; t < expected.size(); ++t)
       EXPECT_NEAR(fast_actions[t], expected[t], tolerance) << "step " << t;
   }
+}
+
+// A program without an environment gives the sizes itself and gets the task's policy: its
+// mapping, solver options and warm-up rule.
+TEST(Policy, ATaskMakesItsPolicyFromTheVectorSizesAlone) {
+  const Task task = load_task("mountaincar-gym");
+  const Circuit c = load_circuit("tw");
+  Policy made = make_policy(task, c, {.observation = 2, .action = 1});
+  EXPECT_EQ(made.warmup_step(), task.warmup_step);
+  EXPECT_EQ(made.interface().observation_size(), 2);
+  EXPECT_EQ(made.interface().clamped_neurons(),
+            make_interface(task, c, make_environment(task.environment)->sizes()).clamped_neurons());
+  Policy plain(c, make_interface(task, c, {2, 1}), task.solver);
+  EXPECT_EQ(stepped(made, observations()), by_hand(plain, observations()));
+  // Sizes that do not fit the task's channels are refused, naming the task.
+  EXPECT_THAT(test::error_of([&] { make_policy(task, c, {.observation = 1, .action = 1}); }),
+              testing::HasSubstr("task mountaincar-gym: sensory channel"));
 }
 
 }  // namespace

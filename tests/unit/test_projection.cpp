@@ -221,7 +221,7 @@ TEST(ProjectedTask, InconsistentChannelsAreRefused) {
 TEST(ProjectedTask, TheCircuitMustCarryAProjectionOfTheTasksShape) {
   const Task task = projected_task();
   const auto env = make_environment(task.environment);
-  EXPECT_NE(error_of([&] { make_interface(task, load_circuit("tw"), *env); })
+  EXPECT_NE(error_of([&] { make_interface(task, load_circuit("tw"), env->sizes()); })
                 .find("maps through a projection (input 2 x 1, output 1 x 1) that the circuit "
                       "does not have"),
             std::string::npos);
@@ -229,18 +229,18 @@ TEST(ProjectedTask, TheCircuitMustCarryAProjectionOfTheTasksShape) {
   wrong.input = {2, 2, {1, 2, 3, 4}};
   wrong.output = {1, 1, {1}};
   EXPECT_NE(error_of([&] {
-              make_interface(task, tw_with(wrong), *env);
+              make_interface(task, tw_with(wrong), env->sizes());
             }).find("the input projection must be 2 x 1, the circuit's is 2 x 2"),
             std::string::npos);
   const Task plain = load_task("mountaincar-gym");
   EXPECT_NE(error_of([&] {
-              make_interface(plain, tw_with(wrong), *env);
+              make_interface(plain, tw_with(wrong), env->sizes());
             }).find("maps its channels directly"),
             std::string::npos);
-  const Circuit zero = with_task_projection(task, load_circuit("tw"), *env);
+  const Circuit zero = with_task_projection(task, load_circuit("tw"), env->sizes());
   EXPECT_EQ(zero.projection().input, (Matrix{2, 1, {0, 0}}));
   EXPECT_EQ(zero.projection().output, (Matrix{1, 1, {0}}));
-  EXPECT_NO_THROW(make_interface(task, zero, *env));
+  EXPECT_NO_THROW(make_interface(task, zero, env->sizes()));
 }
 
 std::vector<double> projection_part(const std::vector<double>& theta, std::size_t from) {

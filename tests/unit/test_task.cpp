@@ -222,7 +222,8 @@ TEST(Task, InterfaceResolvesNeuronNames) {
   n.name = "PLM";
   c.add_neuron(n);
   const auto env = make_environment(t.environment);
-  EXPECT_THAT(error_of([&] { make_interface(t, c, *env); }), HasSubstr("has no neuron 'AVM'"));
+  EXPECT_THAT(error_of([&] { make_interface(t, c, env->sizes()); }),
+              HasSubstr("has no neuron 'AVM'"));
 }
 
 // A circuit with none of the task's names (a generated wiring) takes the channels on its
@@ -232,7 +233,7 @@ TEST(Task, ACircuitWithoutTheTasksNamesIsMappedInOrder) {
   Circuit c = load_circuit("tw");
   for (int i = 0; i < c.size(); ++i) c.rename_neuron(i, fmt::format("N{}", i));
   const auto env = make_environment(t.environment);
-  const Interface io = make_interface(t, c, *env);
+  const Interface io = make_interface(t, c, env->sizes());
   // TW's sensory neurons in index order: PVD 0, PLM 1, AVM 6, ALM 7; motor FWD 9, REV 10.
   EXPECT_EQ(io.clamped_neurons(), (std::vector<int>{0, 1, 6, 7}));
   EXPECT_EQ(io.motor_neurons(), (std::vector<int>{9, 10}));
@@ -246,7 +247,7 @@ TEST(Task, ACircuitWithoutTheTasksNamesIsMappedInOrder) {
   s.name = "S0";
   s.role = Role::sensory;
   small.add_neuron(s);
-  EXPECT_THAT(error_of([&] { make_interface(t, small, *env); }),
+  EXPECT_THAT(error_of([&] { make_interface(t, small, env->sizes()); }),
               HasSubstr("the task needs 4 sensory and 2 motor neurons, the circuit has 1 and 0"));
 }
 
