@@ -41,6 +41,9 @@ class Environment {
   virtual int observation_size() const = 0;
   virtual int action_size() const = 0;
   VectorSizes sizes() const { return {observation_size(), action_size()}; }
+  // What each observation is ("x", "theta_dot", ...), for legends and tables; empty when the
+  // environment does not say.
+  virtual std::vector<std::string> observation_names() const { return {}; }
   virtual std::vector<Bounds> observation_bounds() const = 0;
   virtual std::vector<Bounds> action_bounds() const = 0;
   // Steps after which the environment truncates by itself (0: no limit of its own).

@@ -56,6 +56,13 @@ bool MujocoCheetah::advance(std::span<const double> controls, int substeps) {
 HalfCheetah::HalfCheetah(std::string_view name)
     : name_(name), physics_(embedded_model(kModelPath)) {}
 
+// qpos without rootx, then qvel (observe() below).
+std::vector<std::string> HalfCheetah::observation_names() const {
+  return {"rootz",     "rooty",     "bthigh",     "bshin",     "bfoot",     "fthigh",
+          "fshin",     "ffoot",     "rootx_dot",  "rootz_dot", "rooty_dot", "bthigh_dot",
+          "bshin_dot", "bfoot_dot", "fthigh_dot", "fshin_dot", "ffoot_dot"};
+}
+
 std::vector<Bounds> HalfCheetah::observation_bounds() const {
   // As Gymnasium's observation space: the joint limits are soft, so no angle is bounded.
   return std::vector<Bounds>(17, Bounds{-HUGE_VAL, HUGE_VAL});

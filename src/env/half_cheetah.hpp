@@ -52,6 +52,7 @@ class HalfCheetah final : public Environment {
   std::string_view name() const override { return name_; }
   Scene scene() const override { return Scene::half_cheetah; }
   int observation_size() const override { return 17; }
+  std::vector<std::string> observation_names() const override;
   int action_size() const override { return MujocoCheetah::kMotors; }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override;

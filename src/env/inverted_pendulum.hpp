@@ -52,6 +52,9 @@ class RoboschoolInvertedPendulum final : public MujocoPendulum {
   std::string_view name() const override { return "RoboschoolInvertedPendulum-v1"; }
   Scene scene() const override { return Scene::roboschool_pendulum; }
   int observation_size() const override { return 5; }
+  std::vector<std::string> observation_names() const override {
+    return {"x", "x_dot", "cos_theta", "sin_theta", "theta_dot"};
+  }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }
   void reset(std::uint64_t seed, std::span<double> observation) override;
@@ -68,6 +71,9 @@ class InvertedPendulumV5 final : public MujocoPendulum {
   std::string_view name() const override { return "InvertedPendulum-v5"; }
   Scene scene() const override { return Scene::mujoco_pendulum; }
   int observation_size() const override { return 4; }
+  std::vector<std::string> observation_names() const override {
+    return {"x", "theta", "x_dot", "theta_dot"};
+  }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override { return {{-3.0, 3.0}}; }
   void reset(std::uint64_t seed, std::span<double> observation) override;

@@ -10,6 +10,7 @@ class MountainCarContinuous final : public Environment {
   std::string_view name() const override { return "MountainCarContinuous-v0"; }
   Scene scene() const override { return Scene::gym_mountain_car; }
   int observation_size() const override { return 2; }
+  std::vector<std::string> observation_names() const override { return {"position", "velocity"}; }
   int action_size() const override { return 1; }
   std::vector<Bounds> observation_bounds() const override { return {{-1.2, 0.6}, {-0.07, 0.07}}; }
   std::vector<Bounds> action_bounds() const override { return {{-1.0, 1.0}}; }

@@ -55,6 +55,9 @@ class Parking final : public Environment {
   Scene scene() const override { return Scene::rover; }
   std::vector<std::array<double, 2>> landmarks() const override;
   int observation_size() const override { return 4; }
+  std::vector<std::string> observation_names() const override {
+    return {"x", "y", "theta", "start"};
+  }
   int action_size() const override { return 2; }
   std::vector<Bounds> observation_bounds() const override;
   std::vector<Bounds> action_bounds() const override { return {{-1, 1}, {-1, 1}}; }

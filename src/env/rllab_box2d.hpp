@@ -51,6 +51,7 @@ class MountainCarRllab final : public RllabBox2dEnvironment {
   std::string_view name() const override { return "MountainCar-rllab"; }
   Scene scene() const override { return Scene::rllab_mountain_car; }
   int observation_size() const override { return 2; }
+  std::vector<std::string> observation_names() const override { return {"x", "x_dot"}; }
   std::vector<Bounds> observation_bounds() const override;
   void reset(std::uint64_t seed, std::span<double> observation) override;
   StepResult step(std::span<const double> action, std::span<double> observation) override;
@@ -75,6 +76,9 @@ class CartPoleRllab final : public RllabBox2dEnvironment {
   std::string_view name() const override { return "CartPole-rllab"; }
   Scene scene() const override { return Scene::rllab_cart_pole; }
   int observation_size() const override { return 4; }
+  std::vector<std::string> observation_names() const override {
+    return {"x", "x_dot", "theta", "theta_dot"};
+  }
   std::vector<Bounds> observation_bounds() const override;
   void reset(std::uint64_t seed, std::span<double> observation) override;
   StepResult step(std::span<const double> action, std::span<double> observation) override;

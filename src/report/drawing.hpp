@@ -24,7 +24,8 @@ struct WiringPosition {
 std::vector<WiringPosition> layered_layout(const Circuit& circuit,
                                            std::vector<std::vector<int>>& layers);
 
-// "obs 0 -> PLM+ / AVM-" for the observations a task maps, "obs 2" otherwise.
+// "theta (obs 1) -> PLM+ / AVM-" for the observations a task maps, "x_dot (obs 2)" otherwise,
+// with the names of a built-in environment ("obs 2" for one that names none).
 std::vector<std::string> observation_labels(const Task& task, int count);
 // "action 0 <- FWD+ / REV-" likewise.
 std::vector<std::string> action_labels(const Task& task, int count);

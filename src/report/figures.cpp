@@ -56,9 +56,14 @@ using Node = WiringPosition;
 }  // namespace
 
 std::vector<std::string> observation_labels(const Task& task, int count) {
+  const auto env = built_in_environment(task.environment);
+  std::vector<std::string> names;
+  if (env) names = env->observation_names();
   std::vector<std::string> labels;
   for (int i = 0; i < count; ++i) {
-    std::string label = fmt::format("obs {}", i);
+    std::string label = static_cast<std::size_t>(i) < names.size()
+                            ? fmt::format("{} (obs {})", names[static_cast<std::size_t>(i)], i)
+                            : fmt::format("obs {}", i);
     for (const auto& s : task.sensory)  // a projected channel reads a projected input, not obs i
       if (s.observation == i && !s.projected)
         label += fmt::format(" -> {}", pair_label(s.positive, s.negative));

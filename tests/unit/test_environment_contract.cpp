@@ -67,6 +67,17 @@ TEST_P(EnvironmentContract, SizesAndBoundsAgree) {
   EXPECT_GE(env->time_limit(), 0);
 }
 
+// Each built-in environment names every observation (the legends of reports use them), once.
+TEST_P(EnvironmentContract, NamesEveryObservationOnce) {
+  const auto env = make_environment(GetParam());
+  const auto names = env->observation_names();
+  ASSERT_EQ(names.size(), static_cast<std::size_t>(env->observation_size()));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    EXPECT_FALSE(names[i].empty()) << "observation " << i;
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(names[i], names[j]);
+  }
+}
+
 // Each built-in environment names the scene reports draw it as (no string matching on names),
 // with as many observations as the scene reads; only the rover's scene has landmarks.
 TEST_P(EnvironmentContract, NamesItsScene) {

@@ -10,6 +10,8 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
 #include "ncp/report.hpp"
+#include "ncp/task.hpp"
+#include "report/drawing.hpp"
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
@@ -116,6 +118,25 @@ TEST(Report, MissingGnuplotNamesThePackage) {
   test::TempDir dir;
   EXPECT_THROW(report::plot_wiring(none, load_circuit("tw"), dir / "wiring"), Error);
   EXPECT_TRUE(fs::exists(dir / "wiring.csv")) << "the data is written even without gnuplot";
+}
+
+}  // namespace
+}  // namespace ncp
+
+namespace ncp {
+namespace {
+
+// Legends name each observation as the environment does, with the neurons a task maps it to;
+// an environment that names none (one written in Python) keeps the index alone.
+TEST(Report, ObservationLabelsCarryTheEnvironmentsNames) {
+  const Task pendulum = load_task("invpend-roboschool");
+  EXPECT_THAT(report::observation_labels(pendulum, 5),
+              testing::ElementsAre("x (obs 0) -> ALM+ / PVD-", "x_dot (obs 1)", "cos_theta (obs 2)",
+                                   "sin_theta (obs 3) -> PLM+ / AVM-", "theta_dot (obs 4)"));
+  Task unnamed = pendulum;
+  unnamed.environment = "python:my_env";
+  EXPECT_THAT(report::observation_labels(unnamed, 2),
+              testing::ElementsAre("obs 0 -> ALM+ / PVD-", "obs 1"));
 }
 
 }  // namespace
