@@ -137,7 +137,7 @@ Figure plot_curves(const Tools& tools, const EnsembleCurve& curve, std::string_v
   std::string body = fmt::format(
       "reset\nset datafile separator ','\nset title {}\nset xlabel 'iteration'\n"
       "set ylabel 'return (mean of fresh evaluation episodes)'\nset grid\nset key bottom right\n"
-      "set offsets 0, 0, graph 0.05, graph 0.05\n"
+      "set autoscale yfix\nset offsets 0, 0, graph 0.05, graph 0.05\n"
       "plot {} skip 1 using 1:3:4 with filledcurves fc rgb '#1f77b4' fs transparent solid 0.25 "
       "noborder title 'min-max over {} agents', \\\n"
       "     '' skip 1 using 1:2 with linespoints lw 2 pt 7 ps 0.6 lc rgb '#1f77b4' title 'median'",

@@ -81,6 +81,8 @@ void run_tool(const fs::path& program, const std::vector<std::string>& args, con
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw Error(fmt::format("{} failed (see {}):{}", program.filename().string(), log.string(),
                             tail_of(log)));
+  std::error_code ignored;  // a log of a run that said nothing is clutter beside the figure
+  if (fs::file_size(log, ignored) == 0) fs::remove(log, ignored);
 }
 
 std::string gnuplot_string(const fs::path& path) {
