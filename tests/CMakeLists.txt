@@ -103,6 +103,6 @@ endif()
 add_test(NAME browser_viewer
          COMMAND ${ncp_browser_python} ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_viewer.py
                  --ncp $<TARGET_FILE:ncp_cli> --source-dir ${PROJECT_SOURCE_DIR}
-                 --reference-dir ${NCP_REFERENCE_DIR} --out-dir ${CMAKE_BINARY_DIR}/browser-test)
+                 --out-dir ${CMAKE_BINARY_DIR}/browser-test)
 set_tests_properties(browser_viewer PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600
                      ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)

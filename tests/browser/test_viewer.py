@@ -210,8 +210,9 @@ def test_pendulum(browser, binary, source, out):
     check(page_errors(browser) == [], "no console error after using every control")
 
 
-def test_scene(browser, binary, out, task, circuit, name, *extra):
-    """One page per scene: ready, no console error, the episode drawn."""
+def test_scene(browser, binary, out, task, circuit, name, *extra, scale="(beyond: saturated)"):
+    """One page per scene: ready, no console error, the episode drawn, the colour scale's
+    legend as expected (-90 to 0 mV, or the episode's own range where it goes far beyond)."""
     page = out / (name + ".html")
     ncp(binary, "view", task, "--circuit", circuit, "--seed", "2", "--out", str(page), *extra)
     ready, stats, _ = load(browser, page)
@@ -222,6 +223,8 @@ def test_scene(browser, binary, out, task, circuit, name, *extra):
     scene = browser.screenshot("#scene")
     colours = webdriver.distinct_colours(scene)
     check(colours > 10, "%s: the scene is drawn (%d colours)" % (name, colours))
+    legend = browser.run("return document.getElementById('colour-scale').textContent;")
+    check(scale in legend, "%s: colour scale says %r: %r" % (name, scale, legend))
     check(page_errors(browser) == [], name + ": no console error")
     print("%s: %d steps, ready after %.0f ms" % (name, steps, stats["loadMs"]))
 
@@ -230,7 +233,6 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--ncp", required=True, help="the ncp binary")
     parser.add_argument("--source-dir", required=True)
-    parser.add_argument("--reference-dir", default="")
     parser.add_argument("--out-dir", default="")
     args = parser.parse_args()
     tools = webdriver.chromium_tools()
@@ -248,11 +250,10 @@ def main():
         test_scene(browser, args.ncp, out, "parking", "trained", "parking")
         test_scene(browser, args.ncp, out, "cartpole-rllab", "trained", "cartpole-rllab")
         test_scene(browser, args.ncp, out, "mountaincar-rllab", "trained", "mountaincar-rllab")
-        cheetah = pathlib.Path(args.reference_dir) / "halfcheetah_tw_optimized.bnn"
-        if args.reference_dir and cheetah.exists():
-            test_scene(browser, args.ncp, out, "halfcheetah", str(cheetah), "halfcheetah")
-        else:
-            print("halfcheetah not viewed: no %s" % cheetah)
+        # The cheetah's projected inputs are unbounded: its potentials leave -90..0 mV far
+        # behind, and the scale is the episode's own.
+        test_scene(browser, args.ncp, out, "halfcheetah", "trained", "halfcheetah",
+                   scale="this episode's range")
     finally:
         browser.close()
     print("screenshots and pages in %s" % out)

@@ -24,9 +24,16 @@ function ncpBuildWiring(parts, data, tools) {
   const rampCss = (stops) =>
     'linear-gradient(to right,' + stops.map((_, i) => ramp(stops, i / (stops.length - 1))).join(',') + ')';
 
-  // One fixed scale for every page: the inhibitory to the excitatory reversal potential, where
-  // a neuron's potential stays unless an input drives it beyond (saturated then).
-  const lowest = -90, highest = 0;
+  // One scale for every page, the inhibitory to the excitatory reversal potential, where a
+  // neuron's potential stays unless an input drives it beyond; an episode that goes far beyond
+  // it (unbounded inputs such as the cheetah's projected ones) gets its own range instead, so
+  // that its colours do not all saturate.
+  let lowest = -90, highest = 0;
+  let episodeLow = Infinity, episodeHigh = -Infinity;
+  for (const row of data.potentials)
+    for (const v of row) if (finite(v)) { episodeLow = Math.min(episodeLow, v); episodeHigh = Math.max(episodeHigh, v); }
+  const widened = episodeHigh - episodeLow > 2 * (highest - lowest);
+  if (widened) { lowest = Math.floor(episodeLow); highest = Math.ceil(episodeHigh); }
   let largestCurrent = 0;
   for (const row of data.currents)
     for (const v of row) if (finite(v)) largestCurrent = Math.max(largestCurrent, Math.abs(v));
@@ -156,7 +163,9 @@ function ncpBuildWiring(parts, data, tools) {
         fixed(a.baseline.std, 3) + ' over ' + a.episodes + ' episodes; white: not analysed';
     } else {
       scale.innerHTML = 'neuron: potential now <span class="bar" style="background:' + rampCss(VIRIDIS) +
-        '"></span>' + lowest + ' &hellip; ' + highest + ' mV (beyond: saturated); synapse: opacity = ' +
+        '"></span>' + lowest + ' &hellip; ' + highest + ' mV' +
+        (widened ? ' (this episode\'s range: it goes far beyond -90 &hellip; 0)' : ' (beyond: saturated)') +
+        '; synapse: opacity = ' +
         '|current| now (largest ' + fixed(largestCurrent, 2) + ')';
     }
   }
