@@ -44,10 +44,9 @@ ReturnStats returns_of(const Task& task, const Circuit& circuit,
                                                       : training_returns(results));
 }
 
-}  // namespace
-
-Ablated with_neuron_silenced(const Task& task, const Circuit& circuit, int neuron) {
-  Ablated a{with_resolved_names(task, circuit), circuit};
+// `named`: a task whose channels name the circuit's neurons (with_resolved_names).
+Ablated silenced_in(const Task& named, const Circuit& circuit, int neuron) {
+  Ablated a{named, circuit};
   const auto& n = circuit.neurons().at(static_cast<std::size_t>(neuron));
   std::string input_name;  // the unconnected neuron that takes over its input channels
   for (auto& channel : a.task.sensory)
@@ -64,6 +63,12 @@ Ablated with_neuron_silenced(const Task& task, const Circuit& circuit, int neuro
     }
   a.circuit.set_held_potential(neuron, n.vleak);
   return a;
+}
+
+}  // namespace
+
+Ablated with_neuron_silenced(const Task& task, const Circuit& circuit, int neuron) {
+  return silenced_in(with_resolved_names(task, circuit), circuit, neuron);
 }
 
 Circuit without_synapse(const Circuit& circuit, int synapse) {
@@ -84,8 +89,10 @@ Ablation ablate(const Task& task, const Circuit& circuit, int episodes, std::uin
     e.change = e.returns.mean - result.intact.mean;
     return e;
   };
+  const Task named =
+      with_resolved_names(task, circuit);  // one environment made, not one per neuron
   for (int i = 0; i < circuit.size(); ++i) {
-    const auto silenced = with_neuron_silenced(task, circuit, i);
+    const auto silenced = silenced_in(named, circuit, i);
     result.neurons.push_back(effect(i, silenced.task, silenced.circuit));
   }
   for (int s = 0; s < static_cast<int>(circuit.synapses().size()); ++s)

@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "ncp/ablation.hpp"
 #include "ncp/circuit_io.hpp"
+#include "ncp/environment.hpp"
+#include "ncp/task.hpp"
 
 namespace ncp {
 namespace {
@@ -35,32 +38,45 @@ TEST(Ablation, ASilencedNeuronStaysAtItsLeakPotential) {
   EXPECT_NE(potentials_of(task, circuit, 3), p);
 }
 
-TEST(Ablation, ASilencedSensoryNeuronLosesItsInputToAStandIn) {
-  const Task task = load_task("mountaincar-gym");
+// On the mountain car PLM reads an observation; on the cheetah it reads a projected input
+// ((observation @ projection)[0]), which the stand-in must take over just the same.
+class SilencedSensoryNeuron : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SilencedSensoryNeuron, LosesItsInputToAStandIn) {
+  const Task task = load_task(GetParam());
   const Circuit circuit = load_circuit_for_task(task, "trained");
   const int plm = circuit.find_or_throw("PLM");
   const auto silenced = with_neuron_silenced(task, circuit, plm);
   ASSERT_EQ(silenced.circuit.size(), circuit.size() + 1);
+  EXPECT_EQ(silenced.circuit.projection().input.values, circuit.projection().input.values);
   const auto stand_in = silenced.circuit.find("silenced-PLM");
   ASSERT_TRUE(stand_in.has_value());
   EXPECT_EQ(silenced.circuit.neurons()[static_cast<std::size_t>(*stand_in)].role, Role::sensory);
-  const auto intact = potentials_of(task, circuit, 4);
-  const auto p = potentials_of(silenced.task, silenced.circuit, 4);
+  // The intact circuit's mapping: what its input makes of PLM for a given observation.
+  const Interface intact =
+      make_interface(task, circuit, make_environment(task.environment)->sizes());
+  const auto& clamped = intact.clamped_neurons();
+  const auto plm_clamp = std::find(clamped.begin(), clamped.end(), plm) - clamped.begin();
+  std::vector<double> clamp_values(clamped.size());
   const double vleak = circuit.neurons()[static_cast<std::size_t>(plm)].vleak;
-  bool stand_in_moved = false;
-  for (std::size_t t = 0; t < p.size(); ++t) {
-    ASSERT_EQ(p[t][static_cast<std::size_t>(plm)], vleak) << t;
-    // The stand-in takes exactly the potential the input gave PLM in the intact circuit
-    // (until the two episodes part).
-    if (t < 5) {
-      EXPECT_EQ(p[t][static_cast<std::size_t>(*stand_in)],
-                intact[t][static_cast<std::size_t>(plm)]);
-    }
-    stand_in_moved |=
-        p[t][static_cast<std::size_t>(*stand_in)] != p[0][static_cast<std::size_t>(*stand_in)];
-  }
-  EXPECT_TRUE(stand_in_moved);
+  int steps = 0;
+  std::set<double> stand_in_values;
+  Evaluator(silenced.task, silenced.circuit).episode(4, [&](const StepRecord& r) {
+    ++steps;
+    ASSERT_EQ(r.potentials[static_cast<std::size_t>(plm)], vleak) << r.step;
+    // The stand-in has exactly the potential the input would have given PLM.
+    intact.encode(r.observation, clamp_values);
+    ASSERT_EQ(r.potentials[static_cast<std::size_t>(*stand_in)],
+              clamp_values[static_cast<std::size_t>(plm_clamp)])
+        << r.step;
+    stand_in_values.insert(r.potentials[static_cast<std::size_t>(*stand_in)]);
+  });
+  EXPECT_GT(steps, 10);
+  EXPECT_GT(stand_in_values.size(), 5u);  // it moved with its input
 }
+
+INSTANTIATE_TEST_SUITE_P(Tasks, SilencedSensoryNeuron,
+                         ::testing::Values("mountaincar-gym", "halfcheetah"));
 
 // Weight 0 is the synapse taken out: on the reference solver the same episodes, to the bit,
 // as a circuit built without it (the float32 engine sums in blocks, so there its last bits
