@@ -51,6 +51,10 @@ struct SearchSettings {
   // fewer than restart_patience iterations of the budget (`iterations`) are left.
   int restart_patience = 2500;
   double restart_min_gain = 0.1;
+  // restarts: a new run starts from the agent's best evaluated parameters so far (its result
+  // until then) with the symmetry breaking added on top as a kick, instead of from the task's
+  // untrained circuit: an iterated local search that keeps what the stalled runs found.
+  bool restart_from_elite = false;
   // Stop a candidate's episodes once those ended prove that it will be rejected (its estimate
   // is then not known: the running means over training skip it). Circuits and every
   // evaluation are exactly those of a run without it; fewer environment steps are run. Unset:

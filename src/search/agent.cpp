@@ -94,14 +94,16 @@ void RandomSearchAgent::check_parameters(std::span<const double> theta,
 }
 
 void RandomSearchAgent::start_run() {
-  // Break the symmetry of the untrained circuit once per run (search.md).
-  state_.theta = base_.parameters();
+  // Break the symmetry of the untrained circuit once per run (search.md), or kick the best
+  // parameters found so far as hard.
+  const bool from_elite = task_.search.restart_from_elite && !state_.elite_theta.empty();
+  state_.theta = from_elite ? state_.elite_theta : base_.parameters();
   for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& b = task_.search.symmetry_breaking[k];
     perturb(state_.theta, k, b.count, b.std);
     state_.counts[k] = task_.search.schedule[k].start;
   }
-  if (draw_projection_) {
+  if (draw_projection_ && !from_elite) {
     for (const int i : projection_indices_)
       state_.theta[i] = task_.search.projection_initial_std * random_.normal();
     clip(state_.theta);

@@ -82,6 +82,7 @@ void read_search(TableReader& r, Task& task) {
     s.confirm_episodes = r.get_at_least("confirm_episodes", std::nullopt, 0, kMaxEpisodes);
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
   s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
+  s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
   s.agents = r.get_at_least("agents", s.agents, 1, kMaxAgents);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);

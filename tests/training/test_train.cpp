@@ -104,6 +104,49 @@ TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   EXPECT_FALSE(result.final_return.has_value());
 }
 
+// The entries a restart changed: the symmetry breaking touches at most its counts' worth.
+int changed_entries(const std::vector<double>& a, const std::vector<double>& b) {
+  int changed = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) changed += a[i] != b[i];
+  return changed;
+}
+
+// A restart starts from the task's circuit, or with restart_from_elite from the agent's best
+// evaluated parameters so far, kicked by the same symmetry breaking.
+TEST(Train, ARestartStartsFromTheCircuitOrFromTheElite) {
+  for (const bool from_elite : {false, true}) {
+    SCOPED_TRACE(from_elite ? "from the elite" : "from the circuit");
+    const Task task = restarting_task(
+        {from_elite ? "search.restart_from_elite=true" : "search.restart_from_elite=false"});
+    int kick = 0;
+    for (const auto& b : task.search.symmetry_breaking) kick += b.count;
+    const Circuit tw = load_circuit("tw");
+    // The circuit's parameters as the search holds them: within the search's bounds.
+    std::vector<double> circuit_theta = tw.parameters();
+    const auto layout = tw.parameter_layout();
+    for (std::size_t i = 0; i < circuit_theta.size(); ++i)
+      circuit_theta[i] =
+          std::clamp(circuit_theta[i], layout[i].bounds.lower, layout[i].bounds.upper);
+    RandomSearchAgent agent(task, tw, {}, 5, 0);
+    int restarts_seen = 0;
+    for (int i = 0; i < 80 && restarts_seen < 2; ++i) {
+      agent.iterate();
+      if (agent.state().restarts == restarts_seen) continue;
+      // (The evaluation that caused the restart may have become the elite first.)
+      const std::vector<double>& elite = agent.state().elite_theta;
+      restarts_seen = agent.state().restarts;
+      const auto& from = from_elite ? elite : circuit_theta;
+      const int changed = changed_entries(agent.state().theta, from);
+      EXPECT_GT(changed, 0) << "iteration " << i;
+      EXPECT_LE(changed, kick) << "iteration " << i;
+      // The other starting point is far: the elite has moved off the circuit by many entries.
+      EXPECT_GT(changed_entries(agent.state().theta, from_elite ? circuit_theta : elite), kick)
+          << "iteration " << i;
+    }
+    EXPECT_EQ(restarts_seen, 2);
+  }
+}
+
 TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
   const Task on = pendulum_task();
   const Task off = pendulum_task({"search.early_rejection=false"});
