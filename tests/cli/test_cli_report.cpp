@@ -95,13 +95,16 @@ void expect_csv_header(const fs::path& path, const std::string& header_start, in
   EXPECT_GE(rows - 1, min_rows);
 }
 
-// A figure is its PNG and SVG, with the gnuplot script beside them (to redraw it) and no
-// empty log of a gnuplot run that said nothing.
+// A figure is its PNG and SVG, with the gnuplot script beside them (to redraw it); gnuplot's
+// log stays beside them only when it said something (a warning), never empty.
 void expect_figure(const fs::path& stem) {
   expect_png(fs::path(stem).concat(".png"));
   expect_svg(fs::path(stem).concat(".svg"));
   EXPECT_TRUE(fs::is_regular_file(fs::path(stem).concat(".gp"))) << stem;
-  EXPECT_FALSE(fs::exists(fs::path(stem).concat(".log"))) << stem;
+  const auto log = fs::path(stem).concat(".log");
+  if (fs::exists(log)) {
+    EXPECT_GT(fs::file_size(log), 0u) << log;
+  }
 }
 
 bool has_gnuplot() {

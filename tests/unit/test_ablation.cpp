@@ -80,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(Tasks, SilencedSensoryNeuron,
 
 // Weight 0 is the synapse taken out: on the reference solver the same episodes, to the bit,
 // as a circuit built without it (the float32 engine sums in blocks, so there its last bits
-// may differ).
+// may differ, and its return is within float32's accuracy: a few 1e-6 of it).
 TEST(Ablation, ARemovedSynapseIsTheCircuitWithoutIt) {
   const Task task = load_task("invpend-roboschool");
   const Circuit circuit = load_circuit_for_task(task, "trained");
@@ -94,7 +94,9 @@ TEST(Ablation, ARemovedSynapseIsTheCircuitWithoutIt) {
       const auto a = without.reference_episode(seed), b = built.reference_episode(seed);
       EXPECT_EQ(a.training_return, b.training_return) << removed;
       EXPECT_EQ(a.steps, b.steps) << removed;
-      EXPECT_NEAR(without.episode(seed).training_return, b.training_return, 1e-3) << removed;
+      EXPECT_NEAR(without.episode(seed).training_return, b.training_return,
+                  1e-5 * std::abs(b.training_return))
+          << removed;
     }
   }
 }
