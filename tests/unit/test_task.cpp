@@ -254,9 +254,10 @@ TEST(Task, ACircuitWithoutTheTasksNamesIsMappedInOrder) {
 
 }  // namespace
 
-// ncp's own trained circuits (circuits/trained-TASK.ncp, `--circuit trained`) solve their task
-// by the task's own success criterion, on fresh episodes of the default seed. HalfCheetah's,
-// from a twentieth of the original's budget, does not yet: it scores what its file says.
+// Every built-in task has ncp's own trained circuit (circuits/trained-TASK.ncp, `--circuit
+// trained`), and it solves its task by the task's own success criterion, on fresh episodes of
+// the default seed. HalfCheetah's, from a twentieth of the original's budget, does not yet: it
+// scores what its file says.
 TEST(Task, TrainedCircuitsMeetTheirTasksSuccessCriterion) {
   const std::map<std::string, double> below_threshold{{"halfcheetah", 2329.0}};
   int found = 0;
@@ -266,7 +267,7 @@ TEST(Task, TrainedCircuitsMeetTheirTasksSuccessCriterion) {
     try {
       circuit = load_circuit_for_task(task, "trained");
     } catch (const Error& e) {
-      EXPECT_THAT(e.what(), HasSubstr("no trained circuit of task '" + name + "'"));
+      ADD_FAILURE() << "every built-in task has ncp's own trained circuit: " << e.what();
       continue;
     }
     ++found;
@@ -279,7 +280,7 @@ TEST(Task, TrainedCircuitsMeetTheirTasksSuccessCriterion) {
     else
       EXPECT_GE(mean, task.success.threshold) << name;
   }
-  EXPECT_GE(found, 3);
+  EXPECT_EQ(found, static_cast<int>(builtin_task_names().size()));
   EXPECT_EQ(load_circuit_for_task(load_task("mountaincar-gym"), "").name, "tw");  // the task's
 }
 
