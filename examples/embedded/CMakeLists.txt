@@ -1,5 +1,5 @@
 # Builds the embedded example against a policy written by `ncp export`, standalone:
-#   ncp export mountaincar-gym --circuit trained.bnn --out exported
+#   ncp export mountaincar-gym --circuit trained --out exported
 #   cmake -S examples/embedded -B build-embedded -DNCP_EXPORT_DIR=$PWD/exported \
 #         -DNCP_EXPORT_NAME=mountaincar_gym
 #   cmake --build build-embedded

@@ -337,11 +337,12 @@ int main(void) {
   EXPECT_EQ(shell(quote(dir / "two"), dir / "run.log"), 0) << slurp(dir / "run.log");
 }
 
-// The example's CMake project builds standalone against an export and its programs run.
+// The example's CMake project builds standalone against an export and its programs run, with
+// ncp's own trained circuit: on a clean clone too (no ../shared).
 TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
   if (!have_tool("cc") || !have_tool("cmake")) GTEST_SKIP() << "needs cc and cmake";
   TempDir dir;
-  const auto circuit = quote(reference("mountaincar_gym_tw_optimized.bnn"));
+  const std::string circuit = "trained";
   ASSERT_EQ(run_cli("export mountaincar-gym --circuit " + circuit + " --out " +
                     quote(dir / "exported") + " --cc none")
                 .exit_code,
