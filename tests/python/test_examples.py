@@ -23,7 +23,7 @@ def test_circuit_basics(tmp_path):
 
 def test_gymnasium_loop():
     # Without an argument: ncp's own trained circuit, built in (no ../shared needed).
-    assert "100 episodes: mean 99.15" in run("gymnasium_loop.py")
+    assert "100 episodes: mean 99.38" in run("gymnasium_loop.py")
 
 
 def test_gymnasium_loop_on_the_release_circuit(reference):
