@@ -89,8 +89,8 @@ Ablation ablate(const Task& task, const Circuit& circuit, int episodes, std::uin
     e.change = e.returns.mean - result.intact.mean;
     return e;
   };
-  const Task named =
-      with_resolved_names(task, circuit);  // one environment made, not one per neuron
+  // Resolved once: it makes an environment, which one per silenced neuron would repeat.
+  const Task named = with_resolved_names(task, circuit);
   for (int i = 0; i < circuit.size(); ++i) {
     const auto silenced = silenced_in(named, circuit, i);
     result.neurons.push_back(effect(i, silenced.task, silenced.circuit));
