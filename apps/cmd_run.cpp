@@ -23,9 +23,9 @@ struct RunOptions {
 int run(RunOptions o) {
   const auto limit = o.threads.apply();
   const Task task = o.task.load_task();
-  const Circuit circuit = o.task.load_circuit(task);
+  const Trainable policy = o.task.load_policy(task);
   if (o.episodes == 0) o.episodes = std::max(1, task.success.episodes);
-  const Evaluator evaluator(task, circuit);
+  const Evaluator evaluator(task, policy);
   const auto results = evaluator.episodes(episode_seeds(o.seed, o.episodes));
   const auto returns = training_returns(results);
   const auto env_returns = environment_returns(results);
@@ -38,6 +38,7 @@ int run(RunOptions o) {
   if (o.json) {
     nlohmann::json j;
     j["task"] = task.name;
+    j["policy"] = policy.is_network() ? to_string(policy.network().spec()) : "circuit";
     j["episodes"] = o.episodes;
     j["seed"] = o.seed;
     j["mean"] = stats.mean;
@@ -84,7 +85,8 @@ int run(RunOptions o) {
 
 void add_run_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<RunOptions>();
-  auto* command = app.add_subcommand("run", "Evaluate a circuit on a task over fresh episodes");
+  auto* command = app.add_subcommand(
+      "run", "Evaluate a circuit (or a network policy) on a task over fresh episodes");
   options->task.add_to(*command);
   command
       ->add_option("--episodes", options->episodes,

@@ -62,16 +62,28 @@ struct TraceOptions {
   std::string out = "-";
 };
 
+// A network's hidden units as trace columns: "unit0".. (an mlp's layers in order; an lstm's h,
+// then its c as "cell0"..).
+std::vector<std::string> activation_columns(const Network& network) {
+  if (network.spec().kind == NetworkKind::lstm) {
+    auto names = numbered("unit", network.activation_count() / 2);
+    append(names, numbered("cell", network.activation_count() / 2));
+    return names;
+  }
+  return numbered("unit", network.activation_count());
+}
+
 int trace(const TraceOptions& o) {
   const Task task = o.task.load_task();
-  const Circuit circuit = o.task.load_circuit(task);
-  const Evaluator evaluator(task, circuit);
+  const Trainable policy = o.task.load_policy(task);
+  const Evaluator evaluator(task, policy);
   CsvWriter out(o.out);
   std::vector<std::string> header{"step"};
-  append(header, numbered("obs", evaluator.interface().observation_size()));
-  append(header, numbered("action", evaluator.interface().action_size()));
+  append(header, numbered("obs", evaluator.sizes().observation));
+  append(header, numbered("action", evaluator.sizes().action));
   append(header, {"reward", "training_reward"});
-  append(header, neuron_columns(circuit));
+  append(header, policy.is_network() ? activation_columns(policy.network())
+                                     : neuron_columns(policy.circuit()));
   out.header(header);
   std::vector<double> values;
   const auto result = evaluator.episode(o.seed, [&](const StepRecord& r) {

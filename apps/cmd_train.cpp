@@ -36,7 +36,26 @@ struct TrainCliOptions {
   std::string out;
   bool resume = false;
   std::string method;  // empty: the task's (search.method; default "restarts")
+  std::string policy;  // empty or "circuit": the circuit; else a network (parse_network_spec)
 };
+
+// What to train: the task's circuit (or --circuit's, which may be a network file), or a fresh
+// network of --policy's shape.
+Trainable initial_policy(const TrainCliOptions& o, const Task& task) {
+  if (o.policy.empty() || o.policy == "circuit") return o.task.load_policy(task);
+  if (!o.task.circuit.empty())
+    throw Error(
+        fmt::format("--policy {} trains a new network: drop --circuit {} (or give "
+                    "--policy circuit)",
+                    o.policy, o.task.circuit));
+  NetworkSpec spec;
+  try {
+    spec = parse_network_spec(o.policy);
+  } catch (const Error& e) {
+    throw Error(fmt::format("--policy: {}", e.what()));
+  }
+  return make_network(task, spec, make_environment(task.environment)->sizes());
+}
 
 // Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
 class ProgressDisplay {
@@ -135,8 +154,8 @@ class ProgressDisplay {
 };
 
 void print_summary(const Task& task, const TrainResult& r, const std::string& out) {
-  fmt::print("\n{}: {} agents, method {}\n", task.name, r.agents.size(),
-             to_string(task.search.method));
+  fmt::print("\n{}: {} agents, method {}, policy {}\n", task.name, r.agents.size(),
+             to_string(task.search.method), r.agents.at(r.best_agent).policy.describe());
   for (const auto& a : r.agents) {
     const std::string restarts =
         a.restarts > 0 ? fmt::format("  {} restart{}", a.restarts, a.restarts == 1 ? "" : "s")
@@ -154,15 +173,18 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
         r.final_return->mean, r.final_return->std, r.average_over_training->mean,
         r.average_over_training->std);
   if (!out.empty())
-    fmt::print("results in {}/ (summary.json, best.ncp = agent {})\n", out, r.best_agent);
+    fmt::print("results in {}/ (summary.json, {} = agent {})\n", out,
+               r.agents.at(r.best_agent).policy.is_network() ? "best.json" : "best.ncp",
+               r.best_agent);
 }
 
 // OUT/view.html: the best agent's episode (seed 1) in the browser (docs/viewer.md). A
 // convenience: a page that cannot be written is a warning, never a failed run.
 void write_best_view(const Task& task, const TrainResult& r, const std::string& out) {
   const auto page = std::filesystem::path(out) / "view.html";
+  if (r.agents.at(r.best_agent).policy.is_network()) return;  // the viewer draws circuits
   try {
-    const auto& best = r.agents.at(r.best_agent).circuit;
+    const auto& best = r.agents.at(r.best_agent).policy.circuit();
     report::write_viewer(page, task, best, report::record_trace(task, best, 1), nullptr,
                          fmt::format("{}: agent {} (best.ncp), seed 1", task.name, r.best_agent));
     fmt::print("the best agent's episode: {}\n", page.string());
@@ -195,7 +217,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
   const auto limit = o.threads.apply();
   if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
   const Task task = o.task.load_task();
-  const Circuit circuit = o.task.load_circuit(task);
+  const Trainable policy = initial_policy(o, task);
   if (o.out.empty()) {
     // Ranks could disagree on a time-stamped name.
     if (session) throw Error("--out DIR is required when training under mpirun");
@@ -225,7 +247,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
   if (leader)
     display.emplace(agents, o.iterations >= 0 ? o.iterations : task.search.iterations,
                     ::isatty(STDOUT_FILENO) != 0);
-  const auto result = train(task, circuit, options, [&display](const Progress& p) {
+  const auto result = train(task, policy, options, [&display](const Progress& p) {
     if (display) display->update(p);
   });
   if (!leader) return 0;
@@ -296,6 +318,10 @@ void add_train_command(CLI::App& app, Action& action) {
                    "runs, the best evaluated circuit kept) or paper (Algorithm 1 exactly as the "
                    "original code; what ncp reproduce uses)")
       ->check(CLI::IsMember({"restarts", "paper"}));
+  command->add_option("--policy", options->policy,
+                      "What to train: circuit (the default: the task's circuit, or --circuit's), "
+                      "or a baseline network: mlp:H[,H...] (tanh hidden layers, linear output), "
+                      "mlp (linear), lstm:H (docs/training.md, \"Baseline networks\")");
   command->footer(
 #if defined(NCP_WITH_MPI)
       "Distributed: mpirun -n R ncp train ... spreads the rollouts over R processes (machines) "

@@ -10,6 +10,7 @@
 
 #include "ncp/circuit.hpp"
 #include "ncp/task.hpp"
+#include "ncp/trainable.hpp"
 
 namespace ncp::cli {
 
@@ -22,7 +23,10 @@ struct TaskOptions {
   std::vector<std::string> overrides;
   void add_to(CLI::App& command);
   Task load_task() const;
+  // Throws ncp::Error when --circuit names a network file: the command needs a circuit.
   Circuit load_circuit(const Task& task) const;
+  // A circuit, or the network in a network file (`ncp run`, `ncp train`).
+  Trainable load_policy(const Task& task) const;
 };
 
 // --threads N: at most N worker threads while the command runs (0: every core).

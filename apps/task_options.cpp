@@ -1,6 +1,9 @@
 // What several commands share: the TASK/--circuit/--set options and --threads.
+#include <fmt/format.h>
 #include "commands.hpp"
+
 #include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
 
 namespace ncp::cli {
 
@@ -9,7 +12,8 @@ void TaskOptions::add_to(CLI::App& command) {
       ->required();
   command.add_option("--circuit", circuit,
                      "Circuit file (.ncp or original .bnn), built-in name, or 'trained' (ncp's own "
-                     "trained circuit of the task); default: the task's");
+                     "trained circuit of the task); default: the task's. ncp run, trace and train "
+                     "also take a network file (ncp train --policy)");
   command
       .add_option("--set", overrides,
                   "Override a task key before loading, e.g. --set model.sensory_saturation=true")
@@ -20,7 +24,26 @@ Task TaskOptions::load_task() const {
   return ncp::load_task(task, overrides);
 }
 
+namespace {
+
+bool names_network_file(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec) && is_network_text(read_text_file(path));
+}
+
+}  // namespace
+
 Circuit TaskOptions::load_circuit(const Task& t) const {
+  if (names_network_file(circuit))
+    throw Error(
+        fmt::format("--circuit {}: a network policy, not a circuit; this command reads "
+                    "circuits only (ncp run, ncp trace and ncp train take networks)",
+                    circuit));
+  return load_circuit_for_task(t, circuit);
+}
+
+Trainable TaskOptions::load_policy(const Task& t) const {
+  if (names_network_file(circuit)) return load_network(circuit);
   return load_circuit_for_task(t, circuit);
 }
 

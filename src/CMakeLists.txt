@@ -29,13 +29,17 @@ set(ncp_core_sources
   interface/interface.cpp
   # model: a circuit compiled once for every back end (solver, engine, exporter)
   model/model.cpp
+  # network: baseline MLP and LSTM policies (issue #18)
+  network/network.cpp
+  network/network_io.cpp
   # solver: the reference solver (model.md) and the circuit policy
   solver/policy.cpp
   solver/solver.cpp
-  # task: task files, and a task's mapping onto a circuit
+  # task: task files, and a task's mapping onto a circuit or a network (trainable: either policy)
   task/overrides.cpp
   task/mapping.cpp
   task/task.cpp
+  task/trainable.cpp
   # util: whole text files (bounded reads, atomic writes); parsing helpers of the readers
   util/files.cpp
   util/text.cpp
@@ -105,7 +109,7 @@ if(NCP_FUZZ)
   add_library(ncp_fuzz_core STATIC
     circuit/circuit.cpp circuit/circuit_io.cpp util/files.cpp util/text.cpp task/overrides.cpp
     circuit/bnn_io.cpp
-    task/task.cpp
+    task/task.cpp task/trainable.cpp network/network.cpp network/network_io.cpp
     interface/interface.cpp search/checkpoint.cpp report/trace.cpp ${NCP_EMBEDDED_SOURCE})
   target_include_directories(ncp_fuzz_core PUBLIC ${PROJECT_SOURCE_DIR}/include
                                                   ${CMAKE_CURRENT_SOURCE_DIR})

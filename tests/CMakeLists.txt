@@ -45,6 +45,7 @@ set(ncp_unit_test_sources
   unit/test_messages.cpp
   unit/test_model.cpp
   unit/test_mountain_car.cpp
+  unit/test_network.cpp
   unit/test_nonfinite_steps.cpp
   unit/test_policy.cpp
   unit/test_population.cpp
@@ -72,6 +73,7 @@ set(ncp_training_test_sources
   training/test_quickstart.cpp
   training/test_train.cpp
   training/test_train_interrupt.cpp
+  training/test_train_networks.cpp
   training/test_train_resume.cpp
   training/test_train_tasks.cpp)
 

@@ -10,6 +10,7 @@
 #include "ncp/environment.hpp"
 #include "ncp/policy.hpp"
 #include "ncp/task.hpp"
+#include "ncp/trainable.hpp"
 
 namespace ncp {
 
@@ -61,15 +62,15 @@ ReturnStats summarize(std::span<const double> values);
 // The objective estimate: mean of the worst k of the values (k <= size).
 double mean_of_worst(std::span<const double> values, int k);
 
-// Runs episodes of one circuit on one task. Construction validates the mapping against the
-// circuit; episodes are independent and may run on any thread.
+// Runs episodes of one policy, a circuit or a baseline network, on one task. Construction
+// validates the mapping against the policy; episodes are independent and may run on any thread.
 class Evaluator {
  public:
   // `factory` replaces the task's named environment (e.g. one written in Python).
-  Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory = {});
+  Evaluator(const Task& task, const Trainable& policy, EnvironmentFactory factory = {});
   // Episodes on environments from `pool` (shared by many evaluators, e.g. the estimates of
   // one training agent, so that environments are made once, not once per episode).
-  Evaluator(const Task& task, const Circuit& circuit, std::shared_ptr<EnvironmentPool> pool);
+  Evaluator(const Task& task, const Trainable& policy, std::shared_ptr<EnvironmentPool> pool);
 
   EpisodeResult episode(std::uint64_t seed, const StepObserver& observer = {}) const;
   // One episode per seed, spread over the available threads; results in seed order. Runs
@@ -87,18 +88,28 @@ class Evaluator {
   std::vector<EpisodeResult> episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                       int max_workers, const RejectionBound& bound) const;
   // The episode on the scalar reference solver (ncp::Solver with std::exp), for validation.
+  // A network has one way of stepping: its episode().
   EpisodeResult reference_episode(std::uint64_t seed, const StepObserver& observer = {}) const;
 
   const Task& task() const { return task_; }
-  const Interface& interface() const { return interface_; }
-  const Circuit& circuit() const { return circuit_; }
+  bool runs_network() const { return network_ != nullptr; }
+  // The circuit's mapping; throws ncp::Error for a network policy, which has none.
+  const Interface& interface() const;
+  const Circuit& circuit() const { return circuit_; }  // empty for a network policy
+  VectorSizes sizes() const { return sizes_; }
 
  private:
+  // A network's episodes, one per seed, spread over at most `max_workers` threads.
+  std::vector<EpisodeResult> network_episodes(std::span<const std::uint64_t> seeds,
+                                              int max_workers) const;
+
   Task task_;  // a copy: an evaluator may outlive the Task it was made from
   std::shared_ptr<EnvironmentPool> pool_;
+  VectorSizes sizes_;
   Circuit circuit_;
-  Interface interface_;
+  std::shared_ptr<const Interface> interface_;       // null for a network
   std::shared_ptr<const CompiledCircuit> compiled_;  // the circuit for the fast engine
+  std::shared_ptr<const NetworkPolicy> network_;     // copied by each episode; null for a circuit
 };
 
 // Threads the current TBB arena and global limit allow (at least 1): what episodes() spreads over.

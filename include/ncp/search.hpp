@@ -16,6 +16,7 @@
 #include "ncp/random.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
+#include "ncp/trainable.hpp"
 
 namespace ncp {
 
@@ -74,7 +75,8 @@ struct AgentState {
   int iteration = 0;  // iterations completed
   std::vector<double> theta;
   double objective = 0;
-  std::array<int, kScheduledKinds> counts{};  // n_kind
+  std::array<int, kScheduledKinds> counts{};  // n_kind (a circuit's)
+  double noise = 0;                           // a network's perturbation std (0 for a circuit)
   int stall = 0;
   std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
   // Estimates of candidates stopped early by search.early_rejection: their values are not
@@ -109,7 +111,7 @@ struct AgentState {
 
 struct AgentResult {
   int agent = 0;
-  Circuit circuit;
+  Trainable policy;                            // the trained circuit, or network
   double final_mean = 0, final_std = 0;        // over the task's success.episodes fresh episodes
   std::uint64_t final_seed = 0;                // `ncp run --seed` repeating that evaluation
   double average_over_training = 0;            // paper Table 2: running mean of the plain means
@@ -154,20 +156,22 @@ using ProgressCallback = std::function<void(const Progress&)>;
 // Runs (or resumes) the ensemble. Bit-identical results for the same seed and settings,
 // whatever the number of threads and however often the run was interrupted and resumed.
 // Throws ncp::Error for bad settings before any work starts.
-TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& options,
+// `initial` is the circuit to train, or a network (make_network) to train instead.
+TrainResult train(const Task& task, const Trainable& initial, const TrainOptions& options,
                   const ProgressCallback& progress = {});
 
 // One agent's search, step by step (the building block of train()).
 class RandomSearchAgent {
  public:
-  RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
+  RandomSearchAgent(const Task& task, const Trainable& initial, EnvironmentFactory environment,
                     std::uint64_t seed, int agent, RolloutRunner runner = {});
-  RandomSearchAgent(const Task& task, const Circuit& initial, EnvironmentFactory environment,
+  RandomSearchAgent(const Task& task, const Trainable& initial, EnvironmentFactory environment,
                     std::uint64_t seed, AgentState state, RolloutRunner runner = {});
 
   void iterate();  // one iteration of the task's search method
   const AgentState& state() const { return state_; }
-  Circuit circuit() const;  // with the current theta
+  Trainable policy() const;                               // with the current theta
+  Circuit circuit() const { return policy().circuit(); }  // throws for a network
   // The agent's answer: the current theta (method "paper") or the best evaluated one
   // ("restarts"). Makes it the current theta, so that circuit() and evaluate() use it.
   void settle_on_result();
@@ -185,6 +189,9 @@ class RandomSearchAgent {
   // Throws ncp::Error unless `theta` fits the circuit and its bounds (a checkpoint's).
   void check_parameters(std::span<const double> theta, std::string_view what) const;
   void perturbation_step();
+  // The candidate of this iteration: the circuit schedule's perturbation, or a network's noise.
+  std::vector<double> candidate();
+  void after_acceptance();
   void after_stall();  // Algorithm 1's re-estimate and raised counts
   void after_evaluation(double evaluation);
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
@@ -192,20 +199,22 @@ class RandomSearchAgent {
   void perturb(std::vector<double>& theta, int kind, int count, double std);
   // N(0, std) on every projection entry (none when the task uses no projection).
   void perturb_projection(std::vector<double>& theta, double std);
+  void add_noise(std::vector<double>& theta, double std);  // N(0, std) on every entry
+  void index_circuit_parameters();
   void clip(std::vector<double>& theta) const;
   void record_curve_point(double evaluation);
 
   Task task_;  // a copy: an agent may outlive the Task it was made from
   // The initial circuit with the task's projection (zeros when it brought none, which every
-  // run then draws afresh).
-  Circuit base_;
+  // run then draws afresh), or the initial network.
+  Trainable base_;
   bool draw_projection_;
   EnvironmentFactory environment_;
   std::shared_ptr<EnvironmentPool> pool_;  // environments reused by all estimates
   RolloutRunner runner_;
   std::uint64_t seed_;
-  std::vector<ParameterInfo> layout_;
-  std::array<std::vector<int>, kScheduledKinds> indices_;  // parameter indices by kind
+  std::vector<Bounds> bounds_;
+  std::array<std::vector<int>, kScheduledKinds> indices_;  // a circuit's parameter indices by kind
   std::vector<int> projection_indices_;
   Random random_;
   AgentState state_;

@@ -81,6 +81,15 @@ struct SearchSettings {
   // N(0, projection_initial_std) (the original's HalfCheetah: 1 and 1).
   double projection_std = 1.0;
   double projection_initial_std = 1.0;
+  // A network policy (ncp/network.hpp; the original's baseline search, not Algorithm 1's
+  // schedule): every iteration N(0, noise^2) is added to every weight; noise starts at
+  // network_noise_start, halves when a candidate is accepted (not below network_noise_floor)
+  // and grows 5x after a stall (not above network_noise_cap). A run starts from zero weights
+  // plus N(0, network_initial_std^2) on each (the original's MLP: noise 0.01).
+  double network_noise_start = 0.1;
+  double network_noise_floor = 0.01;
+  double network_noise_cap = 1.0;
+  double network_initial_std = 0.01;
   // Indexed by ParameterKind: weight, sigma, vleak, gleak, cm.
   std::array<KindSchedule, kScheduledKinds> schedule{{{0.01, 0.4, 4, 4, 12},
                                                       {0.01, 0.05, 3, 3, 8},

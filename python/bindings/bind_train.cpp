@@ -115,7 +115,9 @@ void bind_results(py::module_& m) {
       });
   py::class_<AgentResult>(m, "AgentResult")
       .def_readonly("agent", &AgentResult::agent)
-      .def_readonly("circuit", &AgentResult::circuit)
+      .def_property_readonly(
+          "circuit", [](const AgentResult& r) { return r.policy.circuit(); },
+          "The trained circuit (an error for a network policy)")
       .def_readonly("final_mean", &AgentResult::final_mean)
       .def_readonly("final_std", &AgentResult::final_std)
       .def_readonly(
@@ -151,8 +153,9 @@ void bind_results(py::module_& m) {
                     &TrainResult::average_objective_over_training)
       .def_readonly("best_agent", &TrainResult::best_agent)
       .def_readonly("interrupted", &TrainResult::interrupted)
-      .def_property_readonly("best_circuit",
-                             [](const TrainResult& r) { return r.agents.at(r.best_agent).circuit; })
+      .def_property_readonly(
+          "best_circuit",
+          [](const TrainResult& r) { return r.agents.at(r.best_agent).policy.circuit(); })
       .def("__repr__", [](const TrainResult& r) {
         return "<ncp.TrainResult " + std::to_string(r.agents.size()) + " agents, success rate " +
                std::to_string(r.success_rate) + (r.interrupted ? ", interrupted" : "") + ">";

@@ -105,7 +105,7 @@ std::string table2(const ReportData& data) {
 }
 
 std::string time_constant_table(const TaskReport& t) {
-  const auto& circuit = t.result.agents[t.result.best_agent].circuit;
+  const auto& circuit = t.result.agents[t.result.best_agent].policy.circuit();
   std::string out =
       "<table>\n<tr><th>neuron</th><th>role</th><th>C_m</th><th>G_leak</th><th>V_leak [mV]</th>"
       "<th>total conductance min .. max</th><th>&tau; min [s]</th><th>&tau; max [s]</th></tr>\n";

@@ -193,8 +193,9 @@ TaskReport run_task(const Tools& tools, const Task& base, const ReproduceOptions
                     dir / "curves", r.paper ? r.paper->final_mean : std::nan(""));
   });
   const int frames = o.budget == Budget::tiny ? 6 : 150;
-  r.figures = make_circuit_figures(tools, r.task, r.result.agents[r.result.best_agent].circuit,
-                                   dir / "best", 1, frames);
+  r.figures =
+      make_circuit_figures(tools, r.task, r.result.agents[r.result.best_agent].policy.circuit(),
+                           dir / "best", 1, frames);
   return r;
 }
 

@@ -7,8 +7,8 @@ Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
                    EpisodeResult* result) {
   const Evaluator evaluator(task, circuit);
   Trace trace;
-  trace.observation_size = evaluator.interface().observation_size();
-  trace.action_size = evaluator.interface().action_size();
+  trace.observation_size = evaluator.sizes().observation;
+  trace.action_size = evaluator.sizes().action;
   for (const auto& n : circuit.neurons()) trace.neuron_names.push_back(n.name);
   const auto episode = evaluator.episode(seed, [&trace](const StepRecord& r) {
     trace.steps.push_back(r.step);

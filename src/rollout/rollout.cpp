@@ -138,24 +138,35 @@ bool apply_rejection_bound(std::span<EpisodeResult> results, const RejectionBoun
   return true;
 }
 
-Evaluator::Evaluator(const Task& task, const Circuit& circuit, EnvironmentFactory factory)
-    : Evaluator(task, circuit,
+Evaluator::Evaluator(const Task& task, const Trainable& policy, EnvironmentFactory factory)
+    : Evaluator(task, policy,
                 std::make_shared<EnvironmentPool>(
                     factory ? std::move(factory) : environment_factory(task.environment))) {}
 
-Evaluator::Evaluator(const Task& task, const Circuit& circuit,
+Evaluator::Evaluator(const Task& task, const Trainable& policy,
                      std::shared_ptr<EnvironmentPool> pool)
-    : task_(task),
-      pool_(std::move(pool)),
-      circuit_(circuit),
-      interface_(make_interface(task, circuit, pool_->borrow()->sizes())),
-      compiled_(std::make_shared<const CompiledCircuit>(circuit_, interface_.clamped_neurons(),
-                                                        task.solver)) {}
+    : task_(task), pool_(std::move(pool)), sizes_(pool_->borrow()->sizes()) {
+  if (policy.is_network()) {
+    network_ = std::make_shared<const NetworkPolicy>(task, policy.network(), sizes_);
+    return;
+  }
+  circuit_ = policy.circuit();
+  interface_ = std::make_shared<const Interface>(make_interface(task, circuit_, sizes_));
+  compiled_ =
+      std::make_shared<const CompiledCircuit>(circuit_, interface_->clamped_neurons(), task.solver);
+}
+
+const Interface& Evaluator::interface() const {
+  if (!interface_)
+    throw Error(
+        fmt::format("task {}: a network policy has no sensory and motor neurons", task_.name));
+  return *interface_;
+}
 
 namespace {
 
 // The episode loop shared by the reference and the single-rollout fast path. `Stepper` is
-// ncp::Policy or ncp::RealtimePolicy.
+// ncp::Policy, ncp::RealtimePolicy or ncp::NetworkPolicy.
 template <class Stepper>
 EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& policy,
                           std::uint64_t seed, const StepObserver& observer) {
@@ -317,13 +328,34 @@ int available_threads() {
 }
 
 EpisodeResult Evaluator::episode(std::uint64_t seed, const StepObserver& observer) const {
-  RealtimePolicy policy(*compiled_, interface_, best_isa(), task_.warmup_step);
+  if (network_) {
+    NetworkPolicy policy(*network_);
+    return run_episode(task_, *pool_, policy, seed, observer);
+  }
+  RealtimePolicy policy(*compiled_, *interface_, best_isa(), task_.warmup_step);
   return run_episode(task_, *pool_, policy, seed, observer);
 }
 
 EpisodeResult Evaluator::reference_episode(std::uint64_t seed, const StepObserver& observer) const {
-  Policy policy(circuit_, interface_, task_.solver, task_.warmup_step);
+  if (network_) return episode(seed, observer);
+  Policy policy(circuit_, *interface_, task_.solver, task_.warmup_step);
   return run_episode(task_, *pool_, policy, seed, observer);
+}
+
+std::vector<EpisodeResult> Evaluator::network_episodes(std::span<const std::uint64_t> seeds,
+                                                       int max_workers) const {
+  std::vector<EpisodeResult> results(seeds.size());
+  const int threads =
+      max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
+  const auto run = [&](std::size_t i) { results[i] = episode(seeds[i]); };
+  if (threads == 1) {
+    for (std::size_t i = 0; i < seeds.size(); ++i) run(i);
+    return results;
+  }
+  tbb::this_task_arena::isolate([&] {  // as episodes(): no unrelated work while waiting
+    tbb::parallel_for(std::size_t{0}, seeds.size(), run);
+  });
+  return results;
 }
 
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds) const {
@@ -337,6 +369,8 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
 
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                                int max_workers, const RejectionBound& bound) const {
+  // A network's episodes run one by one to their ends; apply_rejection_bound() cuts them.
+  if (network_) return network_episodes(seeds, max_workers);
   std::vector<EpisodeResult> results(seeds.size());
   if (seeds.empty()) return results;
   // Enough workers for the threads, each with about an equal share of the episodes; a
@@ -353,7 +387,7 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   // threads; they run everything and apply_rejection_bound() cuts the result instead.
   const bool one_batch = workers == 1 && quota >= seeds.size();
   const auto work = [&] {
-    BatchWorker worker(task_, *pool_, interface_, *compiled_, isa, lanes);
+    BatchWorker worker(task_, *pool_, *interface_, *compiled_, isa, lanes);
     worker.run(seeds, next, results, static_cast<int>(quota), one_batch ? bound : RejectionBound{});
   };
   if (workers == 1) {

@@ -24,33 +24,44 @@ std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
 }
 
-Circuit with_projection_of(const Task& task, const Circuit& initial,
-                           const EnvironmentFactory& environment) {
-  if (!task.projection.used()) return initial;
+Trainable with_projection_of(const Task& task, const Trainable& initial,
+                             const EnvironmentFactory& environment) {
+  if (!task.projection.used() || initial.is_network()) return initial;
   const auto env = environment ? environment() : make_environment(task.environment);
-  return with_task_projection(task, initial, env->sizes());
+  return with_task_projection(task, initial.circuit(), env->sizes());
+}
+
+bool draws_projection(const Task& task, const Trainable& initial) {
+  return task.projection.used() && !initial.is_network() && initial.circuit().projection().empty();
 }
 
 }  // namespace
 
-RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
+RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
                                      EnvironmentFactory environment, std::uint64_t seed,
                                      AgentState state, RolloutRunner runner)
     : task_(task),
       base_(with_projection_of(task, initial, environment)),
-      draw_projection_(task.projection.used() && initial.projection().empty()),
+      draw_projection_(draws_projection(task, initial)),
       environment_(environment ? std::move(environment) : environment_factory(task.environment)),
       pool_(std::make_shared<EnvironmentPool>(environment_)),
       runner_(std::move(runner)),
       seed_(agent_seed(seed, state.agent)),
-      layout_(base_.parameter_layout()),
+      bounds_(base_.parameter_bounds()),
       state_(std::move(state)) {
+  if (!base_.is_network()) index_circuit_parameters();
+  if (!state_.theta.empty()) check_parameters(state_.theta, "theta");
+  if (!state_.elite_theta.empty()) check_parameters(state_.elite_theta, "elite_theta");
+}
+
+void RandomSearchAgent::index_circuit_parameters() {
   // Neurons clamped by the sensory mapping never integrate, so their parameters are inert;
   // the original perturbs them anyway, which search.perturb_clamped_neurons keeps.
-  const auto io = make_interface(task_, base_, pool_->borrow()->sizes());
+  const auto io = make_interface(task_, base_.circuit(), pool_->borrow()->sizes());
   const auto& clamped = io.clamped_neurons();
-  for (std::size_t i = 0; i < layout_.size(); ++i) {
-    const auto& p = layout_[i];
+  const auto layout = base_.circuit().parameter_layout();
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const auto& p = layout[i];
     const bool inert =
         p.neuron >= 0 && std::find(clamped.begin(), clamped.end(), p.neuron) != clamped.end();
     if (inert && !task_.search.perturb_clamped_neurons) continue;
@@ -59,11 +70,9 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
     else
       indices_[static_cast<int>(p.kind)].push_back(static_cast<int>(i));
   }
-  if (!state_.theta.empty()) check_parameters(state_.theta, "theta");
-  if (!state_.elite_theta.empty()) check_parameters(state_.elite_theta, "elite_theta");
 }
 
-RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
+RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
                                      EnvironmentFactory environment, std::uint64_t seed, int agent,
                                      RolloutRunner runner)
     : RandomSearchAgent(
@@ -84,13 +93,14 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Circuit& initial,
 
 void RandomSearchAgent::check_parameters(std::span<const double> theta,
                                          std::string_view what) const {
-  if (theta.size() != layout_.size())
-    throw Error(fmt::format("agent {}: {} has {} parameters, the circuit has {}", state_.agent,
-                            what, theta.size(), layout_.size()));
+  if (theta.size() != bounds_.size())
+    throw Error(fmt::format("agent {}: {} has {} parameters, the {} has {}", state_.agent, what,
+                            theta.size(), base_.is_network() ? "network" : "circuit",
+                            bounds_.size()));
   for (std::size_t i = 0; i < theta.size(); ++i)
-    if (!layout_[i].bounds.contains(theta[i]))
+    if (!bounds_[i].contains(theta[i]))
       throw Error(fmt::format("agent {}: {}[{}] = {} is outside its bounds [{}, {}]", state_.agent,
-                              what, i, theta[i], layout_[i].bounds.lower, layout_[i].bounds.upper));
+                              what, i, theta[i], bounds_[i].lower, bounds_[i].upper));
 }
 
 void RandomSearchAgent::start_run() {
@@ -98,7 +108,11 @@ void RandomSearchAgent::start_run() {
   // parameters found so far as hard.
   const bool from_elite = task_.search.restart_from_elite && !state_.elite_theta.empty();
   state_.theta = from_elite ? state_.elite_theta : base_.parameters();
-  for (int k = 0; k < kScheduledKinds; ++k) {
+  if (base_.is_network()) {
+    add_noise(state_.theta, task_.search.network_initial_std);
+    state_.noise = task_.search.network_noise_start;
+  }
+  for (int k = 0; k < kScheduledKinds && !base_.is_network(); ++k) {
     const auto& b = task_.search.symmetry_breaking[k];
     perturb(state_.theta, k, b.count, b.std);
     state_.counts[k] = task_.search.schedule[k].start;
@@ -131,19 +145,24 @@ void RandomSearchAgent::perturb_projection(std::vector<double>& theta, double st
   clip(theta);
 }
 
-void RandomSearchAgent::clip(std::vector<double>& theta) const {
-  for (std::size_t i = 0; i < theta.size(); ++i)
-    theta[i] = std::clamp(theta[i], layout_[i].bounds.lower, layout_[i].bounds.upper);
+void RandomSearchAgent::add_noise(std::vector<double>& theta, double std) {
+  for (double& x : theta) x += std * random_.normal();
+  clip(theta);
 }
 
-Circuit RandomSearchAgent::circuit() const {
-  Circuit c = base_;
-  c.set_parameters(state_.theta);
-  return c;
+void RandomSearchAgent::clip(std::vector<double>& theta) const {
+  for (std::size_t i = 0; i < theta.size(); ++i)
+    theta[i] = std::clamp(theta[i], bounds_[i].lower, bounds_[i].upper);
+}
+
+Trainable RandomSearchAgent::policy() const {
+  Trainable p = base_;
+  p.set_parameters(state_.theta);
+  return p;
 }
 
 double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<double> incumbent) {
-  Circuit candidate = base_;
+  Trainable candidate = base_;
   candidate.set_parameters(theta);
   const Evaluator evaluator(task_, candidate, pool_);
   const auto seeds = estimate_seeds();
@@ -185,8 +204,7 @@ std::uint64_t RandomSearchAgent::evaluation_seed(std::uint64_t salt) const {
 }
 
 double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std_out) const {
-  const Circuit c = circuit();
-  const Evaluator evaluator(task_, c, pool_);
+  const Evaluator evaluator(task_, policy(), pool_);
   const auto seeds = episode_seeds(evaluation_seed(salt), episodes);
   const auto results = run(evaluator, seeds);
   const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
@@ -216,24 +234,43 @@ void RandomSearchAgent::record_curve_point(double evaluation) {
   state_.curve.push_back(p);
 }
 
-void RandomSearchAgent::perturbation_step() {
-  const auto& search = task_.search;
+std::vector<double> RandomSearchAgent::candidate() {
   std::vector<double> candidate = state_.theta;
+  if (base_.is_network()) {
+    add_noise(candidate, state_.noise);
+    return candidate;
+  }
   for (int k = 0; k < kScheduledKinds; ++k) {
-    const auto& schedule = search.schedule[k];
+    const auto& schedule = task_.search.schedule[k];
     const int count =
         static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
     const double std = random_.uniform(schedule.std_low, schedule.std_high);
     perturb(candidate, k, count, std);
   }
-  perturb_projection(candidate, search.projection_std);
+  perturb_projection(candidate, task_.search.projection_std);
+  return candidate;
+}
+
+// An accepted step narrows the next ones: fewer perturbed circuit parameters, or less noise.
+void RandomSearchAgent::after_acceptance() {
+  const auto& search = task_.search;
+  state_.stall = 0;
+  if (base_.is_network()) {
+    state_.noise = std::max(state_.noise * 0.5, search.network_noise_floor);
+    return;
+  }
+  for (int k = 0; k < kScheduledKinds; ++k)
+    state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
+}
+
+void RandomSearchAgent::perturbation_step() {
+  const auto& search = task_.search;
+  std::vector<double> candidate = this->candidate();
   const double f = estimate(candidate, state_.objective);
   if (f > state_.objective) {
     state_.theta = std::move(candidate);
     state_.objective = f;
-    state_.stall = 0;
-    for (int k = 0; k < kScheduledKinds; ++k)
-      state_.counts[k] = std::max(state_.counts[k] - 1, search.schedule[k].floor);
+    after_acceptance();
   } else {
     if (f == state_.objective && search.method == SearchMethod::restarts) {
       // A neutral move: on a plateau (mountain car's do-nothing optimum scores exactly 0) a
@@ -256,6 +293,10 @@ void RandomSearchAgent::after_stall() {
   state_.stall = 0;
   // A lucky estimate must not block progress forever: measure theta again.
   if (search.reevaluate && !search.uses_common_seeds()) state_.objective = estimate(state_.theta);
+  if (base_.is_network()) {
+    state_.noise = std::min(state_.noise * 5.0, search.network_noise_cap);
+    return;
+  }
   for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& schedule = search.schedule[k];
     const int raised = state_.counts[k] + 1;

@@ -55,6 +55,13 @@ json to_json(const AgentState& s) {
       {"curve", curve}};
 }
 
+// A network's noise, only in a network run's checkpoints (those of circuits stay as they were).
+json to_json_with_noise(const AgentState& s) {
+  json j = to_json(s);
+  if (s.noise > 0) j["noise"] = s.noise;
+  return j;
+}
+
 // FNV-1a over the checkpoint's text without its checksum: a flipped bit or a hand edit is
 // caught before the run continues from it.
 std::string content_checksum(const json& content) {
@@ -127,16 +134,16 @@ const json& array(const json& v, std::string_view what) {
 
 // Empty only when `may_be_empty`; otherwise the circuit's parameter vector, in its bounds.
 std::vector<double> parameters(const json& v, std::string_view what,
-                               const std::vector<ParameterInfo>& layout, bool may_be_empty) {
+                               const std::vector<Bounds>& bounds, bool may_be_empty) {
   const auto& a = array(v, what);
   std::vector<double> theta;
   if (a.empty() && may_be_empty) return theta;
-  if (a.size() != layout.size())
+  if (a.size() != bounds.size())
     throw Error(
-        fmt::format("{} has {} parameters, the circuit has {}", what, a.size(), layout.size()));
+        fmt::format("{} has {} parameters, the policy has {}", what, a.size(), bounds.size()));
   for (std::size_t i = 0; i < a.size(); ++i) {
     const double x = real(a[i], fmt::format("{}[{}]", what, i));
-    const auto& b = layout[i].bounds;
+    const auto& b = bounds[i];
     if (!b.contains(x))
       throw Error(
           fmt::format("{}[{}] = {} is outside its bounds [{}, {}]", what, i, x, b.lower, b.upper));
@@ -148,7 +155,7 @@ std::vector<double> parameters(const json& v, std::string_view what,
 constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
 constexpr std::int64_t kMaxInt64 = std::numeric_limits<std::int64_t>::max();
 
-AgentState agent_from_json(const json& j, const Task& task, const Circuit& initial, int agent,
+AgentState agent_from_json(const json& j, const Task& task, const Trainable& initial, int agent,
                            int iterations) {
   AgentState s;
   constexpr double kNone = -std::numeric_limits<double>::infinity();
@@ -156,8 +163,14 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
   if (s.agent != agent)
     throw Error(fmt::format("it belongs to agent {}, not to agent {}", s.agent, agent));
   s.iteration = integer_field(j, "iteration", 0, iterations);
-  const auto layout = initial.parameter_layout();
+  const auto layout = initial.parameter_bounds();
   s.theta = parameters(field(j, "theta"), "theta", layout, false);
+  if (initial.is_network()) {
+    s.noise = real_field(j, "noise");
+    if (!(s.noise >= task.search.network_noise_floor && s.noise <= task.search.network_noise_cap))
+      throw Error(fmt::format("noise = {} is outside [{}, {}]", s.noise,
+                              task.search.network_noise_floor, task.search.network_noise_cap));
+  }
   s.objective = real_field(j, "objective");
   const auto& counts = array(field(j, "counts"), "counts");
   if (counts.size() != s.counts.size())
@@ -225,13 +238,13 @@ AgentState agent_from_json(const json& j, const Task& task, const Circuit& initi
 }  // namespace
 
 std::string format_checkpoint(const AgentState& state) {
-  json checkpoint = to_json(state);
+  json checkpoint = to_json_with_noise(state);
   checkpoint["checksum"] = content_checksum(checkpoint);
   return checkpoint.dump() + "\n";
 }
 
 AgentState parse_checkpoint(std::string_view text, std::string_view source, const Task& task,
-                            const Circuit& initial, int agent, int iterations) {
+                            const Trainable& initial, int agent, int iterations) {
   try {
     json j = json::parse(text);
     if (!j.is_object()) throw Error("not a JSON object");

@@ -7,6 +7,7 @@
 #include "ncp/circuit.hpp"
 #include "ncp/search.hpp"
 #include "ncp/task.hpp"
+#include "ncp/trainable.hpp"
 
 namespace ncp::detail {
 
@@ -20,6 +21,6 @@ std::string format_checkpoint(const AgentState& state);
 // is not exactly what format_checkpoint() could have written for such a run: another version,
 // a checksum mismatch, a missing or mistyped field, a value out of its range.
 AgentState parse_checkpoint(std::string_view text, std::string_view source, const Task& task,
-                            const Circuit& initial, int agent, int iterations);
+                            const Trainable& initial, int agent, int iterations);
 
 }  // namespace ncp::detail

@@ -101,18 +101,34 @@ json resolved_task(const Task& t) {
   return j;
 }
 
-json run_identity(const Task& task, const Circuit& initial, const TrainOptions& o, int agents,
+// A network's search settings and the network itself; a circuit run's identity stays as it was
+// before networks existed.
+void add_network(json& j, const Task& task, const Network& network) {
+  auto& settings = j["settings"];
+  settings["search.network_noise_start"] = task.search.network_noise_start;
+  settings["search.network_noise_floor"] = task.search.network_noise_floor;
+  settings["search.network_noise_cap"] = task.search.network_noise_cap;
+  settings["search.network_initial_std"] = task.search.network_initial_std;
+  j["policy"] = to_string(network.spec());
+  j["initial_network"] = network_text(network);
+}
+
+json run_identity(const Task& task, const Trainable& initial, const TrainOptions& o, int agents,
                   int iterations) {
-  return {{"task", task.name},
-          {"task_source", task.source},
-          {"seed", o.seed},
-          {"agents", agents},
-          {"iterations", iterations},
-          {"rollouts", task.objective.rollouts},
-          {"filter", task.objective.filter},
-          {"method", to_string(task.search.method)},
-          {"settings", resolved_task(task)},
-          {"initial_circuit", format_ncp(initial)}};
+  json j{{"task", task.name},
+         {"task_source", task.source},
+         {"seed", o.seed},
+         {"agents", agents},
+         {"iterations", iterations},
+         {"rollouts", task.objective.rollouts},
+         {"filter", task.objective.filter},
+         {"method", to_string(task.search.method)},
+         {"settings", resolved_task(task)}};
+  if (initial.is_network())
+    add_network(j, task, initial.network());
+  else
+    j["initial_circuit"] = format_ncp(initial.circuit());
+  return j;
 }
 
 json with_settings_of_older_runs(json recorded) {

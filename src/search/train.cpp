@@ -51,7 +51,7 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
     const auto keys = detail::differing_keys(previous, identity);
     if (!keys.empty()) {
       const auto value_of = [](const json& j, const std::string& key) {
-        if (key == "initial_circuit") return std::string("...");
+        if (key == "initial_circuit" || key == "initial_network") return std::string("...");
         const auto& settings = j.value("settings", json::object());
         return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
       };
@@ -70,13 +70,18 @@ void prepare_directory(const fs::path& out, const json& identity, bool resume) {
   write_text_file_atomically(run_file, identity.dump(2) + "\n");
 }
 
-void save_agent(const fs::path& out, const AgentState& s, const Circuit& circuit) {
+// Where an agent's policy goes: circuit.ncp, or network.json for a network.
+std::string policy_file(const Trainable& policy, int agent) {
+  return fmt::format("agent-{:02}/{}", agent, policy.is_network() ? "network.json" : "circuit.ncp");
+}
+
+void save_agent(const fs::path& out, const AgentState& s, const Trainable& policy) {
   const auto dir = agent_dir(out, s.agent);
   std::error_code ec;
   fs::create_directories(dir, ec);
   write_text_file_atomically(dir / "checkpoint.json", detail::format_checkpoint(s));
   write_text_file_atomically(dir / "curve.csv", curve_csv(s));
-  save_circuit(circuit, dir / "circuit.ncp");
+  save_trainable(policy, out / policy_file(policy, s.agent));
 }
 
 void validate(const Task& task, int agents, int iterations) {
@@ -104,16 +109,22 @@ RolloutRunner default_runner(int agents) {
          const RejectionBound& bound) { return evaluator.episodes(seeds, best_isa(), 1, bound); };
 }
 
-AgentState load_or_start(const Task& task, const Circuit& initial, const TrainOptions& o,
+// The structure a checkpoint's parameters fill in: the circuit with the task's projection.
+Trainable searched_structure(const Task& task, const Trainable& initial,
+                             const EnvironmentFactory& env) {
+  if (initial.is_network()) return initial;
+  return with_task_projection(task, initial.circuit(), env()->sizes());
+}
+
+AgentState load_or_start(const Task& task, const Trainable& initial, const TrainOptions& o,
                          const EnvironmentFactory& env, const RolloutRunner& runner, int agent,
                          int iterations, std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
-    const auto probe = env();
-    const AgentState state = detail::parse_checkpoint(
-        *checkpoint, file.string(), task, with_task_projection(task, initial, probe->sizes()),
-        agent, iterations);
+    const AgentState state =
+        detail::parse_checkpoint(*checkpoint, file.string(), task,
+                                 searched_structure(task, initial, env), agent, iterations);
     try {
       out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
     } catch (const Error& e) {
@@ -180,11 +191,14 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"rejected_early", r.rejected_early},
          {"first_success_iteration", index_or_null(r.first_success_iteration)},
          {"first_success_environment_steps", index_or_null(r.first_success_steps)},
-         {"circuit", fmt::format("agent-{:02}/circuit.ncp", r.agent)}});
+         {r.policy.is_network() ? "network" : "circuit", policy_file(r.policy, r.agent)}});
   const auto successful = std::count_if(result.agents.begin(), result.agents.end(),
                                         [](const AgentResult& r) { return r.success; });
+  const auto& best = result.agents[result.best_agent].policy;
   return {{"task", task.name},
           {"method", to_string(task.search.method)},
+          {"policy", best.is_network() ? to_string(best.network().spec()) : "circuit"},
+          {"parameters", best.parameters().size()},
           {"seed", o.seed},
           {"agents", result.agents.size()},
           {"iterations", iterations},
@@ -207,7 +221,7 @@ double last_evaluation(const AgentState& s) {
 
 // What the agent's search did, into its result.
 void record_training(const RandomSearchAgent& agent, AgentResult& r) {
-  r.circuit = agent.circuit();
+  r.policy = agent.policy();
   const auto& s = agent.state();
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
@@ -233,7 +247,7 @@ void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentRe
 
 }  // namespace
 
-TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& o,
+TrainResult train(const Task& task, const Trainable& initial, const TrainOptions& o,
                   const ProgressCallback& progress) {
   const int agents = o.agents > 0 ? o.agents : task.search.agents;
   const int iterations = o.iterations >= 0 ? o.iterations : task.search.iterations;
@@ -242,7 +256,11 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       o.environment ? o.environment : environment_factory(task.environment);
   {  // mapping errors before any work
     const auto probe = env();
-    make_interface(task, with_task_projection(task, initial, probe->sizes()), probe->sizes());
+    if (initial.is_network())
+      NetworkPolicy(task, initial.network(), probe->sizes());
+    else
+      make_interface(task, with_task_projection(task, initial.circuit(), probe->sizes()),
+                     probe->sizes());
   }
   const bool keep = !o.out_dir.empty() && o.write_outputs;
   if (keep)
@@ -282,13 +300,13 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
       }
       agent->iterate();
       if (agent->state().iteration % checkpoint_every == 0 && keep)
-        save_agent(o.out_dir, agent->state(), agent->circuit());
+        save_agent(o.out_dir, agent->state(), agent->policy());
       report();
     }
     if (agent->state().iteration >= iterations) agent->settle_on_result();
     auto& r = result.agents[a];
     record_training(*agent, r);
-    if (keep) save_agent(o.out_dir, agent->state(), r.circuit);
+    if (keep) save_agent(o.out_dir, agent->state(), r.policy);
     if (r.iterations >= iterations) record_final_evaluation(task, *agent, r);
   });
   result.interrupted = interrupted;
@@ -298,7 +316,8 @@ TrainResult train(const Task& task, const Circuit& initial, const TrainOptions& 
   if (keep) {
     write_text_file_atomically(o.out_dir / "summary.json",
                                summary_json(task, o, iterations, result).dump(2) + "\n");
-    save_circuit(result.agents[result.best_agent].circuit, o.out_dir / "best.ncp");
+    const auto& best = result.agents[result.best_agent].policy;
+    save_trainable(best, o.out_dir / (best.is_network() ? "best.json" : "best.ncp"));
   }
   return result;
 }

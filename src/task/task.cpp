@@ -64,6 +64,21 @@ void read_model(TableReader& r, Task& task) {
   task.warmup_step = r.get<bool>("warmup_step");
 }
 
+void read_network_noise(TableReader& r, SearchSettings& s) {
+  s.network_noise_start =
+      r.get_number("network_noise_start", s.network_noise_start, 0, kMaxSearchStd);
+  s.network_noise_floor =
+      r.get_number("network_noise_floor", s.network_noise_floor, 0, kMaxSearchStd);
+  s.network_noise_cap = r.get_number("network_noise_cap", s.network_noise_cap, 0, kMaxSearchStd);
+  s.network_initial_std =
+      r.get_number("network_initial_std", s.network_initial_std, 0, kMaxSearchStd);
+  if (!(s.network_noise_floor <= s.network_noise_start &&
+        s.network_noise_start <= s.network_noise_cap))
+    r.fail_on({"network_noise_floor", "network_noise_start", "network_noise_cap"},
+              fmt::format("'{}' <= '{}' <= '{}' must hold", r.path("network_noise_floor"),
+                          r.path("network_noise_start"), r.path("network_noise_cap")));
+}
+
 void read_search(TableReader& r, Task& task) {
   auto& s = task.search;
   if (r.has("method")) {
@@ -92,6 +107,7 @@ void read_search(TableReader& r, Task& task) {
   s.projection_std = r.get_number("projection_std", s.projection_std, 0, kMaxSearchStd);
   s.projection_initial_std =
       r.get_number("projection_initial_std", s.projection_initial_std, 0, kMaxSearchStd);
+  read_network_noise(r, s);
   for (int k = 0; k < kScheduledKinds; ++k) {
     const auto kind = std::string(to_string(static_cast<ParameterKind>(k)));
     if (!r.has(kind)) continue;

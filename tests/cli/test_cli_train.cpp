@@ -52,5 +52,54 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   EXPECT_THAT(unwritable.err, HasSubstr("cannot create directory"));
 }
 
+// A baseline network (issue #18): trained, saved as a network file that `ncp run` and
+// `ncp trace` read, and refused where a circuit is needed.
+TEST(CliTrain, TrainsANetworkPolicyThatRunAndTraceRead) {
+  test::TempDir dir;
+  const std::string settings =
+      " mountaincar-gym --set horizon=100 --set objective.rollouts=4 --set objective.filter=2 "
+      "--set search.eval_interval=5 --set search.eval_episodes=3 --set success.episodes=5 ";
+  const auto run_dir = dir / "mlp";
+  const auto r = test::run_cli("train" + settings + "--policy mlp:4 --agents 2 --iterations 10 " +
+                               "--out " + run_dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("policy mlp:4 (17 weights)"));  // 2 inputs, 4 tanh units, 1 output
+  for (const char* f : {"best.json", "agent-01/network.json", "agent-01/checkpoint.json"})
+    EXPECT_TRUE(std::filesystem::exists(run_dir / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(run_dir / "best.ncp"));
+  const auto summary = nlohmann::json::parse(std::ifstream(run_dir / "summary.json"));
+  EXPECT_EQ(summary["policy"], "mlp:4");
+  EXPECT_EQ(summary["parameters"], 17);
+  const auto& agent = summary["per_agent"][1];
+  EXPECT_EQ(agent["network"], "agent-01/network.json");
+  const auto file = (run_dir / "agent-01" / "network.json").string();
+  const auto rerun =
+      test::run_cli("run" + settings + "--circuit " + file + " --episodes " +
+                    std::to_string(agent["final_episodes"].get<int>()) + " --seed " +
+                    std::to_string(agent["final_seed"].get<std::uint64_t>()) + " --json");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const auto j = nlohmann::json::parse(rerun.out);
+  EXPECT_EQ(j["policy"], "mlp:4");
+  EXPECT_EQ(j["mean"].get<double>(), agent["final_mean"].get<double>());
+  const auto trace = test::run_cli("trace" + settings + "--circuit " + file);
+  ASSERT_EQ(trace.exit_code, 0) << trace.err;
+  EXPECT_THAT(trace.out, HasSubstr("step,obs0,obs1,action0,reward,training_reward,unit0,unit1,"
+                                   "unit2,unit3\n"));
+  // Resuming continues the network run (its identity holds the network and its settings).
+  const auto resumed = test::run_cli("train" + settings + "--policy mlp:4 --agents 2 " +
+                                     "--iterations 15 --out " + run_dir.string() + " --resume");
+  EXPECT_NE(resumed.exit_code, 0);  // another iteration count: refused, naming it
+  EXPECT_THAT(resumed.err, HasSubstr("iterations"));
+  const auto analyze = test::run_cli("analyze" + settings + "--circuit " + file);
+  EXPECT_NE(analyze.exit_code, 0);
+  EXPECT_THAT(analyze.err, HasSubstr(file + ": a network policy, not a circuit"));
+  const auto bad = test::run_cli("train" + settings + "--policy mlp:0 --iterations 1");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("--policy"));
+  const auto both = test::run_cli("train" + settings + "--policy lstm:2 --circuit tw");
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_THAT(both.err, HasSubstr("drop --circuit tw"));
+}
+
 }  // namespace
 }  // namespace ncp

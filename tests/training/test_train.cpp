@@ -92,7 +92,7 @@ TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   // The result is the best evaluated circuit of all the runs, not the last run's.
   const auto checkpoint =
       nlohmann::json::parse(std::ifstream(dir / "agent-00" / "checkpoint.json"));
-  EXPECT_EQ(result.agents[0].circuit.parameters(),
+  EXPECT_EQ(result.agents[0].policy.circuit().parameters(),
             checkpoint["elite_theta"].get<std::vector<double>>());
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_EQ(summary["method"], "restarts");

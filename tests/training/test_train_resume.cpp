@@ -46,7 +46,8 @@ TrainResult run(const Task& task, int threads, const std::filesystem::path& out 
 void expect_same(const TrainResult& a, const TrainResult& b) {
   ASSERT_EQ(a.agents.size(), b.agents.size());
   for (std::size_t i = 0; i < a.agents.size(); ++i) {
-    EXPECT_EQ(a.agents[i].circuit.parameters(), b.agents[i].circuit.parameters()) << i;
+    EXPECT_EQ(a.agents[i].policy.circuit().parameters(), b.agents[i].policy.circuit().parameters())
+        << i;
     EXPECT_EQ(a.agents[i].final_mean, b.agents[i].final_mean) << i;
     EXPECT_EQ(a.agents[i].average_over_training, b.agents[i].average_over_training) << i;
     EXPECT_EQ(a.agents[i].environment_steps, b.agents[i].environment_steps) << i;
@@ -115,7 +116,7 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
   EXPECT_EQ(summary["per_agent"].size(), 3u);
   const Circuit saved = load_circuit((dir / "agent-01" / "circuit.ncp").string());
-  EXPECT_EQ(saved.parameters(), finished.agents[1].circuit.parameters());
+  EXPECT_EQ(saved.parameters(), finished.agents[1].policy.circuit().parameters());
 }
 
 // The default method with both early rejection and common seeds at work.

@@ -323,11 +323,12 @@ TEST(ProjectedTask, ResumingGivesTheUninterruptedRun) {
   o.resume = true;
   const auto resumed = train(task, load_circuit("tw"), o);
   for (int a = 0; a < 2; ++a) {
-    EXPECT_EQ(resumed.agents[a].circuit.parameters(), straight.agents[a].circuit.parameters());
-    EXPECT_EQ(resumed.agents[a].circuit.projection().input.rows, 2);
+    EXPECT_EQ(resumed.agents[a].policy.circuit().parameters(),
+              straight.agents[a].policy.circuit().parameters());
+    EXPECT_EQ(resumed.agents[a].policy.circuit().projection().input.rows, 2);
   }
   const Circuit best = load_circuit((dir / "run" / "best.ncp").string());
-  EXPECT_EQ(best.projection(), resumed.agents[resumed.best_agent].circuit.projection());
+  EXPECT_EQ(best.projection(), resumed.agents[resumed.best_agent].policy.circuit().projection());
 }
 
 // The release's HalfCheetah circuit with its projection (tasks.md): it runs the cheetah
