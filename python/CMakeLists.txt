@@ -24,6 +24,7 @@ set(ncp_binding_sources
   bindings/bind_circuit.cpp
   bindings/bind_environment.cpp
   bindings/bind_evaluate.cpp
+  bindings/bind_network.cpp
   bindings/bind_policy.cpp
   bindings/bind_population.cpp
   bindings/bind_task.cpp

@@ -121,6 +121,9 @@ struct AgentResult {
   int restarts = 0;
   int confirmations = 0;  // evaluations checked on search.confirm_episodes more episodes
   std::int64_t environment_steps = 0;
+  // The agent's search, over every session of the run (not in summary.json, which is the same
+  // for the same seed whatever the machine).
+  double training_seconds = 0;
   std::uint64_t estimates = 0, rejected_early = 0;  // objective estimates, those stopped early
   int first_success_iteration = -1;                 // first evaluation at the threshold; -1: never
   std::int64_t first_success_steps = -1;

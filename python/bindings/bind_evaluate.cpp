@@ -22,12 +22,11 @@ struct Evaluation {
   bool success = false;
 };
 
-Evaluation evaluate(const Task& task, const std::optional<Circuit>& circuit, int episodes,
+Evaluation evaluate(const Task& task, const PolicyArgument& circuit, int episodes,
                     std::uint64_t seed, const py::object& env, int threads) {
   if (episodes < 1) throw Error("evaluate: episodes must be at least 1");
   const auto limit = limit_threads(threads, "evaluate");
-  const Evaluator evaluator(task, circuit ? *circuit : load_task_circuit(task),
-                            factory_or_default(env));
+  const Evaluator evaluator(task, policy_or_task_circuit(task, circuit), factory_or_default(env));
   std::vector<EpisodeResult> results;
   {
     py::gil_scoped_release release;
@@ -50,10 +49,9 @@ Evaluation evaluate(const Task& task, const std::optional<Circuit>& circuit, int
 }
 
 // One episode with every step recorded (the reference solver, as `ncp simulate` does).
-py::dict trace(const Task& task, const std::optional<Circuit>& circuit, std::uint64_t seed,
+py::dict trace(const Task& task, const PolicyArgument& circuit, std::uint64_t seed,
                const py::object& env) {
-  const Evaluator evaluator(task, circuit ? *circuit : load_task_circuit(task),
-                            factory_or_default(env));
+  const Evaluator evaluator(task, policy_or_task_circuit(task, circuit), factory_or_default(env));
   std::vector<double> observations, actions, rewards, potentials;
   EpisodeResult result;
   {

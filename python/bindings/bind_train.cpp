@@ -58,7 +58,7 @@ class ProgressRelay {
   std::exception_ptr error_;
 };
 
-TrainResult train_binding(const Task& task, const std::optional<Circuit>& circuit, int agents,
+TrainResult train_binding(const Task& task, const PolicyArgument& circuit, int agents,
                           int iterations, int threads, std::uint64_t seed,
                           const std::optional<std::filesystem::path>& out, bool resume,
                           const py::object& env, const py::object& progress) {
@@ -79,7 +79,7 @@ TrainResult train_binding(const Task& task, const std::optional<Circuit>& circui
   options.resume = resume;
   options.environment = factory_or_default(env, &stop);
   options.stop = &stop;
-  const Circuit initial = circuit ? *circuit : load_task_circuit(task);
+  const Trainable initial = policy_or_task_circuit(task, circuit);
   ProgressRelay relay(progress, stop);
   TrainResult result;
   {
@@ -92,6 +92,11 @@ TrainResult train_binding(const Task& task, const std::optional<Circuit>& circui
   }
   relay.rethrow();
   return result;
+}
+
+py::object policy_object(const AgentResult& r) {
+  if (r.policy.is_network()) return py::cast(r.policy.network());
+  return py::cast(r.policy.circuit());
 }
 
 void bind_results(py::module_& m) {
@@ -118,6 +123,7 @@ void bind_results(py::module_& m) {
       .def_property_readonly(
           "circuit", [](const AgentResult& r) { return r.policy.circuit(); },
           "The trained circuit (an error for a network policy)")
+      .def_property_readonly("policy", &policy_object, "The trained Circuit or Network")
       .def_readonly("final_mean", &AgentResult::final_mean)
       .def_readonly("final_std", &AgentResult::final_std)
       .def_readonly(
@@ -156,6 +162,10 @@ void bind_results(py::module_& m) {
       .def_property_readonly(
           "best_circuit",
           [](const TrainResult& r) { return r.agents.at(r.best_agent).policy.circuit(); })
+      .def_property_readonly(
+          "best_policy",
+          [](const TrainResult& r) { return policy_object(r.agents.at(r.best_agent)); },
+          "The best agent's Circuit or Network")
       .def("__repr__", [](const TrainResult& r) {
         return "<ncp.TrainResult " + std::to_string(r.agents.size()) + " agents, success rate " +
                std::to_string(r.success_rate) + (r.interrupted ? ", interrupted" : "") + ">";

@@ -6,21 +6,31 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <variant>
 #include <vector>
+
+#include "ncp/trainable.hpp"
 
 namespace ncp::python {
 
 namespace py = pybind11;
 
 void bind_circuit(py::module_& m);
+void bind_network(py::module_& m);
 void bind_environment(py::module_& m);
 void bind_task(py::module_& m);
 void bind_policy(py::module_& m);
 void bind_evaluate(py::module_& m);
 void bind_population(py::module_& m);
 void bind_train(py::module_& m);
+
+// What ncp.evaluate, ncp.trace and ncp.train take as the policy: a Circuit, a Network, or None
+// (the task's circuit).
+using PolicyArgument = std::optional<std::variant<Circuit, Network>>;
+Trainable policy_or_task_circuit(const Task& task, const PolicyArgument& policy);
 
 // A new float64 numpy array holding a copy of `values`.
 py::array_t<double> to_numpy(std::span<const double> values);

@@ -57,6 +57,7 @@ PYBIND11_MODULE(_ncp, m) {
   // ncp.Error, a ValueError carrying the C++ message.
   py::register_exception<ncp::Error>(m, "Error", PyExc_ValueError);
   bind_circuit(m);
+  bind_network(m);
   bind_environment(m);
   bind_task(m);
   bind_policy(m);

@@ -19,6 +19,7 @@ from ._ncp import (  # noqa: F401  (re-exported)
     Error,
     Evaluation,
     MeanStd,
+    Network,
     Neuron,
     Progress,
     ReturnStats,
@@ -44,10 +45,10 @@ from .spaces import Box
 
 __all__ = [
     "AgentResult", "Box", "CircuitPolicy", "Circuit", "DTYPES", "Env", "EnvSpec", "Error",
-    "Evaluation", "MeanStd", "Neuron", "Policy", "Progress", "ReturnStats", "Synapse", "Task",
+    "Evaluation", "MeanStd", "Network", "Neuron", "Policy", "Progress", "ReturnStats", "Synapse", "Task",
     "TrainResult", "environments", "episode_seeds", "evaluate", "evaluate_population",
     "generate_auto_ncp", "generate_full_circuit", "generate_ncp", "generate_random_circuit",
-    "load_circuit", "load_task", "make", "parse_task", "population_circuit", "population_seed",
+    "load_circuit", "load_policy", "load_task", "make", "parse_task", "population_circuit", "population_seed",
     "spaces", "task_text", "tasks", "trace", "train", "tw_circuit",
 ]
 
@@ -55,6 +56,13 @@ __all__ = [
 def load_circuit(path_or_name):
     """A .ncp or original .bnn file (str or path), or a built-in circuit name ("tw", ...)."""
     return Circuit.load(os.fspath(path_or_name))
+
+
+def load_policy(path):
+    """A policy file: a :class:`Network` (``ncp train --policy``'s network.json) or a
+    :class:`Circuit` (.ncp, .bnn, or a built-in name)."""
+    path = os.fspath(path)
+    return Network.load(path) if _ncp._is_network_file(path) else Circuit.load(path)
 
 
 def tw_circuit():
@@ -117,7 +125,7 @@ def trace(task, circuit=None, *, seed=1, env=None, overrides=None):
 
 
 def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out=None,
-          resume=False, overrides=None, env=None, progress=None, method=None):
+          resume=False, overrides=None, env=None, progress=None, method=None, policy=None):
     """Trains an ensemble of circuits by random search, as ``ncp train``.
 
     The options are the CLI's: ``agents`` and ``iterations`` (0 / -1: the task's), ``threads``
@@ -127,6 +135,11 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
     None: the task's). ``env`` trains on an environment written in Python (its class
     or a factory function); with it, ``threads=0`` means one thread, as the GIL serialises
     Python environments anyway.
+
+    ``policy`` (``--policy``): None or "circuit" trains ``circuit``; "mlp:8", "mlp:32,32",
+    "mlp" or "lstm:8" trains a new baseline :class:`Network` of that shape instead (``circuit``
+    may then be None only; pass a Network as ``circuit`` to continue training one). Each agent's
+    result is in ``agents[i].policy``, the best in ``best_policy``.
 
     ``progress(p)`` is called with a :class:`Progress` after every iteration of every agent,
     from the trainer's threads (one at a time). Returning False stops the run soon, as does
@@ -139,7 +152,13 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
                         "load it with overrides={'search.method': ...}")
         overrides = _override_strings(overrides) + [f"search.method={method}"]
     task = _task(task, overrides)
-    return _ncp._train(task, _circuit(circuit, task), agents, iterations,
+    initial = _circuit(circuit, task)
+    if policy is not None and policy != "circuit":
+        if circuit is not None:
+            raise Error(f"train: policy={policy!r} trains a new network: pass circuit=None, or "
+                        "the Network itself as circuit to continue training it")
+        initial = _ncp._make_network(task, policy, _env_factory(env))
+    return _ncp._train(task, initial, agents, iterations,
                        _threads(threads, env),
                        seed, None if out is None else str(out), resume, _env_factory(env),
                        progress)

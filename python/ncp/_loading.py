@@ -3,7 +3,7 @@ package's modules."""
 
 import os
 
-from ._ncp import Circuit, Error, Task
+from ._ncp import Circuit, Error, Network, Task
 from . import _ncp
 
 
@@ -51,8 +51,10 @@ def task_of(task, overrides):
 
 
 def circuit_of(circuit, task):
-    """None (the task's own), a Circuit, "trained" (ncp's trained circuit of the task), or a
-    file or built-in name."""
-    if circuit is None or isinstance(circuit, Circuit):
+    """None (the task's own), a Circuit or Network, "trained" (ncp's trained circuit of the
+    task), or a file (a circuit or a network file) or built-in name."""
+    if circuit is None or isinstance(circuit, (Circuit, Network)):
         return circuit
+    if _ncp._is_network_file(os.fspath(circuit)):
+        return Network.load(os.fspath(circuit))
     return task.load_circuit(os.fspath(circuit))

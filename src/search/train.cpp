@@ -225,6 +225,7 @@ void record_training(const RandomSearchAgent& agent, AgentResult& r) {
   const auto& s = agent.state();
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
+  r.training_seconds = s.elapsed_seconds;
   r.restarts = s.restarts;
   r.confirmations = s.confirmations;
   r.estimates = s.estimates;
