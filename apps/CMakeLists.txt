@@ -3,6 +3,7 @@ set(ncp_cli_sources
   cmd_analyze.cpp
   cmd_bench.cpp
   cmd_circuit.cpp
+  cmd_compare.cpp
   cmd_evaluate.cpp
   cmd_export.cpp
   cmd_plot.cpp

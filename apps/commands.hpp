@@ -50,5 +50,6 @@ void add_reproduce_command(CLI::App& app, Action& action);
 void add_plot_command(CLI::App& app, Action& action);
 void add_view_command(CLI::App& app, Action& action);
 void add_analyze_command(CLI::App& app, Action& action);
+void add_compare_command(CLI::App& app, Action& action);
 
 }  // namespace ncp::cli

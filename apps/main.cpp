@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   ncp::cli::add_plot_command(app, action);
   ncp::cli::add_view_command(app, action);
   ncp::cli::add_analyze_command(app, action);
+  ncp::cli::add_compare_command(app, action);
   // A usage error is one line, as every other error (CLI11's default adds a second one).
   app.failure_message([](const CLI::App* root, const CLI::Error& e) {
     std::string command = "ncp";

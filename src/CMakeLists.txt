@@ -64,6 +64,7 @@ set(ncp_sources
   report/animation.cpp
   report/cheetah_pose.cpp
   report/circuit_figures.cpp
+  report/compare.cpp
   report/figures.cpp
   report/html.cpp
   report/reproduce.cpp

@@ -25,6 +25,7 @@ set(ncp_unit_test_sources
   unit/test_atomic_write.cpp
   unit/test_cheetah_pose.cpp
   unit/test_circuit_io.cpp
+  unit/test_compare.cpp
   unit/test_early_rejection.cpp
   unit/test_engine.cpp
   unit/test_env_cartpole_rllab.cpp
@@ -57,6 +58,7 @@ set(ncp_unit_test_sources
 set(ncp_cli_test_sources
   cli/test_cli_analyze.cpp
   cli/test_cli_bench.cpp
+  cli/test_cli_compare.cpp
   cli/test_cli_evaluate.cpp
   cli/test_cli_files.cpp
   cli/test_cli_messages.cpp

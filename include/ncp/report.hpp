@@ -4,16 +4,19 @@
 // of them knows about it. Pictures are drawn by gnuplot (Debian gnuplot-nox) as PNG and SVG;
 // MP4 animations additionally need ffmpeg. A missing tool raises ncp::Error naming the
 // package to install.
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "ncp/circuit.hpp"
 #include "ncp/rollout.hpp"
+#include "ncp/search.hpp"
 #include "ncp/task.hpp"
 
 namespace ncp::report {
@@ -185,6 +188,67 @@ fs::path reproduce(const ReproduceOptions& options,
                    const std::function<void(const std::string&)>& log);
 
 std::vector<std::string> paper_tasks();
+
+// ---- Circuits against baseline networks (`ncp compare`, docs/training.md) ----
+// One item of `ncp compare --policies`: what to train, and its run directory's name.
+struct PolicyItem {
+  enum class Source { task_circuit, named_circuit, random_circuit, ncp_wiring, network };
+  std::string text;   // as given: "mlp:32,32"
+  std::string label;  // "mlp-32-32"
+  Source source = Source::task_circuit;
+  std::string circuit;  // named_circuit: a built-in name, "trained" or a file
+  NetworkSpec network;  // network
+};
+inline constexpr std::string_view kDefaultPolicies =
+    "circuit,circuit:random,circuit:ncp,mlp:8,mlp:32,lstm:8";
+// Comma-separated items; a bare size continues the mlp:H before it ("mlp:32,32,lstm:8" is two
+// items). Throws ncp::Error naming --policies and the item for a bad or duplicate item.
+std::vector<PolicyItem> parse_policy_list(std::string_view text);
+
+struct ComparisonRow {
+  std::string label, policy, kind;  // kind: circuit, mlp or lstm
+  std::size_t parameters = 0;
+  int agents = 0, successful = 0;
+  MeanStd final_return, average_over_training;     // over all agents
+  std::optional<MeanStd> final_return_successful;  // none: no agent succeeded
+  std::optional<double> first_success_steps;       // median over the agents that got there
+  int reached_threshold = 0;
+  double training_seconds = 0, wall_seconds = 0;  // summed over the agents; this invocation
+  std::optional<double> step_nanoseconds;         // one control step (none: empty episode)
+};
+struct Comparison {
+  std::string task, method;
+  std::uint64_t seed = 1;
+  int agents = 0, iterations = 0;
+  double success_threshold = 0;
+  std::vector<ComparisonRow> rows;
+  bool interrupted = false;  // by ComparisonOptions::stop: rows holds the finished policies
+};
+struct ComparisonOptions {
+  std::vector<PolicyItem> policies;
+  int agents = 0, iterations = -1;  // the task's
+  std::uint64_t seed = 1;
+  fs::path out_dir;  // each policy's run goes to out_dir/LABEL
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;
+};
+// Trains every policy in turn under the same budget (ncp::train); `log` gets a line as each
+// starts and ends. Throws ncp::Error naming the policy.
+Comparison compare_policies(const Task& task, const ComparisonOptions& options,
+                            const std::function<void(const std::string&)>& log);
+std::string comparison_markdown(const Comparison& comparison);
+// comparison.{csv,json,md} and curves.{csv,gp,png,svg} in `dir`; a figure that cannot be drawn
+// (no gnuplot) is a note.
+struct ComparisonFiles {
+  std::vector<fs::path> written;
+  std::vector<std::string> notes;
+};
+ComparisonFiles write_comparison(const Tools& tools, const Comparison& comparison,
+                                 const fs::path& dir);
+// Per policy the median of its agents' evaluations and their min-max band.
+Figure plot_comparison(const Tools& tools, const std::vector<std::string>& labels,
+                       const std::vector<EnsembleCurve>& curves, std::string_view title,
+                       const fs::path& stem);
 
 // Base64 of bytes (for pictures inline in the HTML report).
 std::string base64(std::string_view bytes);
