@@ -10,10 +10,11 @@ namespace ncp::cli {
 void TaskOptions::add_to(CLI::App& command) {
   command.add_option("task", task, "Built-in task name (see `ncp tasks`) or a task TOML file")
       ->required();
-  command.add_option("--circuit", circuit,
-                     "Circuit file (.ncp or original .bnn), built-in name, or 'trained' (ncp's own "
-                     "trained circuit of the task); default: the task's. ncp run, trace and train "
-                     "also take a network file (ncp train --policy)");
+  command.add_option(
+      "--circuit", circuit,
+      "Circuit file (.ncp or original .bnn), built-in name, or 'trained' (ncp's own "
+      "trained circuit of the task); default: the task's. ncp run, trace, export and train "
+      "also take a network file (ncp train --policy)");
   command
       .add_option("--set", overrides,
                   "Override a task key before loading, e.g. --set model.sensory_saturation=true")
@@ -37,7 +38,7 @@ Circuit TaskOptions::load_circuit(const Task& t) const {
   if (names_network_file(circuit))
     throw Error(
         fmt::format("--circuit {}: a network policy, not a circuit; this command reads "
-                    "circuits only (ncp run, ncp trace and ncp train take networks)",
+                    "circuits only (ncp run, trace, export and train take networks)",
                     circuit));
   return load_circuit_for_task(t, circuit);
 }

@@ -24,6 +24,7 @@ set(ncp_core_sources
   export/c_text.cpp
   export/c_header.cpp
   export/export_c.cpp
+  export/export_network.cpp
   export/stack_usage.cpp
   # interface: the sensory and motor mappings between environment vectors and neurons
   interface/interface.cpp

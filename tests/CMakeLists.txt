@@ -68,6 +68,7 @@ set(ncp_cli_test_sources
   cli/test_cli_train.cpp
   cli/test_cli_view.cpp
   cli/test_export.cpp
+  cli/test_export_network.cpp
   cli/test_observation_csv.cpp
   cli/test_smoke.cpp)
 set(ncp_training_test_sources

@@ -1,6 +1,6 @@
 #pragma once
-// Export of a circuit policy as dependency-free C99 (float32, no heap, no global mutable
-// state) for real-time controllers: docs/deploy.md.
+// Export of a circuit or baseline network policy as dependency-free C99 (float32, no heap, no
+// global mutable state) for real-time controllers: docs/deploy.md.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -8,8 +8,12 @@
 
 #include "ncp/interface.hpp"
 #include "ncp/model.hpp"
+#include "ncp/network.hpp"
+#include "ncp/types.hpp"
 
 namespace ncp {
+
+struct Task;  // ncp/task.hpp
 
 // Floating-point operations of one controller step, counted while the code is generated.
 struct OperationCounts {
@@ -19,6 +23,8 @@ struct OperationCounts {
   long add = 0;  // additions and subtractions
   long divide = 0;
   long compare = 0;  // comparisons (sign of an input, clamps)
+  long tanh = 0;     // tanhf calls (a network's tanh units and LSTM cells); last: aggregates
+                     // that initialise the fields above by position stay valid
 };
 
 // What -fstack-usage reported for NAME_step and what it calls (excluding the C library).
@@ -31,7 +37,7 @@ struct StackUsage {
 struct ExportOptions {
   std::string name;                 // C identifier prefixing every exported symbol
   bool warmup_step = false;         // a task's model.warmup_step: the controller does it too
-  std::string circuit_source;       // provenance comments: where the circuit came from,
+  std::string circuit_source;       // provenance comments: where the circuit (network) came from,
   std::string task_name;            // the task
   std::string environment;          // and its environment
   std::optional<StackUsage> stack;  // written into the header when known
@@ -51,6 +57,13 @@ struct ExportedController {
 // Throws ncp::Error for a bad name, a mismatched mapping or a non-finite parameter.
 ExportedController export_c(const Model& model, const Interface& interface,
                             const ExportOptions& options);
+
+// Generates the C code of a baseline network policy: the network's step (network.hpp) and the
+// task's mapping as NetworkPolicy applies it (ncp/trainable.hpp), for a task's environment of
+// `sizes`. options.warmup_step is ignored: a network has no warm-up step. Throws ncp::Error
+// for a bad name or a network whose sizes are not the task's.
+ExportedController export_network_c(const Network& network, const Task& task, VectorSizes sizes,
+                                    const ExportOptions& options);
 
 // A valid export name from a task name: "mountaincar-gym" -> "mountaincar_gym".
 std::string default_export_name(std::string_view task_name);

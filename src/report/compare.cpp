@@ -189,9 +189,6 @@ std::vector<double> episode_observations(const Evaluator& evaluator) {
   return observations;
 }
 
-// Where the timed actions go: they must look used, or the steps could be optimised away.
-volatile double g_step_sink = 0;
-
 // Median over 5 repetitions of ns per step, each repeating the episode's steps for >= 0.2 s.
 template <class Stepper>
 double nanoseconds_per_step(Stepper& policy, std::span<const double> observations,
@@ -214,7 +211,9 @@ double nanoseconds_per_step(Stepper& policy, std::span<const double> observation
     } while (elapsed < 0.2);
     samples.push_back(elapsed * 1e9 / static_cast<double>(passes) / static_cast<double>(steps));
   }
-  g_step_sink = sink;
+  // The actions must look used, or the steps could be optimised away (Google Benchmark's
+  // DoNotOptimize idiom, without a global to write them to).
+  asm volatile("" : : "g"(sink) : "memory");
   return median(samples);
 }
 

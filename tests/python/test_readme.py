@@ -16,6 +16,7 @@ README = pathlib.Path(__file__).resolve().parents[2] / "README.md"
 # The budget options that make each command quick, set whether or not the README gives them.
 BUDGETS = {
     "train": {"--agents": "2", "--iterations": "3"},
+    "compare": {"--agents": "2", "--iterations": "3"},
     "run": {"--episodes": "2"},
     "evaluate": {"--episodes": "2"},
     "analyze": {"--episodes": "2"},
