@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(ncp bnn task set observations trace checkpoint)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(ncp bnn task set observations trace checkpoint network)
 reference=${NCP_REFERENCE_DIR:-$(pwd)/../shared/reference}
 
 echo "== fuzz build (clang 14, ASan + UBSan + libFuzzer) =="

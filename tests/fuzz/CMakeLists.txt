@@ -1,10 +1,10 @@
 # libFuzzer harnesses (tests/fuzz/README.md), built when NCP_FUZZ is on (clang only). Each
 # harness runs once over its seed corpus as a CTest test; scripts/fuzz.sh runs campaigns.
-set(ncp_fuzz_harnesses ncp bnn task set observations trace checkpoint)
+set(ncp_fuzz_harnesses ncp bnn task set observations trace checkpoint network)
 set(ncp_fuzz_seeds_ncp ${PROJECT_SOURCE_DIR}/circuits ${CMAKE_CURRENT_SOURCE_DIR}/seeds/ncp)
 set(ncp_fuzz_seeds_bnn ${CMAKE_CURRENT_SOURCE_DIR}/seeds/bnn)
 set(ncp_fuzz_seeds_task ${PROJECT_SOURCE_DIR}/tasks)
-foreach(name set observations trace checkpoint)
+foreach(name set observations trace checkpoint network)
   set(ncp_fuzz_seeds_${name} ${CMAKE_CURRENT_SOURCE_DIR}/seeds/${name})
 endforeach()
 # The original release's .bnn files seed the .bnn harness where they are (never copied in).
