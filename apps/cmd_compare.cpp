@@ -16,13 +16,6 @@
 namespace ncp::cli {
 namespace {
 
-// The one piece of process-wide state: a signal handler can reach nothing else. (The
-// handler's C name is program-wide, whatever namespace it sits in: not ncp train's.)
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_compare_stop(int) {
-  g_stop_requested = true;
-}
-
 struct CompareCliOptions {
   TaskOptions task;
   std::string policies{report::kDefaultPolicies};
@@ -62,9 +55,7 @@ int compare_command(CompareCliOptions o) {
   options.seed = o.seed;
   options.out_dir = o.out;
   options.resume = o.resume;
-  options.stop = &g_stop_requested;
-  std::signal(SIGINT, request_compare_stop);
-  std::signal(SIGTERM, request_compare_stop);
+  options.stop = stop_on_signals();
   const auto comparison = report::compare_policies(task, options, [](const std::string& line) {
     fmt::print("{}\n", line);
     std::fflush(stdout);

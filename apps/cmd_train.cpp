@@ -21,12 +21,6 @@
 namespace ncp::cli {
 namespace {
 
-// The one piece of process-wide state: a signal handler can reach nothing else.
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) {
-  g_stop_requested = true;
-}
-
 struct TrainCliOptions {
   TaskOptions task;
   int agents = 0;
@@ -238,9 +232,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
   if (session) cluster.emplace(*session, agents).configure(options);
 #endif
   if (!session) {
-    options.stop = &g_stop_requested;
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
+    options.stop = stop_on_signals();
   }
   const bool leader = !session || session->rank() == 0;  // the one process that reports
   std::optional<ProgressDisplay> display;

@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <CLI/CLI.hpp>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -36,6 +37,10 @@ struct ThreadOption {
   // The limit, held for as long as the returned object lives (none for 0).
   std::unique_ptr<tbb::global_control> apply() const;
 };
+
+// From now on SIGINT and SIGTERM set the returned flag (and do nothing else): a training
+// command passes it as TrainOptions::stop, so that Ctrl-C ends with consistent checkpoints.
+const std::atomic<bool>* stop_on_signals();
 
 void add_run_command(CLI::App& app, Action& action);
 void add_evaluate_command(CLI::App& app, Action& action);

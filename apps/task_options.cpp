@@ -1,5 +1,7 @@
-// What several commands share: the TASK/--circuit/--set options and --threads.
+// What several commands share: the TASK/--circuit/--set options, --threads, the stop on signals.
 #include <fmt/format.h>
+
+#include <csignal>
 #include "commands.hpp"
 
 #include "ncp/circuit_io.hpp"
@@ -46,6 +48,22 @@ Circuit TaskOptions::load_circuit(const Task& t) const {
 Trainable TaskOptions::load_policy(const Task& t) const {
   if (names_network_file(circuit)) return load_network(circuit);
   return load_circuit_for_task(t, circuit);
+}
+
+namespace {
+
+// The one piece of process-wide state: a signal handler can reach nothing else.
+std::atomic<bool> g_stop_requested{false};
+extern "C" void request_stop(int) {
+  g_stop_requested = true;
+}
+
+}  // namespace
+
+const std::atomic<bool>* stop_on_signals() {
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  return &g_stop_requested;
 }
 
 void ThreadOption::add_to(CLI::App& command) {
