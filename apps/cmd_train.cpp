@@ -176,7 +176,10 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
 // convenience: a page that cannot be written is a warning, never a failed run.
 void write_best_view(const Task& task, const TrainResult& r, const std::string& out) {
   const auto page = std::filesystem::path(out) / "view.html";
-  if (r.agents.at(r.best_agent).policy.is_network()) return;  // the viewer draws circuits
+  if (r.agents.at(r.best_agent).policy.is_network()) {
+    fmt::print("no view.html: the episode viewer draws circuits (ncp trace records a network's)\n");
+    return;
+  }
   try {
     const auto& best = r.agents.at(r.best_agent).policy.circuit();
     report::write_viewer(page, task, best, report::record_trace(task, best, 1), nullptr,

@@ -26,6 +26,14 @@ struct OperationCounts {
   long tanh = 0;     // tanhf calls (a network's tanh units and LSTM cells); last: aggregates
                      // that initialise the fields above by position stay valid
 };
+inline OperationCounts operator*(OperationCounts c, long k) {
+  return {c.exp * k,    c.asin * k,    c.multiply * k, c.add * k,
+          c.divide * k, c.compare * k, c.tanh * k};
+}
+inline OperationCounts operator+(OperationCounts a, const OperationCounts& b) {
+  return {a.exp + b.exp,       a.asin + b.asin,       a.multiply + b.multiply, a.add + b.add,
+          a.divide + b.divide, a.compare + b.compare, a.tanh + b.tanh};
+}
 
 // What -fstack-usage reported for NAME_step and what it calls (excluding the C library).
 struct StackUsage {

@@ -27,14 +27,6 @@ using detail::controller_header;
 using detail::describe_channel;
 using detail::float_literal;
 
-OperationCounts operator*(OperationCounts c, long k) {
-  return {c.exp * k, c.asin * k, c.multiply * k, c.add * k, c.divide * k, c.compare * k};
-}
-OperationCounts operator+(OperationCounts a, const OperationCounts& b) {
-  return {a.exp + b.exp, a.asin + b.asin,     a.multiply + b.multiply,
-          a.add + b.add, a.divide + b.divide, a.compare + b.compare};
-}
-
 class Generator {
  public:
   Generator(const Model& model, const Interface& interface, const ExportOptions& options)

@@ -29,17 +29,6 @@ using detail::CodeWriter;
 using detail::comment_text;
 using detail::float_literal;
 
-OperationCounts operator+(OperationCounts a, const OperationCounts& b) {
-  a.exp += b.exp;
-  a.asin += b.asin;
-  a.multiply += b.multiply;
-  a.add += b.add;
-  a.divide += b.divide;
-  a.compare += b.compare;
-  a.tanh += b.tanh;
-  return a;
-}
-
 std::string describe_counts(const OperationCounts& c) {
   return fmt::format("{} exp, {} asin, {} tanh, {} multiplies, {} adds, {} divides, {} comparisons",
                      c.exp, c.asin, c.tanh, c.multiply, c.add, c.divide, c.compare);
