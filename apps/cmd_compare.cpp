@@ -28,16 +28,6 @@ struct CompareCliOptions {
   bool resume = false;
 };
 
-// runs/compare-TASK-YYYYmmdd-HHMMSS, as ncp train's default.
-std::string default_out_dir(const std::string& task) {
-  const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  localtime_r(&now, &local);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
-  return fmt::format("runs/compare-{}-{}", task, stamp);
-}
-
 int compare_command(CompareCliOptions o) {
   if (distributed::launched_by_mpi())
     throw Error("ncp compare runs in one process: start it without mpirun");
@@ -47,7 +37,7 @@ int compare_command(CompareCliOptions o) {
   if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
   const Task task = o.task.load_task();
   if (o.out.empty()) {
-    o.out = default_out_dir(task.name);
+    o.out = timestamped_run_dir("compare-" + task.name);
     fmt::print("writing the comparison to {}\n", o.out);
   }
   options.agents = o.agents;

@@ -190,16 +190,6 @@ void write_best_view(const Task& task, const TrainResult& r, const std::string& 
   }
 }
 
-// runs/TASK-YYYYmmdd-HHMMSS: a long run is never kept only in memory.
-std::string default_out_dir(const std::string& task) {
-  const std::time_t now = std::time(nullptr);
-  std::tm local{};
-  localtime_r(&now, &local);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
-  return fmt::format("runs/{}-{}", task, stamp);
-}
-
 // Builds without MPI cannot take part in an MPI job; started by mpirun they would run R
 // unaware copies of the whole training writing to the same directory.
 #if defined(NCP_WITH_MPI)
@@ -218,7 +208,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
   if (o.out.empty()) {
     // Ranks could disagree on a time-stamped name.
     if (session) throw Error("--out DIR is required when training under mpirun");
-    o.out = default_out_dir(task.name);
+    o.out = timestamped_run_dir(task.name);
     fmt::print("writing the run to {}\n", o.out);
   }
   TrainOptions options;

@@ -38,6 +38,10 @@ struct ThreadOption {
   std::unique_ptr<tbb::global_control> apply() const;
 };
 
+// runs/NAME-YYYYmmdd-HHMMSS: the default --out of a training command, so that a long run is
+// never kept only in memory.
+std::string timestamped_run_dir(const std::string& name);
+
 // From now on SIGINT and SIGTERM set the returned flag (and do nothing else): a training
 // command passes it as TrainOptions::stop, so that Ctrl-C ends with consistent checkpoints.
 const std::atomic<bool>* stop_on_signals();

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <csignal>
+#include <ctime>
 #include "commands.hpp"
 
 #include "ncp/circuit_io.hpp"
@@ -59,6 +60,15 @@ extern "C" void request_stop(int) {
 }
 
 }  // namespace
+
+std::string timestamped_run_dir(const std::string& name) {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  return fmt::format("runs/{}-{}", name, stamp);
+}
 
 const std::atomic<bool>* stop_on_signals() {
   std::signal(SIGINT, request_stop);
