@@ -1,14 +1,17 @@
-/* A fixed-rate control loop around an exported circuit policy. Each period it reads one
+/* A fixed-rate control loop around an exported circuit or network policy. Each period it reads one
    observation (a CSV row on stdin; on a robot: the sensors), computes the action and writes
    it (a CSV row on stdout; on a robot: the actuators), then sleeps until the next period.
 
    usage: controller [--rate HZ] [--no-warmup] [--potentials]
      --rate HZ      steps per second (absolute deadlines); 0, the default, steps as fast as
                     rows arrive
-     --no-warmup    skip the task's warm-up step (as `ncp simulate --no-warmup`)
-     --potentials   also write every neuron's potential (the columns of `ncp simulate`)
+     --no-warmup    skip the task's warm-up step (as `ncp simulate --no-warmup`; a network
+                    has none)
+     --potentials   also write every neuron's potential (the columns of `ncp simulate`); for a
+                    network its hidden activations (the unit columns of `ncp trace`)
 
-   Output: "step,action0,...[,NEURON...]", one row per observation row. */
+   Output: "step,action0,...[,NEURON...]" ("...[,unit0...]" for a network), one row per
+   observation row. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <stdio.h>
@@ -54,8 +57,17 @@ static void write_header(int potentials) {
   int i;
   printf("step");
   for (i = 0; i < POLICY_ACTIONS; ++i) printf(",action%d", i);
-  if (potentials)
-    for (i = 0; i < POLICY_NEURONS; ++i) printf(",%s", policy_neuron_names[i]);
+  if (potentials) {
+    for (i = 0; i < POLICY_UNITS; ++i)
+#if POLICY_IS_NETWORK
+      printf(",unit%d", i);
+#else
+      printf(",%s", policy_neuron_names[i]);
+#endif
+#ifdef POLICY_CELLS
+    for (i = 0; i < POLICY_CELLS; ++i) printf(",cell%d", i);
+#endif
+  }
   printf("\n");
 }
 
@@ -64,8 +76,12 @@ static void write_row(long step, const float *action, const policy_state *state,
   int i;
   printf("%ld", step);
   for (i = 0; i < POLICY_ACTIONS; ++i) printf(",%.9g", (double)action[i]);
-  if (potentials)
-    for (i = 0; i < POLICY_NEURONS; ++i) printf(",%.9g", (double)state->v[i]);
+  if (potentials) {
+    for (i = 0; i < POLICY_UNITS; ++i) printf(",%.9g", (double)POLICY_UNIT_VALUES(state)[i]);
+#ifdef POLICY_CELLS
+    for (i = 0; i < POLICY_CELLS; ++i) printf(",%.9g", (double)POLICY_CELL_VALUES(state)[i]);
+#endif
+  }
   printf("\n");
 }
 
@@ -101,7 +117,9 @@ int main(int argc, char **argv) {
   period_ns = o.rate > 0 ? (long)(1e9 / o.rate) : 0;
   policy_init(&state);
   policy_reset(&state);
+#if !POLICY_IS_NETWORK
   if (!o.warmup) state.warmup_pending = 0;
+#endif
   write_header(o.potentials);
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   while ((status = read_observation_row(stdin, obs, POLICY_OBSERVATIONS, &line)) == 1) {

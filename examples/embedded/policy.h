@@ -1,7 +1,10 @@
 /* The exported policy this example is built with. CMakeLists.txt passes NCP_POLICY (the
    --name given to `ncp export`), NCP_POLICY_MACRO (the same in upper case) and
    NCP_POLICY_HEADER; these aliases let the example work with any exported name. In your own
-   code, call the exported functions by their names (e.g. mountaincar_gym_step) directly. */
+   code, call the exported functions by their names (e.g. mountaincar_gym_step) directly.
+   The example builds against an exported circuit or network: POLICY_IS_NETWORK tells them
+   apart (a network's header defines NAME_WEIGHTS, a circuit's does not; an undefined macro
+   is 0 in #if). */
 #ifndef POLICY_H
 #define POLICY_H
 
@@ -19,5 +22,26 @@
 #define POLICY_NEURONS POLICY_SYMBOL(NCP_POLICY_MACRO, _NEURONS)
 #define POLICY_OBSERVATIONS POLICY_SYMBOL(NCP_POLICY_MACRO, _OBSERVATIONS)
 #define POLICY_ACTIONS POLICY_SYMBOL(NCP_POLICY_MACRO, _ACTIONS)
+#define POLICY_WARMUP_STEP POLICY_SYMBOL(NCP_POLICY_MACRO, _WARMUP_STEP)
+#define POLICY_WEIGHTS POLICY_SYMBOL(NCP_POLICY_MACRO, _WEIGHTS)
+#define POLICY_LSTM_UNITS POLICY_SYMBOL(NCP_POLICY_MACRO, _HIDDEN)
+/* What --potentials writes (the columns of `ncp trace`): a circuit's potentials, state->v; an
+   MLP's hidden activations, state->a; an LSTM's outputs state->h, then its cells state->c. */
+#if POLICY_WEIGHTS > 0
+#define POLICY_IS_NETWORK 1
+#if POLICY_LSTM_UNITS > 0
+#define POLICY_UNITS POLICY_LSTM_UNITS
+#define POLICY_UNIT_VALUES(state) ((state)->h)
+#define POLICY_CELLS POLICY_LSTM_UNITS
+#define POLICY_CELL_VALUES(state) ((state)->c)
+#else
+#define POLICY_UNITS POLICY_SYMBOL(NCP_POLICY_MACRO, _ACTIVATIONS)
+#define POLICY_UNIT_VALUES(state) ((state)->a)
+#endif
+#else
+#define POLICY_IS_NETWORK 0
+#define POLICY_UNITS POLICY_NEURONS
+#define POLICY_UNIT_VALUES(state) ((state)->v)
+#endif
 
 #endif

@@ -70,7 +70,9 @@ int main(int argc, char **argv) {
     const float *obs = rows + row * POLICY_OBSERVATIONS;
     if (row == 0) {
       policy_reset(&state);
-      if (state.warmup_pending) policy_warmup(&state, obs);
+#if POLICY_WARMUP_STEP
+      policy_warmup(&state, obs);
+#endif
     }
     clock_gettime(CLOCK_MONOTONIC, &t0);
     policy_step(&state, obs, action);

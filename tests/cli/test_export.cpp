@@ -11,8 +11,8 @@
 #include <regex>
 #include <sstream>
 
-#include "ncp/error.hpp"
 #include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
 #include "ncp/task.hpp"
 #include "test_support.hpp"
 
@@ -383,6 +383,67 @@ TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
       shell(quote(dir / "build" / "controller") + " <" + quote(dir / "bad.csv"), dir / "bad.log"),
       1);
   EXPECT_THAT(slurp(dir / "bad.log"), HasSubstr("line 3: expected 2 values"));
+}
+
+// The example builds against exported networks too (an MLP; an LSTM, whose state has cells),
+// and its controller replays a traced episode of the network: the same actions, hidden units
+// and cells as `ncp trace`, to float32's precision.
+TEST(Export, EmbeddedExampleBuildsForNetworksAndReplaysTheirTraces) {
+  if (!have_tool("cc") || !have_tool("cmake")) GTEST_SKIP() << "needs cc and cmake";
+  const auto example = ncp::test::source_dir() / "examples" / "embedded";
+  for (const auto& [task, policy] :
+       {std::pair<std::string, std::string>{"mountaincar-gym", "mlp:4"}, {"parking", "lstm:3"}}) {
+    SCOPED_TRACE(task + " " + policy);
+    TempDir dir;
+    ASSERT_EQ(run_cli("train " + task + " --policy " + policy +
+                      " --agents 1 --iterations 2 --seed 3 --out " + quote(dir / "run"))
+                  .exit_code,
+              0);
+    const auto network = quote(dir / "run" / "best.json");
+    ASSERT_EQ(run_cli("export " + task + " --circuit " + network + " --name net --cc none --out " +
+                      quote(dir / "exported"))
+                  .exit_code,
+              0);
+    ASSERT_EQ(shell("cmake -S " + quote(example) + " -B " + quote(dir / "build") +
+                        " -DNCP_EXPORT_DIR=" + quote(dir / "exported") +
+                        " -DNCP_EXPORT_NAME=net -DNCP_EXAMPLE_WERROR=ON && cmake --build " +
+                        quote(dir / "build"),
+                    dir / "build.log"),
+              0)
+        << slurp(dir / "build.log");
+    ASSERT_EQ(
+        run_cli("trace " + task + " --circuit " + network + " --out " + quote(dir / "trace.csv"))
+            .exit_code,
+        0);
+    const Table trace = read_csv(dir / "trace.csv");
+    write_observations(trace, dir / "obs.csv", 100000);
+    ASSERT_EQ(shell(quote(dir / "build" / "controller") + " --potentials <" +
+                        quote(dir / "obs.csv") + " >" + quote(dir / "c.csv"),
+                    dir / "run.log"),
+              0)
+        << slurp(dir / "run.log");
+    const Table exported = read_csv(dir / "c.csv");
+    ASSERT_EQ(exported.rows.size(), trace.rows.size());
+    ASSERT_GT(exported.header.size(), 2u);
+    for (std::size_t c = 1; c < exported.header.size(); ++c) {
+      const auto name = exported.header[c];
+      const auto found = std::find(trace.header.begin(), trace.header.end(), name);
+      ASSERT_NE(found, trace.header.end()) << name << " is not a column of ncp trace";
+      const auto t = static_cast<std::size_t>(found - trace.header.begin());
+      double worst = 0.0;
+      for (std::size_t r = 0; r < trace.rows.size(); ++r)
+        worst = std::max(worst, std::abs(exported.rows[r][c] - trace.rows[r][t]));
+      EXPECT_LT(worst, kTolerance) << name;
+    }
+    if (policy.starts_with("lstm")) {
+      EXPECT_THAT(exported.header, ::testing::Contains("cell2"));
+    }
+    ASSERT_EQ(shell(quote(dir / "build" / "step_timing") + " 1000 <" + quote(dir / "obs.csv"),
+                    dir / "timing.txt"),
+              0)
+        << slurp(dir / "timing.txt");
+    EXPECT_THAT(slurp(dir / "timing.txt"), HasSubstr("p99 "));
+  }
 }
 
 TEST(Export, RejectsBadNamesAndUnknownTasks) {
