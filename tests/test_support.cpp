@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -37,6 +38,25 @@ std::string error_of(const std::function<void()>& f) {
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// (Not "'" + path.string() + "'": GCC 12 then reports a false -Wrestrict in std::string.)
+std::string quote(const std::filesystem::path& path) {
+  return std::string("'").append(path.string()).append("'");
+}
+
+int shell(const std::string& command, const std::filesystem::path& log) {
+  const int status = std::system(("(" + command + ") >" + quote(log) + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+bool have_tool(const std::string& tool) {
+  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+std::string upper(std::string text) {
+  for (auto& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return text;
 }
 
 std::string slurp(const std::filesystem::path& path) {

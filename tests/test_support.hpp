@@ -48,6 +48,14 @@ struct CommandResult {
 // Runs `build/ncp ARGS` through the shell (args are shell words; quote them yourself).
 CommandResult run_cli(const std::string& args);
 
+// A path as one single-quoted shell word.
+std::string quote(const std::filesystem::path& path);
+// Runs a shell command with stdout and stderr into `log`; its exit code (128: no exit).
+int shell(const std::string& command, const std::filesystem::path& log);
+// Whether a program is on the PATH.
+bool have_tool(const std::string& tool);
+std::string upper(std::string text);
+
 // A small budget on the real mountain car: short episodes, few rollouts; Algorithm 1 exactly.
 // `extra` settings (KEY=VALUE, as `--set` takes them) are appended to these.
 Task small_task(std::vector<std::string> extra = {});

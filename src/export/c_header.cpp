@@ -107,18 +107,11 @@ std::string channel_target(const Interface& interface, const MotorChannel& c) {
 
 std::string controller_header(const HeaderFacts& f) {
   CodeWriter w;
-  const std::string guard = f.macro + "_H";
   w.line("/* {}.h - a neuronal circuit policy exported by `ncp export`; do not edit.", f.name);
   w.line(" *");
   header_description(w, f);
   w.line(" */");
-  w.line("#ifndef {}", guard);
-  w.line("#define {}", guard);
-  w.blank();
-  w.line("#ifdef __cplusplus");
-  w.line("extern \"C\" {{");
-  w.line("#endif");
-  w.blank();
+  open_header(w, f.macro);
   w.line("#define {}_NEURONS {}", f.macro, f.model.circuit().size());
   w.line("#define {}_OBSERVATIONS {} /* length of obs[] */", f.macro,
          f.interface.observation_size());
@@ -171,11 +164,7 @@ std::string controller_header(const HeaderFacts& f) {
   w.line("   is pending, it runs first on the same obs (this step then costs about twice). */");
   w.line("void {}_step({}_state *state, const float *obs, float *action);", f.name, f.name);
   w.blank();
-  w.line("#ifdef __cplusplus");
-  w.line("}}");
-  w.line("#endif");
-  w.blank();
-  w.line("#endif /* {} */", guard);
+  close_header(w, f.macro);
   return w.text();
 }
 

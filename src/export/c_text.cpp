@@ -65,6 +65,24 @@ bool is_c_keyword(std::string_view name) {
   return std::find(kCKeywords.begin(), kCKeywords.end(), name) != kCKeywords.end();
 }
 
+void open_header(CodeWriter& w, std::string_view macro) {
+  w.line("#ifndef {}_H", macro);
+  w.line("#define {}_H", macro);
+  w.blank();
+  w.line("#ifdef __cplusplus");
+  w.line("extern \"C\" {{");
+  w.line("#endif");
+  w.blank();
+}
+
+void close_header(CodeWriter& w, std::string_view macro) {
+  w.line("#ifdef __cplusplus");
+  w.line("}}");
+  w.line("#endif");
+  w.blank();
+  w.line("#endif /* {}_H */", macro);
+}
+
 }  // namespace ncp::detail
 
 namespace ncp {

@@ -38,4 +38,9 @@ class CodeWriter {
   int depth_ = 0;
 };
 
+// The frame of a generated header around its declarations: the include guard MACRO_H and
+// extern "C" for C++ callers (open after the opening comment, close at the end).
+void open_header(CodeWriter& w, std::string_view macro);
+void close_header(CodeWriter& w, std::string_view macro);
+
 }  // namespace ncp::detail

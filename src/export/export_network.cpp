@@ -25,9 +25,11 @@
 namespace ncp {
 namespace {
 
+using detail::close_header;
 using detail::CodeWriter;
 using detail::comment_text;
 using detail::float_literal;
+using detail::open_header;
 
 std::string describe_counts(const OperationCounts& c) {
   return fmt::format("{} exp, {} asin, {} tanh, {} multiplies, {} adds, {} divides, {} comparisons",
@@ -398,26 +400,15 @@ class NetworkGenerator {
 
   std::string header_file(const ExportedController& out) const {
     CodeWriter w;
-    const std::string guard = macro_ + "_H";
     w.line("/* {}.h - a network policy exported by `ncp export`; do not edit.", name_);
     w.line(" *");
     header_description(w, out);
     w.line(" */");
-    w.line("#ifndef {}", guard);
-    w.line("#define {}", guard);
-    w.blank();
-    w.line("#ifdef __cplusplus");
-    w.line("extern \"C\" {{");
-    w.line("#endif");
-    w.blank();
+    open_header(w, macro_);
     header_macros(w);
     header_state(w, out.state_bytes);
     header_functions(w);
-    w.line("#ifdef __cplusplus");
-    w.line("}}");
-    w.line("#endif");
-    w.blank();
-    w.line("#endif /* {} */", guard);
+    close_header(w, macro_);
     return w.text();
   }
 

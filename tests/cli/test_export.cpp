@@ -21,9 +21,14 @@ using ::testing::Not;
 
 namespace {
 
+using ncp::test::have_tool;
+using ncp::test::quote;
 using ncp::test::reference;
 using ncp::test::run_cli;
+using ncp::test::shell;
+using ncp::test::slurp;
 using ncp::test::TempDir;
+using ncp::test::upper;
 namespace fs = std::filesystem;
 
 // Float32 against the double library. Potentials: 1e-5 relative, with a floor of 10 mV
@@ -32,23 +37,6 @@ namespace fs = std::filesystem;
 // and crosses 0, where no relative tolerance is meaningful).
 constexpr double kTolerance = 1e-5;
 constexpr double kPotentialFloor = 10.0;
-
-// (Not "'" + path.string() + "'": GCC 12 then reports a false -Wrestrict in std::string.)
-std::string quote(const fs::path& path) {
-  return std::string("'").append(path.string()).append("'");
-}
-
-using ncp::test::slurp;
-
-// Runs a shell command; its output goes to `log`.
-int shell(const std::string& command, const fs::path& log) {
-  const int status = std::system(("(" + command + ") >" + quote(log) + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
 
 bool has_task(const std::string& name) {
   const auto names = ncp::builtin_task_names();
@@ -102,11 +90,6 @@ struct Case {
   std::string name;     // the export name
   std::string extra;    // more CLI arguments for export, trace and simulate (e.g. --set)
 };
-
-std::string upper(std::string text) {
-  for (auto& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return text;
-}
 
 // Compiles examples/embedded/controller.c with the exported policy, strictly.
 void compile_controller(const fs::path& dir, const std::string& name, const fs::path& program) {

@@ -27,9 +27,13 @@ using ::testing::Not;
 
 namespace {
 
+using ncp::test::have_tool;
+using ncp::test::quote;
 using ncp::test::run_cli;
+using ncp::test::shell;
 using ncp::test::slurp;
 using ncp::test::TempDir;
+using ncp::test::upper;
 using ncp::test::write_file;
 namespace fs = std::filesystem;
 
@@ -43,26 +47,6 @@ namespace fs = std::filesystem;
 // bound, clamp, gate order or weight) is of order 1e-2 and above.
 constexpr double kRelative = 1e-4;
 constexpr double kAbsolute = 1e-5;
-
-// quote(), shell() and have_tool() are copied from test_export.cpp, where they are local.
-// (Not "'" + path.string() + "'": GCC 12 then reports a false -Wrestrict in std::string.)
-std::string quote(const fs::path& path) {
-  return std::string("'").append(path.string()).append("'");
-}
-
-int shell(const std::string& command, const fs::path& log) {
-  const int status = std::system(("(" + command + ") >" + quote(log) + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
-
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-std::string upper(std::string text) {
-  for (auto& c : text) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  return text;
-}
 
 std::string replace_all(std::string text, const std::string& from, const std::string& to) {
   for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))

@@ -73,14 +73,18 @@ std::string mpirun(int processes, const test::TempDir& dir) {
          " --oversubscribe --allow-run-as-root ";
 }
 
-// Every number and circuit of a finished run (not its timings, which the curves hold).
-void expect_same_results(const fs::path& expected, const fs::path& actual) {
+// Every number and circuit (or network: `best` best.json, `policy` network.json) of a
+// finished run (not its timings, which the curves hold).
+void expect_same_results(const fs::path& expected, const fs::path& actual,
+                         const std::string& best = "best.ncp",
+                         const std::string& policy = "circuit.ncp") {
   ASSERT_TRUE(fs::exists(actual / "summary.json")) << actual;
   EXPECT_EQ(nlohmann::json::parse(slurp(expected / "summary.json")),
             nlohmann::json::parse(slurp(actual / "summary.json")));
-  EXPECT_EQ(slurp(expected / "best.ncp"), slurp(actual / "best.ncp"));
+  ASSERT_TRUE(fs::exists(actual / best)) << actual / best;
+  EXPECT_EQ(slurp(expected / best), slurp(actual / best));
   for (int a = 0; a < 3; ++a) {
-    const auto file = fs::path("agent-0" + std::to_string(a)) / "circuit.ncp";
+    const auto file = fs::path("agent-0" + std::to_string(a)) / policy;
     EXPECT_EQ(slurp(expected / file), slurp(actual / file)) << file;
     const auto state = [](const fs::path& run, int agent) {
       auto j = nlohmann::json::parse(
@@ -122,6 +126,25 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   const auto summary = nlohmann::json::parse(slurp(run / "summary.json"));
   for (const auto& agent : summary["per_agent"]) restarts += agent["restarts"].get<int>();
   EXPECT_GT(restarts, 0);  // the restarts were exercised across processes
+}
+
+// A baseline network under MPI: the ranks exchange its weights as they exchange a circuit's
+// parameters, and the run equals the single-process one (networks, summary, checkpoints).
+TEST_F(Distributed, NetworkPoliciesGiveTheSingleProcessResult) {
+  SKIP_WITHOUT_MPI();
+  test::TempDir dir;
+  for (const std::string policy : {"mlp:4", "lstm:3"}) {
+    SCOPED_TRACE(policy);
+    const std::string run = kRun + "--policy " + policy + " ";
+    const auto one = dir / ("one-" + policy.substr(0, 4));
+    const auto two = dir / ("two-" + policy.substr(0, 4));
+    const auto single = test::run_cli(run + "--out " + one.string());
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " " + run + "--out " + two.string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("distributed over 2 processes"));
+    expect_same_results(one, two, "best.json", "network.json");
+  }
 }
 
 // Early rejection across processes: each stops its share (6 of 12 episodes, filter 3) of a
