@@ -62,17 +62,6 @@ struct TraceOptions {
   std::string out = "-";
 };
 
-// A network's hidden units as trace columns: "unit0".. (an mlp's layers in order; an lstm's h,
-// then its c as "cell0"..).
-std::vector<std::string> activation_columns(const Network& network) {
-  if (network.spec().kind == NetworkKind::lstm) {
-    auto names = numbered("unit", network.activation_count() / 2);
-    append(names, numbered("cell", network.activation_count() / 2));
-    return names;
-  }
-  return numbered("unit", network.activation_count());
-}
-
 int trace(const TraceOptions& o) {
   const Task task = o.task.load_task();
   const Trainable policy = o.task.load_policy(task);
@@ -82,7 +71,7 @@ int trace(const TraceOptions& o) {
   append(header, numbered("obs", evaluator.sizes().observation));
   append(header, numbered("action", evaluator.sizes().action));
   append(header, {"reward", "training_reward"});
-  append(header, policy.is_network() ? activation_columns(policy.network())
+  append(header, policy.is_network() ? policy.network().activation_names()
                                      : neuron_columns(policy.circuit()));
   out.header(header);
   std::vector<double> values;

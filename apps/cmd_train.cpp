@@ -176,14 +176,11 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
 // convenience: a page that cannot be written is a warning, never a failed run.
 void write_best_view(const Task& task, const TrainResult& r, const std::string& out) {
   const auto page = std::filesystem::path(out) / "view.html";
-  if (r.agents.at(r.best_agent).policy.is_network()) {
-    fmt::print("no view.html: the episode viewer draws circuits (ncp trace records a network's)\n");
-    return;
-  }
   try {
-    const auto& best = r.agents.at(r.best_agent).policy.circuit();
+    const auto& best = r.agents.at(r.best_agent).policy;
     report::write_viewer(page, task, best, report::record_trace(task, best, 1), nullptr,
-                         fmt::format("{}: agent {} (best.ncp), seed 1", task.name, r.best_agent));
+                         fmt::format("{}: agent {} ({}), seed 1", task.name, r.best_agent,
+                                     best.is_network() ? "best.json" : "best.ncp"));
     fmt::print("the best agent's episode: {}\n", page.string());
   } catch (const std::exception& e) {
     fmt::print(stderr, "ncp: warning: {} not written: {}\n", page.string(), e.what());

@@ -56,6 +56,9 @@ class Network {
   // Hidden units a step leaves behind (what a trace shows in place of potentials): mlp the
   // activations of every hidden layer in order; lstm h then c.
   int activation_count() const;
+  // Their names, the columns of `ncp trace`: "unit0".. (lstm: h as "unit0".., then c as
+  // "cell0"..).
+  std::vector<std::string> activation_names() const;
 
  private:
   NetworkSpec spec_;

@@ -37,6 +37,10 @@ struct Trace {
 
 Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
                    EpisodeResult* result = nullptr);
+// A circuit's or a network's episode; a network's columns are its hidden units
+// (Network::activation_names).
+Trace record_trace(const Task& task, const Trainable& policy, std::uint64_t seed,
+                   EpisodeResult* result = nullptr);
 // Columns step, obs0.., action0.., reward, training_reward, then one per neuron.
 void write_trace(const Trace& trace, const fs::path& path);
 Trace read_trace(const fs::path& path);  // throws ncp::Error naming FILE:LINE
@@ -153,18 +157,20 @@ struct Analysis {
 Analysis parse_analysis(std::string_view text, std::string_view source, const Circuit& circuit);
 Analysis read_analysis(const fs::path& path, const Circuit& circuit);
 
-// Throws ncp::Error naming `source` unless `trace` can be an episode of `circuit` on `task`:
-// the same neurons (by name) and the task's observation and action sizes.
-void check_trace_matches(const Trace& trace, const Task& task, const Circuit& circuit,
+// Throws ncp::Error naming `source` unless `trace` can be an episode of `policy` on `task`:
+// the same neurons (a network: hidden units) by name and the task's observation and action
+// sizes.
+void check_trace_matches(const Trace& trace, const Task& task, const Trainable& policy,
                          std::string_view source);
 
 // One self-contained HTML page (scripts, styles and data inline; nothing fetched): the
 // episode drawn, the wiring coloured by potentials and currents, every potential over time,
-// synchronised on one time axis. `analysis` (may be null) adds the importance colouring.
-std::string render_viewer(const Task& task, const Circuit& circuit, const Trace& trace,
+// synchronised on one time axis; for a network policy the episode and its hidden units over
+// time (no wiring). `analysis` (may be null; circuits only) adds the importance colouring.
+std::string render_viewer(const Task& task, const Trainable& policy, const Trace& trace,
                           const Analysis* analysis, std::string_view title);
 // The same written atomically to `path` (never a half-written page).
-void write_viewer(const fs::path& path, const Task& task, const Circuit& circuit,
+void write_viewer(const fs::path& path, const Task& task, const Trainable& policy,
                   const Trace& trace, const Analysis* analysis, std::string_view title);
 
 // ---- Reproducing the paper ----

@@ -227,6 +227,15 @@ int Network::activation_count() const {
   return static_cast<int>(count);
 }
 
+std::vector<std::string> Network::activation_names() const {
+  const bool lstm = spec_.kind == NetworkKind::lstm;
+  const int units = lstm ? activation_count() / 2 : activation_count();
+  std::vector<std::string> names;
+  for (int i = 0; i < units; ++i) names.push_back(fmt::format("unit{}", i));
+  for (int i = 0; lstm && i < units; ++i) names.push_back(fmt::format("cell{}", i));
+  return names;
+}
+
 NetworkRunner::NetworkRunner(const Network& network)
     : network_(&network),
       activations_(static_cast<std::size_t>(network.activation_count()), 0.0),

@@ -25,10 +25,12 @@ std::vector<WiringPosition> layered_layout(const Circuit& circuit,
                                            std::vector<std::vector<int>>& layers);
 
 // "theta (obs 1) -> PLM+ / AVM-" for the observations a task maps, "x_dot (obs 2)" otherwise,
-// with the names of a built-in environment ("obs 2" for one that names none).
-std::vector<std::string> observation_labels(const Task& task, int count);
-// "action 0 <- FWD+ / REV-" likewise.
-std::vector<std::string> action_labels(const Task& task, int count);
+// with the names of a built-in environment ("obs 2" for one that names none). For a network
+// policy (`network`) the input it feeds instead: "theta (obs 1) -> input 0" (NetworkPolicy:
+// one input per sensory channel, or the whole observation on a projection task).
+std::vector<std::string> observation_labels(const Task& task, int count, bool network = false);
+// "action 0 <- FWD+ / REV-" likewise ("action 0 <- output 0").
+std::vector<std::string> action_labels(const Task& task, int count, bool network = false);
 
 // Seconds of simulated time per environment step of a scene, for real-time playback.
 double step_seconds(Scene scene);

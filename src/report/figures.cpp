@@ -55,30 +55,40 @@ using Node = WiringPosition;
 
 }  // namespace
 
-std::vector<std::string> observation_labels(const Task& task, int count) {
+std::vector<std::string> observation_labels(const Task& task, int count, bool network) {
   const auto env = built_in_environment(task.environment);
   std::vector<std::string> names;
   if (env) names = env->observation_names();
+  const bool raw = network && task.projection.used();
   std::vector<std::string> labels;
   for (int i = 0; i < count; ++i) {
     std::string label = static_cast<std::size_t>(i) < names.size()
                             ? fmt::format("{} (obs {})", names[static_cast<std::size_t>(i)], i)
                             : fmt::format("obs {}", i);
-    for (const auto& s : task.sensory)  // a projected channel reads a projected input, not obs i
-      if (s.observation == i && !s.projected)
-        label += fmt::format(" -> {}", pair_label(s.positive, s.negative));
+    if (raw) label += fmt::format(" -> input {}", i);
+    for (std::size_t k = 0; k < task.sensory.size() && !raw; ++k) {
+      const auto& s = task.sensory[k];  // a projected channel reads a projected input, not obs i
+      if (s.observation != i || s.projected) continue;
+      label += network ? fmt::format(" -> input {}", k)
+                       : fmt::format(" -> {}", pair_label(s.positive, s.negative));
+    }
     labels.push_back(label);
   }
   return labels;
 }
 
-std::vector<std::string> action_labels(const Task& task, int count) {
+std::vector<std::string> action_labels(const Task& task, int count, bool network) {
+  const bool raw = network && task.projection.used();
   std::vector<std::string> labels;
   for (int i = 0; i < count; ++i) {
     std::string label = fmt::format("action {}", i);
-    for (const auto& m : task.motor)  // a projected channel writes a row of the projection
-      if (m.action == i && !m.projected)
-        label += fmt::format(" <- {}", pair_label(m.positive, m.negative));
+    if (raw) label += fmt::format(" <- output {}", i);
+    for (std::size_t k = 0; k < task.motor.size() && !raw; ++k) {
+      const auto& m = task.motor[k];  // a projected channel writes a row of the projection
+      if (m.action != i || m.projected) continue;
+      label += network ? fmt::format(" <- output {}", k)
+                       : fmt::format(" <- {}", pair_label(m.positive, m.negative));
+    }
     labels.push_back(label);
   }
   return labels;

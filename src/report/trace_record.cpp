@@ -5,11 +5,20 @@ namespace ncp::report {
 
 Trace record_trace(const Task& task, const Circuit& circuit, std::uint64_t seed,
                    EpisodeResult* result) {
-  const Evaluator evaluator(task, circuit);
+  return record_trace(task, Trainable(circuit), seed, result);
+}
+
+Trace record_trace(const Task& task, const Trainable& policy, std::uint64_t seed,
+                   EpisodeResult* result) {
+  const Evaluator evaluator(task, policy);
   Trace trace;
   trace.observation_size = evaluator.sizes().observation;
   trace.action_size = evaluator.sizes().action;
-  for (const auto& n : circuit.neurons()) trace.neuron_names.push_back(n.name);
+  if (policy.is_network()) {
+    trace.neuron_names = policy.network().activation_names();
+  } else {
+    for (const auto& n : policy.circuit().neurons()) trace.neuron_names.push_back(n.name);
+  }
   const auto episode = evaluator.episode(seed, [&trace](const StepRecord& r) {
     trace.steps.push_back(r.step);
     trace.observations.emplace_back(r.observation.begin(), r.observation.end());

@@ -86,35 +86,63 @@ std::vector<std::vector<double>> potentials_in_circuit_order(const Trace& trace,
   return out;
 }
 
-json page_data(const Task& task, const Circuit& circuit, const Trace& trace,
-               const Analysis* analysis, std::string_view title) {
+// What the page draws of every policy: the task, the episode, its scene.
+json episode_data(const Task& task, const Trace& trace, bool network, std::string_view title) {
   const auto env = built_in_environment(task.environment);
-  json data{
+  return {
       {"title", title},
       {"task",
        {{"name", task.name}, {"environment", task.environment}, {"description", task.description}}},
-      {"circuit", circuit.name},
-      {"gap_junctions",
-       task.solver.gap_junctions == GapJunctionMode::bidirectional ? "bidirectional" : "one_sided"},
       {"colours",
        {{"roles", kRoleColours},
         {"excitatory", kExcitatoryColour},
         {"inhibitory", kInhibitoryColour},
         {"gap_junction", kGapColour}}},
-      {"neurons", neurons_json(circuit)},
-      {"synapses", synapses_json(circuit)},
-      {"observation_labels", observation_labels(task, trace.observation_size)},
-      {"action_labels", action_labels(task, trace.action_size)},
+      {"observation_labels", observation_labels(task, trace.observation_size, network)},
+      {"action_labels", action_labels(task, trace.action_size, network)},
       {"steps", trace.steps},
       {"observations", rows(trace.observations, 0)},
       {"actions", rows(trace.actions, 0)},
       {"rewards", trace.rewards},
       {"training_rewards", trace.training_rewards},
-      {"potentials", rows(potentials_in_circuit_order(trace, circuit), 0)},
-      {"currents", rows(synapse_currents(trace, circuit), kColourDigits)},
-      {"conductances", rows(total_conductances(trace, circuit, task.solver.gap_junctions), 6)},
       {"scene", scene_data(env.get(), trace)}};
+}
+
+json circuit_page_data(const Task& task, const Circuit& circuit, const Trace& trace,
+                       const Analysis* analysis, std::string_view title) {
+  json data = episode_data(task, trace, false, title);
+  data["policy"] = {{"kind", "circuit"}, {"description", circuit.name}};
+  data["circuit"] = circuit.name;
+  data["gap_junctions"] =
+      task.solver.gap_junctions == GapJunctionMode::bidirectional ? "bidirectional" : "one_sided";
+  data["neurons"] = neurons_json(circuit);
+  data["synapses"] = synapses_json(circuit);
+  data["potentials"] = rows(potentials_in_circuit_order(trace, circuit), 0);
+  data["currents"] = rows(synapse_currents(trace, circuit), kColourDigits);
+  data["conductances"] = rows(total_conductances(trace, circuit, task.solver.gap_junctions), 6);
   data["importance"] = analysis ? importance_data(*analysis, circuit) : json(nullptr);
+  return data;
+}
+
+// A network has no wiring to draw: its hidden units stand where the neurons' traces are (an
+// lstm's cells coloured apart from its outputs h), in the trace's order.
+json network_page_data(const Task& task, const Network& network, const Trace& trace,
+                       std::string_view title) {
+  json data = episode_data(task, trace, true, title);
+  data["policy"] = {{"kind", "network"},
+                    {"description", fmt::format("{} ({} weights)", to_string(network.spec()),
+                                                network.parameter_count())}};
+  json units = json::array();
+  for (const auto& name : trace.neuron_names) {
+    const bool cell = name.rfind("cell", 0) == 0;
+    units.push_back({{"name", name},
+                     {"role", cell ? "command" : "inter"},
+                     {"label", cell ? "lstm cell state" : "hidden unit"}});
+  }
+  data["neurons"] = std::move(units);
+  data["synapses"] = json::array();
+  data["potentials"] = rows(trace.potentials, 0);
+  data["importance"] = nullptr;
   return data;
 }
 
@@ -158,7 +186,7 @@ std::string fill_template(std::string_view page,
 
 }  // namespace
 
-void check_trace_matches(const Trace& trace, const Task& task, const Circuit& circuit,
+void check_trace_matches(const Trace& trace, const Task& task, const Trainable& policy,
                          std::string_view source) {
   const auto absent = [](const std::vector<std::string>& names,
                          const std::vector<std::string>& in) {
@@ -167,16 +195,26 @@ void check_trace_matches(const Trace& trace, const Task& task, const Circuit& ci
       if (std::find(in.begin(), in.end(), name) == in.end()) out.push_back(name);
     return out;
   };
-  std::vector<std::string> circuit_names;
-  for (const auto& n : circuit.neurons()) circuit_names.push_back(n.name);
-  const auto not_in_trace = absent(circuit_names, trace.neuron_names);
-  const auto not_in_circuit = absent(trace.neuron_names, circuit_names);
-  if (!not_in_trace.empty() || !not_in_circuit.empty())
+  std::vector<std::string> policy_names;
+  if (policy.is_network()) {
+    policy_names = policy.network().activation_names();
+  } else {
+    for (const auto& n : policy.circuit().neurons()) policy_names.push_back(n.name);
+  }
+  const std::string what = policy.is_network() ? "network" : "circuit";
+  const std::string counts =
+      policy.is_network()
+          ? fmt::format("it has {} neuron or unit columns, the network {} hidden units",
+                        trace.neuron_names.size(), policy_names.size())
+          : fmt::format("it has {} neurons, the circuit {}", trace.neuron_names.size(),
+                        policy_names.size());
+  const auto not_in_trace = absent(policy_names, trace.neuron_names);
+  const auto not_in_policy = absent(trace.neuron_names, policy_names);
+  if (!not_in_trace.empty() || !not_in_policy.empty())
     throw Error(fmt::format(
-        "{}: recorded with another circuit: it has {} neurons, the circuit {}{}{}", source,
-        trace.neuron_names.size(), circuit_names.size(),
+        "{}: recorded with another {}: {}{}{}", source, what, counts,
         not_in_trace.empty() ? "" : "; not in the trace: " + names_list(not_in_trace),
-        not_in_circuit.empty() ? "" : "; not in the circuit: " + names_list(not_in_circuit)));
+        not_in_policy.empty() ? "" : "; not in the " + what + ": " + names_list(not_in_policy)));
   if (const auto env = built_in_environment(task.environment))
     if (trace.observation_size != env->observation_size() ||
         trace.action_size != env->action_size())
@@ -186,10 +224,14 @@ void check_trace_matches(const Trace& trace, const Task& task, const Circuit& ci
           env->observation_size(), env->action_size()));
 }
 
-std::string render_viewer(const Task& task, const Circuit& circuit, const Trace& trace,
+std::string render_viewer(const Task& task, const Trainable& policy, const Trace& trace,
                           const Analysis* analysis, std::string_view title) {
   if (trace.size() == 0) throw Error("the viewer needs a trace with at least one step");
-  const auto data = page_data(task, circuit, trace, analysis, title);
+  if (policy.is_network() && analysis)
+    throw Error("the importance colouring (an analysis) is for circuits, not network policies");
+  const auto data = policy.is_network()
+                        ? network_page_data(task, policy.network(), trace, title)
+                        : circuit_page_data(task, policy.circuit(), trace, analysis, title);
   return fill_template(
       env::embedded_text("viewer/viewer.html"),
       {{"@NCP_TITLE@", html_escape(title)},
@@ -200,9 +242,9 @@ std::string render_viewer(const Task& task, const Circuit& circuit, const Trace&
                                 std::string(env::embedded_text("viewer/viewer.js"))}});
 }
 
-void write_viewer(const fs::path& path, const Task& task, const Circuit& circuit,
+void write_viewer(const fs::path& path, const Task& task, const Trainable& policy,
                   const Trace& trace, const Analysis* analysis, std::string_view title) {
-  write_text_file_atomically(path, render_viewer(task, circuit, trace, analysis, title));
+  write_text_file_atomically(path, render_viewer(task, policy, trace, analysis, title));
 }
 
 }  // namespace ncp::report

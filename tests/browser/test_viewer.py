@@ -11,6 +11,7 @@ import csv
 import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -229,6 +230,39 @@ def test_scene(browser, binary, out, task, circuit, name, *extra, scale="(beyond
     print("%s: %d steps, ready after %.0f ms" % (name, steps, stats["loadMs"]))
 
 
+def test_network(browser, binary, out):
+    """A network policy's page (an lstm: hidden units and cells): ready, no console error, the
+    units' values those of the trace at every step looked at, no wiring panel."""
+    run = out / "lstm-run"
+    shutil.rmtree(run, ignore_errors=True)  # --out-dir outlives a test run
+    ncp(binary, "train", "parking", "--policy", "lstm:3", "--agents", "1", "--iterations", "2",
+        "--seed", "3", "--out", str(run))
+    network = str(run / "best.json")
+    trace = out / "lstm.csv"
+    ncp(binary, "trace", "parking", "--circuit", network, "--out", str(trace))
+    names, rows = read_trace(trace)
+    check(names == ["unit0", "unit1", "unit2", "cell0", "cell1", "cell2"],
+          "the lstm's trace columns: %s" % names)
+    page = out / "lstm.html"
+    ncp(binary, "view", "parking", "--circuit", network, "--trace", str(trace), "--out", str(page))
+    ready, stats, _ = load(browser, page)
+    check(ready, "network: data-ready")
+    check_seeking(browser, names, rows)
+    hidden = browser.run("return [getComputedStyle(document.getElementById('wiring-panel')).display,"
+                         " getComputedStyle(document.getElementById('neuron-panel')).display];")
+    check(hidden == ["none", "none"], "network: no wiring or neuron panel (%s)" % hidden)
+    subtitle = browser.run("return document.getElementById('subtitle').textContent;")
+    check("network lstm:3" in subtitle, "network: the subtitle names it: %r" % subtitle)
+    browser.run("window.ncpView.select('unit1'); window.ncpView.play();")
+    time.sleep(0.5)
+    browser.run("window.ncpView.pause();")
+    png = browser.screenshot()
+    (out / "lstm.png").write_bytes(png)
+    check(webdriver.distinct_colours(png, sample=3) > 20, "network: the page is drawn")
+    check(page_errors(browser) == [], "network: no console error")
+    print("network: %d steps, ready after %.0f ms" % (len(rows), stats["loadMs"]))
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--ncp", required=True, help="the ncp binary")
@@ -254,6 +288,7 @@ def main():
         # behind, and the scale is the episode's own.
         test_scene(browser, args.ncp, out, "halfcheetah", "trained", "halfcheetah",
                    scale="this episode's range")
+        test_network(browser, args.ncp, out)
     finally:
         browser.close()
     print("screenshots and pages in %s" % out)

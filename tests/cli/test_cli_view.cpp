@@ -75,6 +75,62 @@ TEST(CliView, WritesOnePageThatFetchesNothing) {
   EXPECT_EQ(data(html), data(other));
 }
 
+// A network policy's page: the episode and its hidden units (an lstm's cells too) in place of
+// the potentials, no wiring; the page from its trace holds the same data. What a network
+// cannot have is refused: an analysis, a circuit's trace.
+TEST(CliView, DrawsANetworkPolicysEpisodeAndItsHiddenUnits) {
+  test::TempDir dir;
+  ASSERT_EQ(test::run_cli("train parking --policy lstm:3 --agents 1 --iterations 2 --seed 3 "
+                          "--out " +
+                          (dir / "run").string())
+                .exit_code,
+            0);
+  const auto network = (dir / "run" / "best.json").string();
+  EXPECT_TRUE(fs::exists(dir / "run" / "view.html")) << "ncp train writes a network's page too";
+  const auto page = dir / "page.html";
+  const auto r = test::run_cli(view("parking --circuit " + network + " --seed 2", page));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto html = slurp(page);
+  EXPECT_THAT(html, HasSubstr("\"kind\":\"network\""));
+  EXPECT_THAT(html, HasSubstr("lstm:3 (104 weights)"));
+  for (const char* unit : {"\"unit0\"", "\"unit2\"", "\"cell0\"", "\"cell2\""})
+    EXPECT_THAT(html, HasSubstr(unit));
+  EXPECT_THAT(html, HasSubstr("-> input 0"));
+  EXPECT_THAT(html, Not(HasSubstr("\"cell3\"")));
+
+  const auto trace = dir / "trace.csv";
+  ASSERT_EQ(
+      test::run_cli("trace parking --circuit " + network + " --seed 2 --out " + trace.string())
+          .exit_code,
+      0);
+  const auto from_trace = dir / "from-trace.html";
+  ASSERT_EQ(
+      test::run_cli(view("parking --circuit " + network + " --trace " + trace.string(), from_trace))
+          .exit_code,
+      0);
+  const auto data = [](const std::string& text) {
+    const auto begin = text.find("\"potentials\":");
+    return text.substr(begin, text.find("\"rewards\"", begin) - begin);
+  };
+  EXPECT_EQ(data(html), data(slurp(from_trace)));
+
+  fs::create_directory(dir / "refused");  // expect_refused looks for any page.html there
+  const auto refused = dir.path() / "refused" / "page.html";
+  test::write_file(dir / "analysis.json", "{}");
+  expect_refused(test::run_cli(view("parking --circuit " + network + " --analysis " +
+                                        (dir / "analysis.json").string(),
+                                    refused)),
+                 network, refused, "an analysis of a network");
+  const auto circuit_trace = dir / "circuit-trace.csv";
+  ASSERT_EQ(
+      test::run_cli("trace parking --circuit trained --out " + circuit_trace.string()).exit_code,
+      0);
+  expect_refused(
+      test::run_cli(
+          view("parking --circuit " + network + " --trace " + circuit_trace.string(), refused)),
+      circuit_trace.string(), refused, "a circuit's trace");
+}
+
 TEST(CliView, RefusesBadInputWithOneLineAndNoPage) {
   test::TempDir dir;
   const auto page = dir / "page.html";

@@ -1,4 +1,5 @@
-// The episode viewer (docs/viewer.md): one recorded episode of a circuit policy, written into
+// The episode viewer (docs/viewer.md): one recorded episode of a circuit policy (or of a
+// network policy: no wiring, its hidden units in place of the potentials), written into
 // the page by `ncp view` as the JSON in #ncp-data. Everything is drawn once at load; playing
 // only sets attributes and text, from values the C++ side computed (scene coordinates,
 // synapse currents, conductances), so a long episode plays at the display's frame rate.
@@ -10,6 +11,7 @@
   const steps = data.steps.length;
   const neurons = data.neurons;
   const synapses = data.synapses;
+  const isNetwork = data.policy.kind === 'network';
   const $ = (id) => document.getElementById(id);
 
   const view = { step: 0, playing: false, speed: 1, selected: -1, importance: false };
@@ -48,6 +50,13 @@
   let wiring = null;
 
   function buildWiring() {
+    if (isNetwork) {
+      // Nothing to draw or to click: the panels of the wiring and of one neuron go.
+      $('wiring-panel').style.display = 'none';
+      $('neuron-panel').style.display = 'none';
+      $('traces-panel').querySelector('h2').textContent = 'Hidden units (activations)';
+      return { draw() {}, drawLegend() {}, highlight() {} };
+    }
     return ncpBuildWiring({ svg: $('wiring'), legend: $('wiring-legend'), scale: $('colour-scale') }, data, {
       el: el, finite: finite, fixed: fixed,
       onNeuronClick: (i) => select(view.selected === i ? -1 : i),
@@ -68,7 +77,7 @@
     neurons.forEach((n, i) => {
       const row = html('div', 'row', box);
       row.dataset.neuron = n.name;
-      html('span', 'name', row, n.name).title = n.name + ' (' + n.role + ')';
+      html('span', 'name', row, n.name).title = n.name + ' (' + (n.label || n.role) + ')';
       traces.canvases.push(html('canvas', '', row));
       const value = html('span', 'potential', row);
       value.dataset.neuronValue = n.name;
@@ -110,8 +119,9 @@
       g.stroke();
       g.fillStyle = '#888';
       g.font = '9px sans-serif';
-      g.fillText(fixed(hi, 1), 2, 9);
-      g.fillText(fixed(lo, 1), 2, height - 2);
+      const digits = isNetwork ? 2 : 1;  // activations within [-1, 1]; potentials in mV
+      g.fillText(fixed(hi, digits), 2, 9);
+      g.fillText(fixed(lo, digits), 2, height - 2);
     });
     measureCursor();
     placeCursor(view.step);
@@ -191,6 +201,7 @@
     box.textContent = '';
     details.cells = {};
     details.synapseCurrents = [];
+    if (isNetwork) return;
     if (i < 0) {
       html('p', 'hint', box, 'Click a neuron in the circuit or a row below.');
       return;
@@ -229,7 +240,7 @@
 
   function drawDetails(t) {
     const i = view.selected;
-    if (i < 0) return;
+    if (i < 0 || isNetwork) return;
     const g = data.conductances[t][i];
     details.cells.potential.textContent = fixed(data.potentials[t][i], 3);
     details.cells.conductance.textContent = fixed(g, 4);
@@ -342,8 +353,9 @@
     $('title').textContent = data.title;
     const a = data.importance;
     $('subtitle').textContent = data.task.name + ' (' + data.task.environment + '), ' + steps + ' steps, return ' +
-      fixed(returns[steps - 1], 3) + ' (training ' + fixed(trainingReturns[steps - 1], 3) + '); gap junctions ' +
-      data.gap_junctions.replace('_', ' ') + (a ? '; importance from ' + a.episodes + ' episodes of ' + a.task : '');
+      fixed(returns[steps - 1], 3) + ' (training ' + fixed(trainingReturns[steps - 1], 3) + '); ' +
+      (isNetwork ? 'network ' + data.policy.description : 'gap junctions ' + data.gap_junctions.replace('_', ' ')) +
+      (a ? '; importance from ' + a.episodes + ' episodes of ' + a.task : '');
   }
 
   // What a test (or a console) reads and drives (docs/viewer.md).
