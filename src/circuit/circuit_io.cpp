@@ -200,7 +200,9 @@ CircuitFormat format_from_path(const std::filesystem::path& path) {
 Circuit load_circuit(std::string_view path_or_name) {
   const std::filesystem::path path(path_or_name);
   std::error_code ec;
-  if (std::filesystem::exists(path, ec)) {
+  // A directory never shadows a built-in of its name (a folder "tw" beside the user's runs).
+  const bool directory = std::filesystem::is_directory(path, ec);
+  if (!directory && std::filesystem::exists(path, ec)) {
     const auto text = read_text_file(path);
     if (format_from_path(path) == CircuitFormat::ncp) return parse_ncp(text, path.string());
     Circuit circuit = parse_bnn(text, path.string());
@@ -215,6 +217,9 @@ Circuit load_circuit(std::string_view path_or_name) {
   const std::string file = fmt::format("circuits/{}.ncp", path_or_name);
   for (const auto& embedded : detail::embedded_files())
     if (embedded.path == file) return parse_ncp({embedded.data, embedded.size}, file);
+  if (directory)
+    throw Error(fmt::format("{}: is a directory, not a circuit file (built-ins: {})", path_or_name,
+                            fmt::join(builtin_circuit_names(), ", ")));
   throw Error(fmt::format("{}: no such circuit file or built-in circuit (built-ins: {})",
                           path_or_name, fmt::join(builtin_circuit_names(), ", ")));
 }

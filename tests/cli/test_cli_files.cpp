@@ -37,6 +37,23 @@ TEST(ReadTextFile, CliRefusesDevZeroAsACircuit) {
   EXPECT_THAT(r.err, HasSubstr("/dev/zero: not a regular file"));
 }
 
+// A directory in the working directory named like a built-in circuit (an export folder "tw")
+// does not shadow it, also when the task names the circuit itself; a directory named like no
+// built-in is refused as a directory.
+TEST(CircuitLookup, ADirectoryDoesNotShadowABuiltInCircuit) {
+  test::TempDir dir;
+  fs::create_directory(dir / "tw");
+  fs::create_directory(dir / "mine");
+  const auto in_dir = [&](const std::string& args) {
+    return "cd " + test::quote(dir.path()) + " && " + test::quote(NCP_CLI) + " " + args;
+  };
+  EXPECT_EQ(test::shell(in_dir("run mountaincar-gym --episodes 1"), dir / "a.log"), 0)
+      << test::slurp(dir / "a.log");
+  EXPECT_EQ(test::shell(in_dir("circuit show tw"), dir / "b.log"), 0) << test::slurp(dir / "b.log");
+  EXPECT_EQ(test::shell(in_dir("circuit show mine"), dir / "c.log"), 1);
+  EXPECT_THAT(test::slurp(dir / "c.log"), HasSubstr("mine: is a directory, not a circuit file"));
+}
+
 TEST(TaskLimits, UnfoldsHaveAFiniteMaximum) {
   const std::vector<std::string> huge{"model.unfolds=2000000000"};
   const auto message = error_of([&] { load_task("mountaincar-gym", huge); });
