@@ -320,6 +320,16 @@ int main(void) {
   EXPECT_EQ(shell(quote(dir / "two"), dir / "run.log"), 0) << slurp(dir / "run.log");
 }
 
+// Configures and builds examples/embedded (warnings as errors) in DIR/build against the export
+// NAME in DIR/exported; the exit code of cmake, its output in DIR/build.log.
+int build_embedded_example(const fs::path& dir, const std::string& name) {
+  const auto example = ncp::test::source_dir() / "examples" / "embedded";
+  return shell("cmake -S " + quote(example) + " -B " + quote(dir / "build") +
+                   " -DNCP_EXPORT_DIR=" + quote(dir / "exported") + " -DNCP_EXPORT_NAME=" + name +
+                   " -DNCP_EXAMPLE_WERROR=ON && cmake --build " + quote(dir / "build"),
+               dir / "build.log");
+}
+
 // The example's CMake project builds standalone against an export and its programs run, with
 // ncp's own trained circuit: on a clean clone too (no ../shared).
 TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
@@ -330,15 +340,7 @@ TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
                     quote(dir / "exported") + " --cc none")
                 .exit_code,
             0);
-  const auto example = ncp::test::source_dir() / "examples" / "embedded";
-  ASSERT_EQ(
-      shell("cmake -S " + quote(example) + " -B " + quote(dir / "build") +
-                " -DNCP_EXPORT_DIR=" + quote(dir / "exported") +
-                " -DNCP_EXPORT_NAME=mountaincar_gym -DNCP_EXAMPLE_WERROR=ON && cmake --build " +
-                quote(dir / "build"),
-            dir / "build.log"),
-      0)
-      << slurp(dir / "build.log");
+  ASSERT_EQ(build_embedded_example(dir.path(), "mountaincar_gym"), 0) << slurp(dir / "build.log");
   ASSERT_EQ(
       run_cli("trace mountaincar-gym --circuit " + circuit + " --out " + quote(dir / "trace.csv"))
           .exit_code,
@@ -373,7 +375,6 @@ TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
 // and cells as `ncp trace`, to float32's precision.
 TEST(Export, EmbeddedExampleBuildsForNetworksAndReplaysTheirTraces) {
   if (!have_tool("cc") || !have_tool("cmake")) GTEST_SKIP() << "needs cc and cmake";
-  const auto example = ncp::test::source_dir() / "examples" / "embedded";
   for (const auto& [task, policy] :
        {std::pair<std::string, std::string>{"mountaincar-gym", "mlp:4"}, {"parking", "lstm:3"}}) {
     SCOPED_TRACE(task + " " + policy);
@@ -387,13 +388,7 @@ TEST(Export, EmbeddedExampleBuildsForNetworksAndReplaysTheirTraces) {
                       quote(dir / "exported"))
                   .exit_code,
               0);
-    ASSERT_EQ(shell("cmake -S " + quote(example) + " -B " + quote(dir / "build") +
-                        " -DNCP_EXPORT_DIR=" + quote(dir / "exported") +
-                        " -DNCP_EXPORT_NAME=net -DNCP_EXAMPLE_WERROR=ON && cmake --build " +
-                        quote(dir / "build"),
-                    dir / "build.log"),
-              0)
-        << slurp(dir / "build.log");
+    ASSERT_EQ(build_embedded_example(dir.path(), "net"), 0) << slurp(dir / "build.log");
     ASSERT_EQ(
         run_cli("trace " + task + " --circuit " + network + " --out " + quote(dir / "trace.csv"))
             .exit_code,
