@@ -41,7 +41,7 @@ Circuit TaskOptions::load_circuit(const Task& t) const {
   if (names_network_file(circuit))
     throw Error(
         fmt::format("--circuit {}: a network policy, not a circuit; this command reads "
-                    "circuits only (ncp run, trace, export and train take networks)",
+                    "circuits only (ncp run, trace, view, export and train take networks)",
                     circuit));
   return load_circuit_for_task(t, circuit);
 }
