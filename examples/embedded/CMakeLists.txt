@@ -14,6 +14,13 @@ option(NCP_EXAMPLE_WERROR "Treat warnings as errors" OFF)
 if(NOT NCP_EXPORT_DIR OR NOT NCP_EXPORT_NAME)
   message(FATAL_ERROR "set NCP_EXPORT_DIR and NCP_EXPORT_NAME (see the top of this file)")
 endif()
+string(TOUPPER "${NCP_EXPORT_NAME}" export_macro)
+if(export_macro STREQUAL "POLICY")
+  # policy.h's own aliases are POLICY_* (and its guard POLICY_H): an export named so would
+  # define them too.
+  message(FATAL_ERROR "NCP_EXPORT_NAME '${NCP_EXPORT_NAME}' clashes with the example's own "
+                      "POLICY_* macros: run `ncp export` with another --name")
+endif()
 set(policy_source "${NCP_EXPORT_DIR}/${NCP_EXPORT_NAME}.c")
 if(NOT EXISTS "${policy_source}" OR NOT EXISTS "${NCP_EXPORT_DIR}/${NCP_EXPORT_NAME}.h")
   message(FATAL_ERROR "${NCP_EXPORT_DIR} has no ${NCP_EXPORT_NAME}.c and .h: run `ncp export`")

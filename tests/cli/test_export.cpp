@@ -370,6 +370,19 @@ TEST(Export, EmbeddedExampleBuildsWithCMakeAndRuns) {
   EXPECT_THAT(slurp(dir / "bad.log"), HasSubstr("line 3: expected 2 values"));
 }
 
+// An export named "policy" would define the example's own POLICY_* macros: its CMake refuses
+// the name with one message instead of failing to compile.
+TEST(Export, TheEmbeddedExampleRefusesTheNamePolicy) {
+  if (!have_tool("cc") || !have_tool("cmake")) GTEST_SKIP() << "needs cc and cmake";
+  TempDir dir;
+  ASSERT_EQ(run_cli("export mountaincar-gym --circuit trained --name policy --cc none --out " +
+                    quote(dir / "exported"))
+                .exit_code,
+            0);
+  EXPECT_NE(build_embedded_example(dir.path(), "policy"), 0);
+  EXPECT_THAT(slurp(dir / "build.log"), HasSubstr("clashes with the example's own POLICY_*"));
+}
+
 // The example builds against exported networks too (an MLP; an LSTM, whose state has cells),
 // and its controller replays a traced episode of the network: the same actions, hidden units
 // and cells as `ncp trace`, to float32's precision.
