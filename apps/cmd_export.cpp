@@ -19,11 +19,6 @@ struct ExportCommandOptions {
   std::string compiler = "cc -std=c99 -O2";
 };
 
-std::string counts_text(const OperationCounts& c) {
-  return fmt::format("{} exp, {} asin, {} tanh, {} multiplies, {} adds, {} divides, {} comparisons",
-                     c.exp, c.asin, c.tanh, c.multiply, c.add, c.divide, c.compare);
-}
-
 using Generator = std::function<ExportedController(const ExportOptions&)>;
 
 // The code generator of the policy --circuit names: a circuit or a network file. Generation
@@ -45,9 +40,9 @@ Generator policy_generator(const Task& task, const Trainable& policy) {
 void print_summary(const Task& task, const Trainable& policy, const ExportedController& code,
                    const ExportOptions& options) {
   fmt::print("policy: {}\n", policy.describe());
-  fmt::print("per step: {}\n", counts_text(code.per_step));
+  fmt::print("per step: {}\n", to_string(code.per_step));
   if (!policy.is_network() && task.warmup_step)
-    fmt::print("warm-up (first step after reset) adds: {}\n", counts_text(code.warmup));
+    fmt::print("warm-up (first step after reset) adds: {}\n", to_string(code.warmup));
   fmt::print("state: {} bytes (sizeof({}_state) with 32-bit float and int), no heap\n",
              code.state_bytes, code.name);
   if (options.stack)

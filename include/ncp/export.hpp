@@ -34,6 +34,9 @@ inline OperationCounts operator+(OperationCounts a, const OperationCounts& b) {
   return {a.exp + b.exp,       a.asin + b.asin,       a.multiply + b.multiply, a.add + b.add,
           a.divide + b.divide, a.compare + b.compare, a.tanh + b.tanh};
 }
+// "210 exp, 0 asin, 0 tanh, 446 multiplies, 1006 adds, 280 divides, 6 comparisons": what
+// `ncp export` prints and the generated headers say.
+std::string to_string(const OperationCounts& counts);
 
 // What -fstack-usage reported for NAME_step and what it calls (excluding the C library).
 struct StackUsage {

@@ -10,11 +10,6 @@
 namespace ncp::detail {
 namespace {
 
-std::string describe_counts(const OperationCounts& c) {
-  return fmt::format("{} exp, {} asin, {} multiplies, {} adds, {} divides, {} comparisons", c.exp,
-                     c.asin, c.multiply, c.add, c.divide, c.compare);
-}
-
 std::size_t name_size(const Circuit& circuit) {
   std::size_t longest = 0;
   for (const auto& n : circuit.neurons()) longest = std::max(longest, n.name.size());
@@ -61,9 +56,9 @@ void header_description(CodeWriter& w, const HeaderFacts& f) {
                                  "same observation"
                                : "none (the task has warmup_step = false)");
   w.line(" *");
-  w.line(" * Cost per step: {}.", describe_counts(f.per_step));
+  w.line(" * Cost per step: {}.", to_string(f.per_step));
   if (f.options.warmup_step)
-    w.line(" *   The first step after reset adds the warm-up: {}.", describe_counts(f.warmup));
+    w.line(" *   The first step after reset adds the warm-up: {}.", to_string(f.warmup));
   w.line(" * Memory: {} bytes of state (sizeof({}_state), 32-bit float and int), no heap,",
          f.state_bytes, f.name);
   w.line(" *   parameters are immediate constants in the code; only <math.h> (expf{}).",

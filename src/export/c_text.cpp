@@ -87,6 +87,11 @@ void close_header(CodeWriter& w, std::string_view macro) {
 
 namespace ncp {
 
+std::string to_string(const OperationCounts& c) {
+  return fmt::format("{} exp, {} asin, {} tanh, {} multiplies, {} adds, {} divides, {} comparisons",
+                     c.exp, c.asin, c.tanh, c.multiply, c.add, c.divide, c.compare);
+}
+
 using detail::is_c_keyword;
 
 void check_export_name(std::string_view name) {

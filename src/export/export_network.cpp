@@ -31,11 +31,6 @@ using detail::comment_text;
 using detail::float_literal;
 using detail::open_header;
 
-std::string describe_counts(const OperationCounts& c) {
-  return fmt::format("{} exp, {} asin, {} tanh, {} multiplies, {} adds, {} divides, {} comparisons",
-                     c.exp, c.asin, c.tanh, c.multiply, c.add, c.divide, c.compare);
-}
-
 // One layer's block of the parameters (docs/network-format.md): rows x cols weights row-major
 // from `offset`, then the rows biases.
 struct Layer {
@@ -447,7 +442,7 @@ class NetworkGenerator {
     w.line(" * Warm-up: none (a network has no transient to settle; {}_warmup does nothing).",
            name_);
     w.line(" *");
-    w.line(" * Cost per step: {}.", describe_counts(out.per_step));
+    w.line(" * Cost per step: {}.", to_string(out.per_step));
     w.line(" * Memory: {} bytes of state (sizeof({}_state), 32-bit float and int), no heap,",
            out.state_bytes, name_);
     w.line(" *   the weights are static const float tables; only <math.h> ({}).",
