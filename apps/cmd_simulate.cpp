@@ -9,12 +9,6 @@
 namespace ncp::cli {
 namespace {
 
-std::vector<std::string> neuron_columns(const Circuit& circuit) {
-  std::vector<std::string> names;
-  for (const auto& n : circuit.neurons()) names.push_back(n.name);
-  return names;
-}
-
 std::vector<std::string> numbered(std::string_view prefix, int count) {
   std::vector<std::string> names;
   for (int i = 0; i < count; ++i) names.push_back(fmt::format("{}{}", prefix, i));
@@ -42,7 +36,7 @@ int simulate(const SimulateOptions& o) {
   CsvWriter out(o.out);
   std::vector<std::string> header{"step"};
   append(header, numbered("action", env->action_size()));
-  append(header, neuron_columns(circuit));
+  append(header, Trainable(circuit).activity_names());
   out.header(header);
   std::vector<double> values;
   for (std::size_t t = 0; t < rows.size(); ++t) {
@@ -71,8 +65,7 @@ int trace(const TraceOptions& o) {
   append(header, numbered("obs", evaluator.sizes().observation));
   append(header, numbered("action", evaluator.sizes().action));
   append(header, {"reward", "training_reward"});
-  append(header, policy.is_network() ? policy.network().activation_names()
-                                     : neuron_columns(policy.circuit()));
+  append(header, policy.activity_names());
   out.header(header);
   std::vector<double> values;
   const auto result = evaluator.episode(o.seed, [&](const StepRecord& r) {

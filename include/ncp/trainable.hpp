@@ -31,6 +31,9 @@ class Trainable {
   std::vector<Bounds> parameter_bounds() const;
   // "circuit (11 neurons, 87 parameters)", "mlp:8 (33 weights)".
   std::string describe() const;
+  // What a trace records per step, by name: a circuit's neurons, a network's hidden units
+  // (Network::activation_names).
+  std::vector<std::string> activity_names() const;
 
  private:
   std::variant<Circuit, Network> policy_;

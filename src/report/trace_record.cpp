@@ -14,11 +14,7 @@ Trace record_trace(const Task& task, const Trainable& policy, std::uint64_t seed
   Trace trace;
   trace.observation_size = evaluator.sizes().observation;
   trace.action_size = evaluator.sizes().action;
-  if (policy.is_network()) {
-    trace.neuron_names = policy.network().activation_names();
-  } else {
-    for (const auto& n : policy.circuit().neurons()) trace.neuron_names.push_back(n.name);
-  }
+  trace.neuron_names = policy.activity_names();
   const auto episode = evaluator.episode(seed, [&trace](const StepRecord& r) {
     trace.steps.push_back(r.step);
     trace.observations.emplace_back(r.observation.begin(), r.observation.end());

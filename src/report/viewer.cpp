@@ -126,12 +126,10 @@ json circuit_page_data(const Task& task, const Circuit& circuit, const Trace& tr
 
 // A network has no wiring to draw: its hidden units stand where the neurons' traces are (an
 // lstm's cells coloured apart from its outputs h), in the trace's order.
-json network_page_data(const Task& task, const Network& network, const Trace& trace,
+json network_page_data(const Task& task, const Trainable& network, const Trace& trace,
                        std::string_view title) {
   json data = episode_data(task, trace, true, title);
-  data["policy"] = {{"kind", "network"},
-                    {"description", fmt::format("{} ({} weights)", to_string(network.spec()),
-                                                network.parameter_count())}};
+  data["policy"] = {{"kind", "network"}, {"description", network.describe()}};
   json units = json::array();
   for (const auto& name : trace.neuron_names) {
     const bool cell = name.rfind("cell", 0) == 0;
@@ -195,12 +193,7 @@ void check_trace_matches(const Trace& trace, const Task& task, const Trainable& 
       if (std::find(in.begin(), in.end(), name) == in.end()) out.push_back(name);
     return out;
   };
-  std::vector<std::string> policy_names;
-  if (policy.is_network()) {
-    policy_names = policy.network().activation_names();
-  } else {
-    for (const auto& n : policy.circuit().neurons()) policy_names.push_back(n.name);
-  }
+  const auto policy_names = policy.activity_names();
   const std::string what = policy.is_network() ? "network" : "circuit";
   const std::string counts =
       policy.is_network()
@@ -230,7 +223,7 @@ std::string render_viewer(const Task& task, const Trainable& policy, const Trace
   if (policy.is_network() && analysis)
     throw Error("the importance colouring (an analysis) is for circuits, not network policies");
   const auto data = policy.is_network()
-                        ? network_page_data(task, policy.network(), trace, title)
+                        ? network_page_data(task, policy, trace, title)
                         : circuit_page_data(task, policy.circuit(), trace, analysis, title);
   return fill_template(
       env::embedded_text("viewer/viewer.html"),

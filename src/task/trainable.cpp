@@ -49,6 +49,13 @@ std::string Trainable::describe() const {
                      circuit().parameter_layout().size());
 }
 
+std::vector<std::string> Trainable::activity_names() const {
+  if (is_network()) return network().activation_names();
+  std::vector<std::string> names;
+  for (const auto& n : circuit().neurons()) names.push_back(n.name);
+  return names;
+}
+
 Network make_network(const Task& task, const NetworkSpec& spec, VectorSizes sizes) {
   if (task.projection.used()) return Network(spec, sizes.observation, sizes.action);
   if (task.sensory.empty() || task.motor.empty())
