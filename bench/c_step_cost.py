@@ -57,15 +57,18 @@ def cost(ncp, task, label, policy, steps, work):
     run([ncp, "trace", task, "--circuit", policy, "--out", trace])
     obs = scratch / "obs.csv"
     rows = observations(trace, obs)
-    timing = run([build / "step_timing", str(steps)], stdin=open(obs)).stdout
+    with open(obs) as rows_in:
+        timing = run([build / "step_timing", str(steps)], stdin=rows_in).stdout
     p50 = re.search(r"p50 (\d+) ns", timing).group(1)
     p99 = re.search(r"p99 (\d+) ns", timing).group(1)
     instructions = "(no valgrind)"
     if shutil.which("valgrind"):
         counted = 10000
-        grind = run(["valgrind", "--tool=callgrind", f"--callgrind-out-file={scratch / 'cg.out'}",
-                     f"--toggle-collect={name}_step", build / "step_timing", str(counted)],
-                    stdin=open(obs))
+        with open(obs) as rows_in:
+            grind = run(["valgrind", "--tool=callgrind",
+                         f"--callgrind-out-file={scratch / 'cg.out'}",
+                         f"--toggle-collect={name}_step", build / "step_timing", str(counted)],
+                        stdin=rows_in)
         collected = int(re.search(r"Collected : (\d+)", grind.stderr).group(1))
         instructions = f"{collected / counted:,.0f}"
     return f"| {label} | {kind} | {per_step} | {instructions} | {p50} / {p99} ns | {rows} |"
