@@ -25,21 +25,32 @@ struct EpisodeResult {
   // Stopped before its end by a RejectionBound: `steps` is where it stopped, the returns are
   // not known (0).
   bool abandoned = false;
+  // Under a RejectionBound on a task whose returns only fall: the first step at which the
+  // running training return was below the bound (0: never), and that running return, which
+  // the episode's final return cannot exceed.
+  int fell_below_at = 0;
+  double return_when_fell = 0;
 };
 
 // Early rejection of a candidate (method "restarts"): its episodes, run side by side one step
 // at a time, may stop once the mean of the worst `filter` training returns of the episodes
 // ended so far is below `below`. Its objective estimate, the mean of the worst `filter` of all
 // N returns, is then below it too (exactly: the sum over sorted values is monotone), so it
-// would have been rejected whatever the other episodes returned.
+// would have been rejected whatever the other episodes returned. On a task whose rewards are
+// never positive (objective.nonpositive_rewards) an episode still running counts too, once its
+// running return is below `below`: with the running return it had then, an upper bound of its
+// final return (the rounded sum of rewards <= 0 can only fall).
 struct RejectionBound {
   int filter = 0;  // 0: no bound, every episode runs to its end
   double below = 0;
+  bool returns_only_fall = false;
   bool active() const { return filter > 0; }
+  bool tracks_falls() const { return active() && returns_only_fall; }
 };
 // Makes `results` what running them side by side under `bound` gives, however they were run
 // (all to their end, or some abandoned by the engine, on any number of threads or processes):
-// finds the first step s at which the episodes ended by then prove the rejection, and marks
+// finds the first step s at which the episodes ended by then (and, when the returns only fall,
+// those that fell below the bound by then) prove the rejection, and marks
 // every episode still running after s abandoned at s. Returns whether any episode was
 // abandoned (a rejection proved only by the last episode's end leaves a complete estimate).
 bool apply_rejection_bound(std::span<EpisodeResult> results, const RejectionBound& bound);
@@ -100,8 +111,9 @@ class Evaluator {
 
  private:
   // A network's episodes, one per seed, spread over at most `max_workers` threads.
-  std::vector<EpisodeResult> network_episodes(std::span<const std::uint64_t> seeds,
-                                              int max_workers) const;
+  // The bound only marks where their returns fell below it (apply_rejection_bound() cuts).
+  std::vector<EpisodeResult> network_episodes(std::span<const std::uint64_t> seeds, int max_workers,
+                                              const RejectionBound& bound) const;
 
   Task task_;  // a copy: an evaluator may outlive the Task it was made from
   std::shared_ptr<EnvironmentPool> pool_;

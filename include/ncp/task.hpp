@@ -47,6 +47,9 @@ struct ShapingSpec {
 struct ObjectiveSpec {
   int rollouts = 20;  // N
   int filter = 20;    // k: mean of the worst k of N returns
+  // No step's training reward is positive (checked on every step): a running return bounds
+  // its episode's final return, so early rejection may stop episodes still running.
+  bool nonpositive_rewards = false;
 };
 
 // A known local optimum of a task: an agent whose final mean return is within `tolerance`

@@ -24,19 +24,32 @@ namespace {
 struct WireResult {
   double training_return;
   double environment_return;
+  double return_when_fell;
   std::int32_t steps;
   std::int32_t flags;  // kTerminated | kAbandoned
+  std::int32_t fell_below_at;
+  std::int32_t unused;  // 0: keeps the struct free of padding
 };
-static_assert(std::is_trivially_copyable_v<WireResult> && sizeof(WireResult) == 24);
+static_assert(std::is_trivially_copyable_v<WireResult> && sizeof(WireResult) == 40);
 constexpr std::int32_t kTerminated = 1, kAbandoned = 2;
 
 WireResult to_wire(const EpisodeResult& r) {
-  return {r.training_return, r.environment_return, r.steps,
-          (r.terminated ? kTerminated : 0) | (r.abandoned ? kAbandoned : 0)};
+  return {r.training_return,
+          r.environment_return,
+          r.return_when_fell,
+          r.steps,
+          (r.terminated ? kTerminated : 0) | (r.abandoned ? kAbandoned : 0),
+          r.fell_below_at,
+          0};
 }
 EpisodeResult from_wire(const WireResult& w) {
-  return {w.training_return, w.environment_return, w.steps, (w.flags & kTerminated) != 0,
-          (w.flags & kAbandoned) != 0};
+  return {w.training_return,
+          w.environment_return,
+          w.steps,
+          (w.flags & kTerminated) != 0,
+          (w.flags & kAbandoned) != 0,
+          w.fell_below_at,
+          w.return_when_fell};
 }
 
 // The process that runs episode i of an estimate of `n` episodes of agent `agent`. Agents

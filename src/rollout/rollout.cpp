@@ -66,6 +66,11 @@ class EpisodeRules {
     require_finite_reward(outcome.reward, env, seed, step);
     const double training_reward =
         outcome.reward + shaping_bonus(task_.shaping, outcome.reward, observation);
+    if (task_.objective.nonpositive_rewards && training_reward > 0)
+      throw Error(fmt::format(
+          "task {}: objective.nonpositive_rewards is true, but step {} of the episode with seed "
+          "{} ({}) gave the training reward {}",
+          task_.name, step, seed, env.name(), training_reward));
     result.steps = step;
     result.environment_return += outcome.reward;
     result.training_return += training_reward;
@@ -105,30 +110,60 @@ double mean_of_worst(std::span<const double> values, int k) {
 
 namespace {
 
-bool proves_rejection(std::span<const double> ended, const RejectionBound& bound) {
-  return bound.active() && ended.size() >= static_cast<std::size_t>(bound.filter) &&
-         mean_of_worst(ended, bound.filter) < bound.below;
+bool proves_rejection(std::span<const double> known, const RejectionBound& bound) {
+  return bound.active() && known.size() >= static_cast<std::size_t>(bound.filter) &&
+         mean_of_worst(known, bound.filter) < bound.below;
+}
+
+// Keeps the step at which a running return first fell below the bound (it can only fall).
+void track_fall(EpisodeResult& result, const RejectionBound& bound) {
+  if (!bound.tracks_falls() || result.fell_below_at > 0 || !(result.training_return < bound.below))
+    return;
+  result.fell_below_at = result.steps;
+  result.return_when_fell = result.training_return;
+}
+
+// What is known at step `step` of an episode that had not ended by then: the running return
+// at which it fell below the bound, if it had.
+bool fell_by(const EpisodeResult& r, int step) {
+  return r.fell_below_at > 0 && r.fell_below_at <= step;
+}
+
+// Upper bounds of the final returns known at step `step`: the returns of the episodes ended
+// by then, the running returns of those that had fallen below the bound.
+std::vector<double> known_at(std::span<const EpisodeResult> results, int step) {
+  std::vector<double> known;
+  for (const auto& r : results) {
+    if (!r.abandoned && r.steps <= step)
+      known.push_back(r.training_return);
+    else if (fell_by(r, step))
+      known.push_back(r.return_when_fell);
+  }
+  return known;
 }
 
 }  // namespace
 
 bool apply_rejection_bound(std::span<EpisodeResult> results, const RejectionBound& bound) {
   if (!bound.active()) return false;
-  std::vector<const EpisodeResult*> ended;
-  for (const auto& r : results)
-    if (!r.abandoned) ended.push_back(&r);
-  std::stable_sort(ended.begin(), ended.end(), [](const EpisodeResult* a, const EpisodeResult* b) {
-    return a->steps < b->steps;
-  });
-  std::vector<double> returns;
-  int stop = -1;
-  for (std::size_t i = 0; i < ended.size() && stop < 0;) {
-    const int steps = ended[i]->steps;
-    for (; i < ended.size() && ended[i]->steps == steps; ++i)
-      returns.push_back(ended[i]->training_return);
-    if (proves_rejection(returns, bound)) stop = steps;
+  // What is known changes only where an episode ends or falls below the bound.
+  std::vector<int> events;
+  for (const auto& r : results) {
+    if (!r.abandoned) events.push_back(r.steps);
+    if (r.fell_below_at > 0) events.push_back(r.fell_below_at);
   }
-  if (stop < 0 && ended.size() != results.size())
+  std::sort(events.begin(), events.end());
+  events.erase(std::unique(events.begin(), events.end()), events.end());
+  int stop = -1;
+  for (const int step : events) {
+    if (proves_rejection(known_at(results, step), bound)) {
+      stop = step;
+      break;
+    }
+  }
+  const bool any_abandoned =
+      std::any_of(results.begin(), results.end(), [](const auto& r) { return r.abandoned; });
+  if (stop < 0 && any_abandoned)
     throw Error("episodes were abandoned although their returns do not prove a rejection");
   // Proved only when the last episode ended, the estimate is complete: nothing was saved.
   const auto cut = [stop](const EpisodeResult& r) { return r.abandoned || r.steps > stop; };
@@ -169,7 +204,8 @@ namespace {
 // ncp::Policy, ncp::RealtimePolicy or ncp::NetworkPolicy.
 template <class Stepper>
 EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& policy,
-                          std::uint64_t seed, const StepObserver& observer) {
+                          std::uint64_t seed, const StepObserver& observer,
+                          const RejectionBound& bound = {}) {
   const auto env = pool.borrow();
   std::vector<double> observation(env->observation_size()), previous(observation.size());
   std::vector<double> action(env->action_size());
@@ -185,6 +221,7 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
     if (observer) previous = observation;
     const auto outcome = env->step(action, observation);
     const double training_reward = rules.book(outcome, observation, *env, seed, result);
+    track_fall(result, bound);
     if (observer)
       observer(
           {result.steps, previous, action, outcome.reward, training_reward, policy.potentials()});
@@ -215,10 +252,12 @@ class BatchWorker {
   BatchWorker(const BatchWorker&) = delete;
   BatchWorker& operator=(const BatchWorker&) = delete;
 
-  // With an active `bound` every episode must start at once (quota >= seeds.size()), so that
-  // the lanes stay in step and the stop is the one apply_rejection_bound() finds.
+  // With `stop_early` every episode must start at once (quota >= seeds.size()), so that the
+  // lanes stay in step and the stop is the one apply_rejection_bound() finds. Without it the
+  // episodes only keep what apply_rejection_bound() needs to find it afterwards.
   void run(std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
-           std::span<EpisodeResult> results, int quota, const RejectionBound& bound = {}) {
+           std::span<EpisodeResult> results, int quota, const RejectionBound& bound,
+           bool stop_early) {
     while (active_ < quota && start(active_, seeds, next, results)) ++active_;
     std::vector<double> ended;  // training returns of the episodes ended so far
     while (active_ > 0) {
@@ -227,14 +266,17 @@ class BatchWorker {
         batch_.set_inputs(lane, clamp_);
       }
       batch_.advance(active_);
-      const std::size_t ended_before = ended.size();
+      bool news = false;  // an episode ended or fell below the bound at this step
       for (int lane = 0; lane < active_;) {
-        if (!finish_step(lane)) {
+        const int fell_before = lanes_[lane].result.fell_below_at;
+        const bool done = finish_step(lane, bound);
+        news = news || done || lanes_[lane].result.fell_below_at != fell_before;
+        if (!done) {
           ++lane;
           continue;
         }
         results[lanes_[lane].index] = lanes_[lane].result;
-        if (bound.active()) ended.push_back(lanes_[lane].result.training_return);
+        ended.push_back(lanes_[lane].result.training_return);
         if (start(lane, seeds, next, results)) {
           ++lane;
           continue;
@@ -246,7 +288,7 @@ class BatchWorker {
           std::swap(lanes_[lane], lanes_[active_]);
         }
       }
-      if (ended.size() > ended_before && proves_rejection(ended, bound)) abandon(results);
+      if (stop_early && news && proves_rejection(known(ended), bound)) abandon(results);
     }
   }
 
@@ -259,6 +301,14 @@ class BatchWorker {
     EpisodeResult result;
     std::vector<double> observation, action;
   };
+
+  // The ended returns and the running returns at which running lanes fell below the bound.
+  std::vector<double> known(std::vector<double> values) const {
+    for (int lane = 0; lane < active_; ++lane)
+      if (lanes_[lane].result.fell_below_at > 0)
+        values.push_back(lanes_[lane].result.return_when_fell);
+    return values;
+  }
 
   void abandon(std::span<EpisodeResult> results) {
     for (int lane = 0; lane < active_; ++lane) {
@@ -294,7 +344,7 @@ class BatchWorker {
   }
 
   // Reads the lane's action and steps its environment; true when its episode has ended.
-  bool finish_step(int lane) {
+  bool finish_step(int lane, const RejectionBound& bound) {
     Lane& l = lanes_[lane];
     for (const int neuron : interface_.motor_neurons())  // all that decode() reads
       potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
@@ -306,6 +356,7 @@ class BatchWorker {
     rules_.check_action(l.action, *l.env, l.seed, l.result);
     const auto outcome = l.env->step(l.action, l.observation);
     rules_.book(outcome, l.observation, *l.env, l.seed, l.result);
+    track_fall(l.result, bound);
     return rules_.ended(outcome, l.result);
   }
 
@@ -343,11 +394,15 @@ EpisodeResult Evaluator::reference_episode(std::uint64_t seed, const StepObserve
 }
 
 std::vector<EpisodeResult> Evaluator::network_episodes(std::span<const std::uint64_t> seeds,
-                                                       int max_workers) const {
+                                                       int max_workers,
+                                                       const RejectionBound& bound) const {
   std::vector<EpisodeResult> results(seeds.size());
   const int threads =
       max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
-  const auto run = [&](std::size_t i) { results[i] = episode(seeds[i]); };
+  const auto run = [&](std::size_t i) {
+    NetworkPolicy policy(*network_);
+    results[i] = run_episode(task_, *pool_, policy, seeds[i], {}, bound);
+  };
   if (threads == 1) {
     for (std::size_t i = 0; i < seeds.size(); ++i) run(i);
     return results;
@@ -370,7 +425,7 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                                int max_workers, const RejectionBound& bound) const {
   // A network's episodes run one by one to their ends; apply_rejection_bound() cuts them.
-  if (network_) return network_episodes(seeds, max_workers);
+  if (network_) return network_episodes(seeds, max_workers, bound);
   std::vector<EpisodeResult> results(seeds.size());
   if (seeds.empty()) return results;
   // Enough workers for the threads, each with about an equal share of the episodes; a
@@ -388,7 +443,7 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   const bool one_batch = workers == 1 && quota >= seeds.size();
   const auto work = [&] {
     BatchWorker worker(task_, *pool_, *interface_, *compiled_, isa, lanes);
-    worker.run(seeds, next, results, static_cast<int>(quota), one_batch ? bound : RejectionBound{});
+    worker.run(seeds, next, results, static_cast<int>(quota), bound, one_batch);
   };
   if (workers == 1) {
     work();

@@ -92,6 +92,7 @@ json resolved_task(const Task& t) {
          {"shaping.scale", t.shaping.scale},
          {"objective.rollouts", t.objective.rollouts},
          {"objective.filter", t.objective.filter},
+         {"objective.nonpositive_rewards", t.objective.nonpositive_rewards},
          {"success.threshold", t.success.threshold},
          {"success.episodes", t.success.episodes},
          {"success.return", t.success.on_environment_return ? "environment" : "training"}};
@@ -141,6 +142,9 @@ json with_settings_of_older_runs(json recorded) {
   // Runs from before early rejection (2026-12-18) ran every episode to its end.
   if (!settings.contains("search.early_rejection")) settings["search.early_rejection"] = false;
   if (!settings.contains("search.common_seeds")) settings["search.common_seeds"] = false;
+  // Runs from before early rejection within episodes (2026-12-22) ran them to their ends.
+  if (!settings.contains("objective.nonpositive_rewards"))
+    settings["objective.nonpositive_rewards"] = false;
   // Runs from before the confirmation of evaluations (2026-12-21) picked their result by the
   // evaluation alone.
   if (!settings.contains("search.confirm_episodes")) settings["search.confirm_episodes"] = 0;

@@ -227,6 +227,7 @@ void read_objective(TableReader& o, Task& task) {
     o.fail_on({"filter", "rollouts"},
               fmt::format("objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
                           task.objective.filter, task.objective.rollouts));
+  task.objective.nonpositive_rewards = o.get_or<bool>("nonpositive_rewards", false);
 }
 
 void read_success(TableReader& s, Task& task) {

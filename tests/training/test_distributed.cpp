@@ -149,24 +149,32 @@ TEST_F(Distributed, NetworkPoliciesGiveTheSingleProcessResult) {
 
 // Early rejection across processes: each stops its share (6 of 12 episodes, filter 3) of a
 // candidate's episodes on its own evidence, and the run still equals the single-process one.
+// On parking (rewards never positive) also on episodes still running, whose fall below the
+// bound travels with their results (2 of 4 episodes, filter 2).
 TEST_F(Distributed, EarlyRejectionGivesTheSingleProcessResult) {
   SKIP_WITHOUT_MPI();
   const std::string pendulum =
       "train invpend-roboschool --set horizon=200 --set objective.rollouts=12 "
       "--set objective.filter=3 --set search.eval_interval=5 --set search.eval_episodes=3 "
       "--set success.episodes=3 --agents 2 --iterations 30 --threads 1 --seed 3 ";
+  const std::string parking =
+      "train parking --set objective.rollouts=4 --set objective.filter=2 "
+      "--set search.eval_interval=10 --agents 2 --iterations 40 --threads 1 --seed 3 ";
   test::TempDir dir;
-  const auto single = test::run_cli(pendulum + "--out " + (dir / "one").string());
-  ASSERT_EQ(single.exit_code, 0) << single.err;
-  const auto r =
-      run_shell(mpirun(2, dir) + NCP_CLI + " " + pendulum + "--out " + (dir / "two").string(), dir);
-  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto summary = nlohmann::json::parse(slurp(dir / "one" / "summary.json"));
-  EXPECT_EQ(summary, nlohmann::json::parse(slurp(dir / "two" / "summary.json")));
-  EXPECT_GT(summary["per_agent"][0]["rejected_early"].get<int>(), 0);  // exercised
-  for (const char* agent : {"agent-00", "agent-01"})
-    EXPECT_EQ(slurp(dir / "one" / agent / "circuit.ncp"),
-              slurp(dir / "two" / agent / "circuit.ncp"));
+  for (const auto& [name, command] : {std::pair{"pendulum", pendulum}, {"parking", parking}}) {
+    SCOPED_TRACE(name);
+    const auto one = dir / (std::string(name) + "-one"), two = dir / (std::string(name) + "-two");
+    const auto single = test::run_cli(command + "--out " + one.string());
+    ASSERT_EQ(single.exit_code, 0) << single.err;
+    const auto r =
+        run_shell(mpirun(2, dir) + NCP_CLI + " " + command + "--out " + two.string(), dir);
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    const auto summary = nlohmann::json::parse(slurp(one / "summary.json"));
+    EXPECT_EQ(summary, nlohmann::json::parse(slurp(two / "summary.json")));
+    EXPECT_GT(summary["per_agent"][0]["rejected_early"].get<int>(), 0);  // exercised
+    for (const char* agent : {"agent-00", "agent-01"})
+      EXPECT_EQ(slurp(one / agent / "circuit.ncp"), slurp(two / agent / "circuit.ncp"));
+  }
 }
 
 TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {

@@ -173,6 +173,28 @@ TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
   }
 }
 
+// Parking's rewards are never positive (objective.nonpositive_rewards): a candidate's episode
+// stops once its running return is below the current estimate, and the search is the same.
+TEST(Train, RejectingWithinAnEpisodeChangesNothingButTheStepsRun) {
+  const Task on = load_task("parking", std::vector<std::string>{"search.restart_patience=40"});
+  const Task off =
+      load_task("parking", std::vector<std::string>{"search.restart_patience=40",
+                                                    "objective.nonpositive_rewards=false"});
+  ASSERT_TRUE(on.objective.nonpositive_rewards);
+  RandomSearchAgent a(on, load_circuit("parking"), {}, 5, 0);
+  RandomSearchAgent b(off, load_circuit("parking"), {}, 5, 0);
+  for (int i = 0; i < 150; ++i) {
+    a.iterate();
+    b.iterate();
+    ASSERT_EQ(a.state().theta, b.state().theta) << "iteration " << i;
+    ASSERT_EQ(a.state().objective, b.state().objective) << i;
+  }
+  EXPECT_EQ(a.state().restarts, b.state().restarts);
+  EXPECT_GT(a.state().rejected_early, 0u);
+  EXPECT_EQ(b.state().rejected_early, 0u);  // N = 1: no other episode can prove a rejection
+  EXPECT_LT(a.state().environment_steps, b.state().environment_steps);
+}
+
 // Common seeds: every estimate within a set uses the same episodes; a set serves more than
 // stall_limit (5) iterations, then theta is scored on the next one.
 TEST(Train, CommonSeedsScoreCandidatesOnTheEpisodesOfTheCurrentTheta) {

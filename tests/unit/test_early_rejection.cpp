@@ -9,8 +9,11 @@
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/engine.hpp"
+#include "ncp/environment.hpp"
 #include "ncp/error.hpp"
+#include "ncp/network.hpp"
 #include "ncp/rollout.hpp"
+#include "ncp/task.hpp"
 
 namespace ncp {
 namespace {
@@ -52,6 +55,91 @@ TEST(RejectionBound, RefusesAbandonedEpisodesWithoutAProof) {
   std::vector<EpisodeResult> results{ended(10, 100), ended(2, 20)};
   results[0].abandoned = true;
   EXPECT_THROW(apply_rejection_bound(results, {1, 1.0}), Error);
+}
+
+EpisodeResult fell(double final_return, int steps, int fell_at, double return_then) {
+  EpisodeResult r = ended(final_return, steps);
+  r.fell_below_at = fell_at;
+  r.return_when_fell = return_then;
+  return r;
+}
+
+TEST(RejectionBound, EpisodesThatFellBelowTheBoundCountWhileStillRunning) {
+  // N = k = 1: the running return fell below -3 at step 40, so the episode stops there.
+  std::vector<EpisodeResult> one{fell(-4, 320, 40, -3.1)};
+  ASSERT_TRUE(apply_rejection_bound(one, {1, -3.0, true}));
+  EXPECT_TRUE(one[0].abandoned);
+  EXPECT_EQ(one[0].steps, 40);
+  // k = 2: one ended episode and, from step 30, one that fell: (-2 - 2.5) / 2 < -1.
+  std::vector<EpisodeResult> two{ended(-2, 20), fell(-4, 300, 30, -2.5), ended(-0.5, 250)};
+  ASSERT_TRUE(apply_rejection_bound(two, {2, -1.0, true}));
+  EXPECT_FALSE(two[0].abandoned);
+  EXPECT_TRUE(two[1].abandoned);
+  EXPECT_TRUE(two[2].abandoned);
+  EXPECT_EQ(two[1].steps, 30);
+}
+
+// Parking is deterministic and its rewards are never positive: every episode is the same, and
+// its running return falls steadily once the rover moves.
+TEST(RejectionBound, TheEngineStopsFallenEpisodesWhereTheFullEpisodesShowTheFall) {
+  const Task task = load_task("parking");
+  ASSERT_TRUE(task.objective.nonpositive_rewards);
+  const Evaluator evaluator{task, load_circuit("parking")};
+  const auto seeds = episode_seeds(3, 40);  // more than a SIMD block: two batches below
+  const auto full = evaluator.episodes(seeds, best_isa(), 1);
+  ASSERT_LT(full[0].training_return, 0);
+  // Half the final return is crossed before the end.
+  const RejectionBound bound{1, full[0].training_return / 2, true};
+  auto cut_after = evaluator.episodes(seeds, best_isa(), 2, bound);  // two batches: no stop
+  for (const auto& r : cut_after) {
+    EXPECT_FALSE(r.abandoned);
+    EXPECT_GT(r.fell_below_at, 0);
+    EXPECT_LT(r.fell_below_at, r.steps);
+    EXPECT_LT(r.return_when_fell, bound.below);
+    EXPECT_GE(r.return_when_fell, r.training_return);
+  }
+  ASSERT_TRUE(apply_rejection_bound(cut_after, bound));
+  for (const Isa isa : supported_isas()) {
+    auto stopped = evaluator.episodes(seeds, isa, 1, bound);
+    EXPECT_TRUE(std::all_of(stopped.begin(), stopped.end(),
+                            [&](const auto& r) { return r.steps < full[0].steps; }));
+    ASSERT_TRUE(apply_rejection_bound(stopped, bound));
+    for (std::size_t i = 0; i < stopped.size(); ++i) {
+      EXPECT_TRUE(stopped[i].abandoned) << to_string(isa) << i;
+      EXPECT_EQ(stopped[i].steps, cut_after[i].steps) << to_string(isa) << i;
+    }
+  }
+}
+
+TEST(RejectionBound, ANetworksEpisodesShowTheirFallToo) {
+  const Task task = load_task("parking");
+  const Network mlp =
+      make_network(task, parse_network_spec("mlp:4"), make_environment(task.environment)->sizes());
+  const Evaluator evaluator{task, mlp};
+  const auto seeds = episode_seeds(3, 2);
+  const auto full = evaluator.episodes(seeds, best_isa(), 1);
+  ASSERT_LT(full[0].training_return, 0);
+  const RejectionBound bound{1, full[0].training_return / 2, true};
+  auto results = evaluator.episodes(seeds, best_isa(), 1, bound);
+  ASSERT_GT(results[0].fell_below_at, 0);
+  EXPECT_EQ(results[0].training_return, full[0].training_return);  // run to the end, then cut
+  ASSERT_TRUE(apply_rejection_bound(results, bound));
+  EXPECT_TRUE(results[0].abandoned);
+  EXPECT_LT(results[0].steps, full[0].steps);
+}
+
+TEST(RejectionBound, APositiveRewardOnATaskThatDeclaresNoneIsAnError) {
+  const Task task = load_task("invpend-roboschool",
+                              std::vector<std::string>{"objective.nonpositive_rewards=true"});
+  const Evaluator evaluator{task, load_circuit("tw")};
+  try {
+    (void)evaluator.episode(1);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("objective.nonpositive_rewards is true, but step 1"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // The untrained circuit drops the pole after a few dozen steps, at times that differ by seed.
