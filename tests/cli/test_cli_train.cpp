@@ -1,5 +1,6 @@
 // `ncp train` through the real binary: its outputs, `ncp run` repeating an agent's final
 // evaluation, and bad input refused.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -12,9 +13,30 @@
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace ncp {
 namespace {
+
+// With early rejection the running means over training skip the stopped estimates, and the
+// summary says over how many they are; Algorithm 1's own runs average every estimate.
+TEST(CliTrain, SaysWhatTheAveragesOverTrainingAreOver) {
+  test::TempDir dir;
+  const std::string run = "train parking --agents 1 --iterations 200 --seed 2 --out ";
+  const auto r = test::run_cli(run + (dir / "restarts").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "restarts" / "summary.json"));
+  const auto& agent = summary["per_agent"][0];
+  const double estimates = agent["objective_estimates"].get<double>();
+  const double complete = estimates - agent["rejected_early"].get<double>();
+  ASSERT_LT(complete, estimates);
+  EXPECT_THAT(r.out, HasSubstr(fmt::format("averages over training are over the {:.0f}% of "
+                                           "objective estimates that ran to the end",
+                                           100 * complete / estimates)));
+  const auto paper = test::run_cli(run + (dir / "paper").string() + " --method paper");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_THAT(paper.out, Not(HasSubstr("averages over training are over")));
+}
 
 TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   test::TempDir dir;
