@@ -111,7 +111,8 @@ class Evaluator {
 
  private:
   // A network's episodes, one per seed, spread over at most `max_workers` threads.
-  // The bound only marks where their returns fell below it (apply_rejection_bound() cuts).
+  // Under `bound` they record where their returns fell below it, and with filter 1 stop there
+  // (apply_rejection_bound() makes the result what one batch would give).
   std::vector<EpisodeResult> network_episodes(std::span<const std::uint64_t> seeds, int max_workers,
                                               const RejectionBound& bound) const;
 

@@ -226,6 +226,11 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
       observer(
           {result.steps, previous, action, outcome.reward, training_reward, policy.potentials()});
     if (rules.ended(outcome, result)) return result;
+    // With filter 1 an episode that fell below the bound proves the rejection on its own.
+    if (bound.filter == 1 && result.fell_below_at > 0) {
+      result.abandoned = true;
+      return result;
+    }
   }
 }
 
@@ -424,7 +429,8 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
 
 std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> seeds, Isa isa,
                                                int max_workers, const RejectionBound& bound) const {
-  // A network's episodes run one by one to their ends; apply_rejection_bound() cuts them.
+  // A network's episodes run one by one to their ends (with filter 1, to where they fell
+  // below the bound: that alone proves the rejection); apply_rejection_bound() cuts them.
   if (network_) return network_episodes(seeds, max_workers, bound);
   std::vector<EpisodeResult> results(seeds.size());
   if (seeds.empty()) return results;

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "ncp/circuit_io.hpp"
+#include "ncp/environment.hpp"
+#include "ncp/network.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
 #include "short_runs.hpp"
@@ -181,18 +183,23 @@ TEST(Train, RejectingWithinAnEpisodeChangesNothingButTheStepsRun) {
       load_task("parking", std::vector<std::string>{"search.restart_patience=40",
                                                     "objective.nonpositive_rewards=false"});
   ASSERT_TRUE(on.objective.nonpositive_rewards);
-  RandomSearchAgent a(on, load_circuit("parking"), {}, 5, 0);
-  RandomSearchAgent b(off, load_circuit("parking"), {}, 5, 0);
-  for (int i = 0; i < 150; ++i) {
-    a.iterate();
-    b.iterate();
-    ASSERT_EQ(a.state().theta, b.state().theta) << "iteration " << i;
-    ASSERT_EQ(a.state().objective, b.state().objective) << i;
+  const Network mlp =
+      make_network(on, parse_network_spec("mlp:4"), make_environment(on.environment)->sizes());
+  for (const Trainable& policy : {Trainable(load_circuit("parking")), Trainable(mlp)}) {
+    SCOPED_TRACE(policy.describe());
+    RandomSearchAgent a(on, policy, {}, 5, 0);
+    RandomSearchAgent b(off, policy, {}, 5, 0);
+    for (int i = 0; i < 150; ++i) {
+      a.iterate();
+      b.iterate();
+      ASSERT_EQ(a.state().theta, b.state().theta) << "iteration " << i;
+      ASSERT_EQ(a.state().objective, b.state().objective) << i;
+    }
+    EXPECT_EQ(a.state().restarts, b.state().restarts);
+    EXPECT_GT(a.state().rejected_early, 0u);
+    EXPECT_EQ(b.state().rejected_early, 0u);  // N = 1: no other episode can prove a rejection
+    EXPECT_LT(a.state().environment_steps, b.state().environment_steps);
   }
-  EXPECT_EQ(a.state().restarts, b.state().restarts);
-  EXPECT_GT(a.state().rejected_early, 0u);
-  EXPECT_EQ(b.state().rejected_early, 0u);  // N = 1: no other episode can prove a rejection
-  EXPECT_LT(a.state().environment_steps, b.state().environment_steps);
 }
 
 // Common seeds: every estimate within a set uses the same episodes; a set serves more than

@@ -121,11 +121,22 @@ TEST(RejectionBound, ANetworksEpisodesShowTheirFallToo) {
   ASSERT_LT(full[0].training_return, 0);
   const RejectionBound bound{1, full[0].training_return / 2, true};
   auto results = evaluator.episodes(seeds, best_isa(), 1, bound);
-  ASSERT_GT(results[0].fell_below_at, 0);
-  EXPECT_EQ(results[0].training_return, full[0].training_return);  // run to the end, then cut
+  for (const auto& r : results) {  // filter 1: each stops where it fell, proving the rejection
+    ASSERT_GT(r.fell_below_at, 0);
+    EXPECT_TRUE(r.abandoned);
+    EXPECT_EQ(r.steps, r.fell_below_at);
+    EXPECT_LT(r.steps, full[0].steps);
+  }
   ASSERT_TRUE(apply_rejection_bound(results, bound));
   EXPECT_TRUE(results[0].abandoned);
-  EXPECT_LT(results[0].steps, full[0].steps);
+  EXPECT_EQ(results[0].steps, results[1].steps);
+  // With filter 2 of 2 neither fall proves it alone: both run to their ends, then are cut.
+  const RejectionBound both{2, full[0].training_return / 2, true};
+  auto whole = evaluator.episodes(seeds, best_isa(), 1, both);
+  EXPECT_EQ(whole[0].training_return, full[0].training_return);
+  EXPECT_FALSE(whole[0].abandoned);
+  ASSERT_TRUE(apply_rejection_bound(whole, both));
+  EXPECT_EQ(whole[0].steps, results[0].steps);
 }
 
 TEST(RejectionBound, APositiveRewardOnATaskThatDeclaresNoneIsAnError) {
