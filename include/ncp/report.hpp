@@ -215,7 +215,10 @@ struct ComparisonRow {
   std::string label, policy, kind;  // kind: circuit, mlp or lstm
   std::size_t parameters = 0;
   int agents = 0, successful = 0;
-  MeanStd final_return, average_over_training;     // over all agents
+  MeanStd final_return, average_over_training;  // over all agents
+  // The share of the objective estimates that ran to the end, which average_over_training is
+  // over (early rejection stops the others).
+  double complete_estimates = 1;
   std::optional<MeanStd> final_return_successful;  // none: no agent succeeded
   std::optional<double> first_success_steps;       // median over the agents that got there
   int reached_threshold = 0;

@@ -1,6 +1,7 @@
 // `ncp compare` (issue #18): circuits and baseline networks trained under one budget, and the
 // table and learning curves that put them side by side.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -240,6 +241,7 @@ ComparisonRow make_row(const PolicyItem& item, const TrainResult& r, double wall
   row.parameters = r.agents.at(static_cast<std::size_t>(r.best_agent)).policy.parameters().size();
   row.agents = static_cast<int>(r.agents.size());
   std::vector<double> finals, averages, first_steps;
+  std::uint64_t estimates = 0, stopped = 0;
   for (const auto& a : r.agents) {
     row.successful += a.success ? 1 : 0;
     finals.push_back(a.final_mean);
@@ -247,7 +249,12 @@ ComparisonRow make_row(const PolicyItem& item, const TrainResult& r, double wall
     if (a.first_success_steps >= 0)
       first_steps.push_back(static_cast<double>(a.first_success_steps));
     row.training_seconds += a.training_seconds;
+    estimates += a.estimates;
+    stopped += a.rejected_early;
   }
+  if (estimates > 0)
+    row.complete_estimates =
+        static_cast<double>(estimates - stopped) / static_cast<double>(estimates);
   row.final_return = mean_std(finals);
   row.average_over_training = mean_std(averages);
   row.final_return_successful = r.final_return;
@@ -373,6 +380,7 @@ json comparison_json(const Comparison& c) {
                     {"final_return_successful",
                      r.final_return_successful ? to_json(*r.final_return_successful) : json()},
                     {"average_return_over_training", to_json(r.average_over_training)},
+                    {"complete_estimates_share", r.complete_estimates},
                     {"first_success_steps_median", json_or_null(r.first_success_steps)},
                     {"agents_reaching_threshold", r.reached_threshold},
                     {"training_seconds", r.training_seconds},
@@ -429,6 +437,15 @@ std::string comparison_markdown(const Comparison& c) {
       "time [s] | wall time [s] | ns per control step |\n"
       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : c.rows) md += markdown_row(r);
+  std::vector<std::string> shares;
+  for (const auto& r : c.rows)
+    if (r.complete_estimates < 1)
+      shares.push_back(fmt::format("{} {:.0f}%", r.label, 100 * r.complete_estimates));
+  if (!shares.empty())
+    md += fmt::format(
+        "\nThe averages over training are over the objective estimates that ran to the end "
+        "(early rejection stopped the others): {}.\n",
+        fmt::join(shares, ", "));
   return md;
 }
 

@@ -77,8 +77,9 @@ TEST(CliCompare, TrainsEveryPolicyAndWritesTheTables) {
     EXPECT_EQ(row["label"], labels[i]);
     for (const char* key :
          {"policy", "kind", "parameters", "agents", "successful_agents", "final_return",
-          "final_return_successful", "average_return_over_training", "first_success_steps_median",
-          "agents_reaching_threshold", "training_seconds", "wall_seconds", "step_nanoseconds"})
+          "final_return_successful", "average_return_over_training", "complete_estimates_share",
+          "first_success_steps_median", "agents_reaching_threshold", "training_seconds",
+          "wall_seconds", "step_nanoseconds"})
       EXPECT_TRUE(row.contains(key)) << labels[i] << " " << key;
     EXPECT_EQ(csv[i + 1].size(), columns.size()) << labels[i];
     EXPECT_EQ(csv[i + 1][0], labels[i]);

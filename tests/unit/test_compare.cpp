@@ -11,6 +11,7 @@
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace ncp {
 namespace {
@@ -65,6 +66,21 @@ TEST(Compare, RefusesBadItemsNamingTheOption) {
               HasSubstr("same policy (run directory mlp-4)"));
   EXPECT_THAT(test::error_of([] { report::parse_policy_list("lstm:8,8"); }),
               HasSubstr("a size with no mlp:H before it"));
+}
+
+// The averages over training skip estimates that early rejection stopped; the table says so.
+TEST(Compare, TheTableSaysWhatTheAveragesOverTrainingAreOver) {
+  report::Comparison c;
+  c.task = "parking";
+  c.rows.resize(2);
+  c.rows[0].label = "circuit";
+  c.rows[0].complete_estimates = 0.25;
+  c.rows[1].label = "mlp-8";
+  EXPECT_THAT(report::comparison_markdown(c),
+              HasSubstr("over the objective estimates that ran to the end (early rejection "
+                        "stopped the others): circuit 25%."));
+  c.rows[0].complete_estimates = 1;
+  EXPECT_THAT(report::comparison_markdown(c), Not(HasSubstr("ran to the end")));
 }
 
 }  // namespace
