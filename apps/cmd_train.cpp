@@ -166,17 +166,12 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
         "{:.2f} +- {:.2f}\n",
         r.final_return->mean, r.final_return->std, r.average_over_training->mean,
         r.average_over_training->std);
-  std::uint64_t estimates = 0, stopped = 0;
-  for (const auto& a : r.agents) {
-    estimates += a.estimates;
-    stopped += a.rejected_early;
-  }
-  if (stopped > 0)
+  if (r.complete_estimates() < 1)
     fmt::print(
         "averages over training are over the {:.0f}% of objective estimates that ran to the end "
         "(early rejection stopped the others; --method paper averages every estimate, as Table "
         "2)\n",
-        100.0 * static_cast<double>(estimates - stopped) / static_cast<double>(estimates));
+        100 * r.complete_estimates());
   if (!out.empty())
     fmt::print("results in {}/ (summary.json, {} = agent {})\n", out,
                r.agents.at(r.best_agent).policy.is_network() ? "best.json" : "best.ncp",

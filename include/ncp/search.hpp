@@ -144,6 +144,9 @@ struct TrainResult {
   std::optional<MeanStd> average_objective_over_training;
   int best_agent = 0;
   bool interrupted = false;  // stopped by TrainOptions::stop before the end
+  // The share of all agents' objective estimates that ran to the end (1 without early
+  // rejection): what the averages over training are over.
+  double complete_estimates() const;
 };
 
 struct Progress {

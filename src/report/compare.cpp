@@ -241,7 +241,6 @@ ComparisonRow make_row(const PolicyItem& item, const TrainResult& r, double wall
   row.parameters = r.agents.at(static_cast<std::size_t>(r.best_agent)).policy.parameters().size();
   row.agents = static_cast<int>(r.agents.size());
   std::vector<double> finals, averages, first_steps;
-  std::uint64_t estimates = 0, stopped = 0;
   for (const auto& a : r.agents) {
     row.successful += a.success ? 1 : 0;
     finals.push_back(a.final_mean);
@@ -249,12 +248,8 @@ ComparisonRow make_row(const PolicyItem& item, const TrainResult& r, double wall
     if (a.first_success_steps >= 0)
       first_steps.push_back(static_cast<double>(a.first_success_steps));
     row.training_seconds += a.training_seconds;
-    estimates += a.estimates;
-    stopped += a.rejected_early;
   }
-  if (estimates > 0)
-    row.complete_estimates =
-        static_cast<double>(estimates - stopped) / static_cast<double>(estimates);
+  row.complete_estimates = r.complete_estimates();
   row.final_return = mean_std(finals);
   row.average_over_training = mean_std(averages);
   row.final_return_successful = r.final_return;

@@ -123,12 +123,6 @@ void track_fall(EpisodeResult& result, const RejectionBound& bound) {
   result.return_when_fell = result.training_return;
 }
 
-// What is known at step `step` of an episode that had not ended by then: the running return
-// at which it fell below the bound, if it had.
-bool fell_by(const EpisodeResult& r, int step) {
-  return r.fell_below_at > 0 && r.fell_below_at <= step;
-}
-
 // Upper bounds of the final returns known at step `step`: the returns of the episodes ended
 // by then, the running returns of those that had fallen below the bound.
 std::vector<double> known_at(std::span<const EpisodeResult> results, int step) {
@@ -136,7 +130,7 @@ std::vector<double> known_at(std::span<const EpisodeResult> results, int step) {
   for (const auto& r : results) {
     if (!r.abandoned && r.steps <= step)
       known.push_back(r.training_return);
-    else if (fell_by(r, step))
+    else if (r.fell_below_at > 0 && r.fell_below_at <= step)
       known.push_back(r.return_when_fell);
   }
   return known;

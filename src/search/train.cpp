@@ -248,6 +248,16 @@ void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentRe
 
 }  // namespace
 
+double TrainResult::complete_estimates() const {
+  std::uint64_t estimates = 0, stopped = 0;
+  for (const auto& a : agents) {
+    estimates += a.estimates;
+    stopped += a.rejected_early;
+  }
+  return estimates == 0 ? 1.0
+                        : static_cast<double>(estimates - stopped) / static_cast<double>(estimates);
+}
+
 TrainResult train(const Task& task, const Trainable& initial, const TrainOptions& o,
                   const ProgressCallback& progress) {
   const int agents = o.agents > 0 ? o.agents : task.search.agents;
