@@ -28,6 +28,7 @@ set(ncp_unit_test_sources
   unit/test_compare.cpp
   unit/test_early_rejection.cpp
   unit/test_engine.cpp
+  unit/test_episodes_together.cpp
   unit/test_env_cartpole_rllab.cpp
   unit/test_env_half_cheetah.cpp
   unit/test_env_invpend_roboschool.cpp

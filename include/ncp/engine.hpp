@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -60,18 +61,31 @@ class CompiledCircuit {
   int size() const;
   const std::vector<int>& clamped() const;
   const SolverOptions& options() const;
+  // What keeps `other` out of the lanes of a per-lane batch of this circuit (LaneCircuits):
+  // e.g. "chemical synapses" when they differ in number, sources or kinds; empty when nothing.
+  std::string structure_difference(const CompiledCircuit& other) const;
 
  private:
   friend const engine::CompiledData& engine::compiled_data(const CompiledCircuit& circuit);
   std::shared_ptr<const engine::CompiledData> data_;
 };
 
-// Many rollouts of one circuit stepped together, one rollout per SIMD lane. The lanes share
-// the parameters; each has its own potentials and inputs. Lanes [0, active) are advanced;
-// callers keep the running lanes packed at the front (move_lane) so finished ones cost nothing.
+// Whether the lanes of a batch share their circuit's numbers or each may run another circuit
+// of the same structure (BatchSolver::set_circuit).
+enum class LaneCircuits { shared, per_lane };
+
+// Many rollouts stepped together, one rollout per SIMD lane, each with its own potentials and
+// inputs. With LaneCircuits::shared the lanes share one circuit's parameters; with per_lane
+// (float32 circuits only) each lane runs its own circuit of one structure: the same neurons,
+// synapses and gap junctions with their kinds, clamped and held neurons and solver options,
+// other weights, sigmas and neuron parameters (the agents of an ensemble, the candidates of a
+// population). Either way a lane's results are bit-identical to its circuit run alone.
+// Lanes [0, active) are advanced; callers keep the running lanes packed at the front
+// (move_lane) so finished ones cost nothing.
 class BatchSolver {
  public:
-  BatchSolver(CompiledCircuit circuit, int lanes, Isa isa = best_isa());
+  BatchSolver(CompiledCircuit circuit, int lanes, Isa isa = best_isa(),
+              LaneCircuits lane_circuits = LaneCircuits::shared);
 
   int lanes() const { return lanes_; }
   Isa isa() const { return isa_; }
@@ -83,8 +97,13 @@ class BatchSolver {
   void set_inputs(int lane, std::span<const double> clamp_values);
   // One environment step (all unfolds) of lanes [0, active).
   void advance(int active);
-  // Copies lane `from`'s state into lane `to`.
+  // Copies lane `from`'s state (and with per-lane circuits its circuit) into lane `to`.
   void move_lane(int from, int to);
+  // Lane `lane` runs `circuit` from now on (per-lane batches only; its potentials are kept, so
+  // reset() it for a new rollout). Throws ncp::Error when the structure differs from the
+  // batch's circuit's, naming what differs.
+  void set_circuit(int lane, const CompiledCircuit& circuit);
+  LaneCircuits lane_circuits() const { return lane_circuits_; }
 
   double potential(int lane, int neuron) const { return state_[index(lane, neuron)]; }
   void potentials(int lane, std::span<double> out) const;
@@ -101,6 +120,7 @@ class BatchSolver {
 
   CompiledCircuit circuit_;
   Isa isa_;
+  LaneCircuits lane_circuits_;
   int lanes_, neurons_, shift_;  // block width = 1 << shift_
   std::unique_ptr<engine::Buffers, engine::FreeBuffers> buffers_;
   double* state_;  // buffers_->state's data

@@ -16,6 +16,7 @@ namespace ncp {
 
 class CompiledCircuit;  // ncp/engine.hpp
 enum class Isa;         // ncp/engine.hpp
+struct EpisodeRequest;
 
 struct EpisodeResult {
   double training_return = 0;     // with the task's shaping
@@ -116,6 +117,9 @@ class Evaluator {
   std::vector<EpisodeResult> network_episodes(std::span<const std::uint64_t> seeds, int max_workers,
                                               const RejectionBound& bound) const;
 
+  friend std::vector<std::vector<EpisodeResult>> episodes_together(
+      std::span<const EpisodeRequest> requests, Isa isa, int max_workers);
+
   Task task_;  // a copy: an evaluator may outlive the Task it was made from
   std::shared_ptr<EnvironmentPool> pool_;
   VectorSizes sizes_;
@@ -124,6 +128,24 @@ class Evaluator {
   std::shared_ptr<const CompiledCircuit> compiled_;  // the circuit for the fast engine
   std::shared_ptr<const NetworkPolicy> network_;     // copied by each episode; null for a circuit
 };
+
+// The episodes of one policy in episodes_together().
+struct EpisodeRequest {
+  const Evaluator* evaluator = nullptr;
+  std::span<const std::uint64_t> seeds;
+  RejectionBound bound{};
+};
+// The episodes of several policies, results[r] those of requests[r] in seed order. Raw, as
+// Evaluator::episodes() gives them: after apply_rejection_bound() each request's are exactly
+// what requests[r].evaluator->episodes(seeds, isa, 1, bound) gives (and before it too when
+// a worker's episodes all fit its lanes, at most 128, so that they start at once and stop
+// early in the engine; more are queued and run to their ends). When every policy is a float32 circuit of one structure (the
+// agents of an ensemble, the candidates of a population: BatchSolver's LaneCircuits::per_lane)
+// their episodes share SIMD blocks, so 20 rollouts each of several circuits fill the blocks
+// that one circuit's 20 would leave partly empty; otherwise each runs on its own. Spread over
+// at most `max_workers` threads (0: as many as there are), each taking whole requests.
+std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const EpisodeRequest> requests,
+                                                          Isa isa, int max_workers = 0);
 
 // Threads the current TBB arena and global limit allow (at least 1): what episodes() spreads over.
 int available_threads();

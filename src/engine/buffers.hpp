@@ -23,10 +23,11 @@ class AlignedArray {
   std::unique_ptr<T[], Free> values_;
 };
 
-// The potentials (blocked by lanes for a batch) and the kernels' scratch of one precision.
+// The potentials (blocked by lanes for a batch), the kernels' scratch of one precision and,
+// for a batch with per-lane circuits, every lane's numbers (engine::lane_layout_f32).
 struct Buffers {
   AlignedArray<double> state, scratch;
-  AlignedArray<float> scratch_f32;
+  AlignedArray<float> scratch_f32, lane_numbers;
 };
 
 }  // namespace ncp::engine

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <new>
 #include <numbers>
+#include <string>
 
 #include "engine/buffers.hpp"
 #include "engine/program.hpp"
@@ -157,6 +158,7 @@ void compile_batched(CompiledData& d, const Model& model) {
       d.chem_b.push_back(16 * s->sigma * kSynapseMu * log2e);
       d.chem_w.push_back(s->weight);
       d.chem_we.push_back(s->weight * s->reversal());
+      d.chem_excitatory.push_back(s->kind == SynapseKind::excitatory ? 1 : 0);
     }
     d.chem_begin.push_back(static_cast<int>(d.chem_src.size()));
     d.gap_begin.push_back(static_cast<int>(d.gap_other.size()));
@@ -211,6 +213,7 @@ void compile_f32(CompiledData& d) {
   p.chem_b = d.f_b.data();
   p.chem_w = d.f_w.data();
   p.chem_we = d.f_we.data();
+  p.chem_excitatory = d.chem_excitatory.data();
   p.gap_begin = d.program.gap_begin;
   p.gap_other = d.program.gap_other;
   p.gap_w = d.f_gap_w.data();
@@ -295,21 +298,83 @@ void check_inputs(const engine::CompiledData& d, std::span<const double> values)
 // ---------------------------------------------------------------------------------------
 // Batched rollouts
 
-BatchSolver::BatchSolver(CompiledCircuit circuit, int lanes, Isa isa)
+BatchSolver::BatchSolver(CompiledCircuit circuit, int lanes, Isa isa, LaneCircuits lane_circuits)
     : circuit_(std::move(circuit)),
       isa_(isa),
+      lane_circuits_(lane_circuits),
       lanes_(lanes),
       neurons_(circuit_.size()),
       shift_(lane_shift(isa, circuit_.options().precision)) {
   require_supported(isa);
   if (lanes < 1) throw Error(fmt::format("a batch needs at least one lane, got {}", lanes));
+  if (lane_circuits == LaneCircuits::per_lane && !is_f32(circuit_))
+    throw Error("a batch with a circuit per lane needs float32 circuits (model.precision)");
   const int width = 1 << shift_;
   const auto blocks = (static_cast<std::size_t>(lanes) + static_cast<std::size_t>(width) - 1) >>
                       static_cast<unsigned>(shift_);
   buffers_ = make_buffers(circuit_, blocks * static_cast<std::size_t>(width * neurons_), width);
   state_ = buffers_->state.data();
-  for (std::size_t lane = 0; lane < blocks * static_cast<std::size_t>(width); ++lane)
+  if (lane_circuits == LaneCircuits::per_lane) {
+    const auto layout = engine::lane_layout_f32(engine::compiled_data(circuit_).program_f32, width);
+    buffers_->lane_numbers =
+        engine::AlignedArray<float>(blocks * static_cast<std::size_t>(layout.stride));
+  }
+  for (std::size_t lane = 0; lane < blocks * static_cast<std::size_t>(width); ++lane) {
     reset(static_cast<int>(lane));
+    if (lane_circuits == LaneCircuits::per_lane) set_circuit(static_cast<int>(lane), circuit_);
+  }
+}
+
+namespace {
+
+// What two compiled circuits must share to run in the lanes of one batch; empty when they do.
+std::string structure_difference(const engine::CompiledData& a, const engine::CompiledData& b) {
+  if (a.options.precision != b.options.precision) return "precision";
+  if (a.options.unfolds != b.options.unfolds) return "solver unfolds";
+  if (a.options.gap_junctions != b.options.gap_junctions) return "gap-junction mode";
+  if (a.neurons != b.neurons) return "number of neurons";
+  if (a.clamped != b.clamped) return "clamped neurons";
+  if (a.held != b.held || a.held_value != b.held_value) return "held neurons";
+  if (a.integrated != b.integrated) return "integrated neurons";
+  if (a.chem_begin != b.chem_begin || a.chem_vary != b.chem_vary || a.chem_src != b.chem_src ||
+      a.chem_excitatory != b.chem_excitatory)
+    return "chemical synapses";
+  if (a.gap_begin != b.gap_begin || a.gap_other != b.gap_other) return "gap junctions";
+  return {};
+}
+
+}  // namespace
+
+std::string CompiledCircuit::structure_difference(const CompiledCircuit& other) const {
+  return ncp::structure_difference(*data_, *other.data_);
+}
+
+void BatchSolver::set_circuit(int lane, const CompiledCircuit& circuit) {
+  if (lane_circuits_ != LaneCircuits::per_lane)
+    throw Error("set_circuit: this batch's lanes share one circuit (LaneCircuits::shared)");
+  const auto& d = engine::compiled_data(circuit);
+  const auto difference = circuit_.structure_difference(circuit);
+  if (!difference.empty())
+    throw Error(fmt::format(
+        "set_circuit: the circuit's {} differ from those of the batch's circuit, so it cannot "
+        "run in one of its lanes",
+        difference));
+  const auto& p = d.program_f32;
+  const int width = 1 << shift_;
+  const auto layout = engine::lane_layout_f32(p, width);
+  float* at = buffers_->lane_numbers.data() + static_cast<long>(lane >> shift_) * layout.stride +
+              (lane & (width - 1));
+  const float* field[engine::kFieldsF32] = {p.leak,   p.den0,   p.lin,   p.chem_a,
+                                            p.chem_b, p.chem_w, p.chem_we, p.gap_w};
+  const long m = p.integrated_count;
+  const long count[engine::kFieldsF32] = {m, m, m, p.chem_begin[m], p.chem_begin[m],
+                                          p.chem_begin[m], p.chem_begin[m], p.gap_begin[m]};
+  for (int f = 0; f < engine::kFieldsF32; ++f)
+    for (long i = 0; i < count[f]; ++i) at[layout.offset[f] + i * width] = field[f][i];
+  // The kernel decides the excitatory path by kind; an inhibitory synapse of weight 0, which
+  // its own circuit runs on the excitatory path (we = 0), adds -0: the same value (LaneNumbersF32).
+  for (long k = 0; k < count[engine::kFieldWe]; ++k)
+    if (p.chem_we[k] == 0.0f) at[layout.offset[engine::kFieldWe] + k * width] = -0.0f;
 }
 
 void BatchSolver::reset(int lane) {
@@ -331,6 +396,19 @@ void BatchSolver::advance(int active) {
 
 void BatchSolver::advance_blocks(int blocks) {
   const auto& d = engine::compiled_data(circuit_);
+  if (lane_circuits_ == LaneCircuits::per_lane) {
+    float* scratch = buffers_->scratch_f32.data();
+    const float* numbers = buffers_->lane_numbers.data();
+    switch (isa_) {
+      case Isa::avx512:
+        return engine::advance_f32_lanes_avx512(d.program_f32, numbers, state_, scratch, blocks);
+      case Isa::avx2:
+        return engine::advance_f32_lanes_avx2(d.program_f32, numbers, state_, scratch, blocks);
+      case Isa::scalar:
+        return engine::advance_f32_lanes_scalar(d.program_f32, numbers, state_, scratch, blocks);
+    }
+    return;
+  }
   if (is_f32(circuit_)) {
     float* scratch = buffers_->scratch_f32.data();
     switch (isa_) {
@@ -356,6 +434,16 @@ void BatchSolver::advance_blocks(int blocks) {
 
 void BatchSolver::move_lane(int from, int to) {
   for (int i = 0; i < neurons_; ++i) state_[index(to, i)] = state_[index(from, i)];
+  if (lane_circuits_ != LaneCircuits::per_lane) return;
+  const int width = 1 << shift_;
+  const auto layout = engine::lane_layout_f32(engine::compiled_data(circuit_).program_f32, width);
+  float* numbers = buffers_->lane_numbers.data();
+  const auto column = [&](int lane) {
+    return numbers + static_cast<long>(lane >> shift_) * layout.stride + (lane & (width - 1));
+  };
+  const float* source = column(from);
+  float* target = column(to);
+  for (long i = 0; i < layout.stride; i += width) target[i] = source[i];
 }
 
 void BatchSolver::potentials(int lane, std::span<double> out) const {

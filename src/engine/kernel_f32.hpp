@@ -99,25 +99,60 @@ struct ScratchF32 {
   float* q(int k, int b) const { return q_ + (static_cast<long>(k) * B + b) * L; }
 };
 
-template <class V, int B>
-inline void store_denominators_f32(const ProgramF32& p, const ScratchF32<B, V::lanes>& at,
-                                   int begin, int end) {
+// Where the kernels' numbers come from. SharedNumbersF32: one circuit's, the same in every lane
+// (broadcast). LaneNumbersF32: each lane's own (a batch whose lanes run different circuits of
+// one structure, laid out as lane_layout_f32() says). Both give every lane the numbers its own
+// circuit has, so a lane's operations, and results, are those of its circuit run alone.
+struct SharedNumbersF32 {
+  const float* field[kFieldsF32];
+  explicit SharedNumbersF32(const ProgramF32& p)
+      : field{p.leak, p.den0, p.lin, p.chem_a, p.chem_b, p.chem_w, p.chem_we, p.gap_w} {}
+  template <class V, int B>
+  void get(int f, int i, V (&out)[B]) const {
+    const V x = V::set(field[f][i]);
+    for (int b = 0; b < B; ++b) out[b] = x;
+  }
+  // By value, as the circuit's own batch decides: we = w E is 0 for an excitatory synapse and
+  // for an inhibitory one of weight 0.
+  bool excitatory(const ProgramF32& p, int k) const { return p.chem_we[k] == 0.0f; }
+};
+
+struct LaneNumbersF32 {
+  const float* first;  // the group's first block
+  LaneLayoutF32 layout;
+  template <class V, int B>
+  void get(int f, int i, V (&out)[B]) const {
+    const float* at = first + layout.offset[f] + static_cast<long>(i) * V::lanes;
+    for (int b = 0; b < B; ++b) out[b] = V::load(at + b * layout.stride);
+  }
+  // By kind: an inhibitory synapse of weight 0 has we = -0 in its lane (lane_layout_f32), and
+  // fma(num, q, -0 * common) is num * q exactly, the excitatory path's value.
+  bool excitatory(const ProgramF32& p, int k) const { return p.chem_excitatory[k] != 0; }
+};
+
+template <class V, int B, class N>
+inline void store_denominators_f32(const ProgramF32& p, const N& n,
+                                   const ScratchF32<B, V::lanes>& at, int begin, int end) {
   for (int k = begin; k < end; ++k) {
-    const V a = V::set(p.chem_a[k]), bias = V::set(p.chem_b[k]);
+    V a[B], bias[B];
+    n.template get<V, B>(kFieldA, k, a);
+    n.template get<V, B>(kFieldB, k, bias);
     V t[B];
-    for (int b = 0; b < B; ++b) t[b] = V::fma(a, V::load(at.shadow(p.chem_src[k], b)), bias);
+    for (int b = 0; b < B; ++b) t[b] = V::fma(a[b], V::load(at.shadow(p.chem_src[k], b)), bias[b]);
     denominators_f32<V, B>(t);
     for (int b = 0; b < B; ++b) V::store(at.q(k, b), t[b]);
   }
 }
 
-template <class V, int B>
-inline void add_synapses_f32(const ProgramF32& p, const ScratchF32<B, V::lanes>& at, int begin,
-                             int end, NeuronSums<V> (&s)[B]) {
+template <class V, int B, class N>
+inline void add_synapses_f32(const ProgramF32& p, const N& n, const ScratchF32<B, V::lanes>& at,
+                             int begin, int end, NeuronSums<V> (&s)[B]) {
   for (int k = begin; k < end; ++k) {
-    const V w = V::set(p.chem_w[k]), we = V::set(p.chem_we[k]);
-    const bool excitatory = p.chem_we[k] == 0.0f;
-    for (int b = 0; b < B; ++b) add_synapse(s[b], V::load(at.q(k, b)), w, we, excitatory);
+    V w[B], we[B];
+    n.template get<V, B>(kFieldW, k, w);
+    n.template get<V, B>(kFieldWe, k, we);
+    const bool excitatory = n.excitatory(p, k);
+    for (int b = 0; b < B; ++b) add_synapse(s[b], V::load(at.q(k, b)), w[b], we[b], excitatory);
     if ((k - begin) % kRescaleEveryF32 == kRescaleEveryF32 - 1)
       for (int b = 0; b < B; ++b) rescale(s[b]);
   }
@@ -125,13 +160,14 @@ inline void add_synapses_f32(const ProgramF32& p, const ScratchF32<B, V::lanes>&
 
 // Once per environment step: the sums over the constant-source synapses from (0, 0, 1),
 // scaled so that the common denominator is in [1, 2).
-template <class V, int B>
-inline void store_fixed_sums_f32(const ProgramF32& p, const ScratchF32<B, V::lanes>& at) {
+template <class V, int B, class N>
+inline void store_fixed_sums_f32(const ProgramF32& p, const N& n,
+                                 const ScratchF32<B, V::lanes>& at) {
   for (int j = 0; j < p.integrated_count; ++j) {
-    store_denominators_f32<V, B>(p, at, p.chem_begin[j], p.chem_vary[j]);
+    store_denominators_f32<V, B>(p, n, at, p.chem_begin[j], p.chem_vary[j]);
     NeuronSums<V> s[B];
     for (int b = 0; b < B; ++b) s[b] = {V::set(0.0f), V::set(0.0f), V::set(1.0f)};
-    add_synapses_f32<V, B>(p, at, p.chem_begin[j], p.chem_vary[j], s);
+    add_synapses_f32<V, B>(p, n, at, p.chem_begin[j], p.chem_vary[j], s);
     for (int b = 0; b < B; ++b) {
       rescale(s[b]);
       V::store(at.fixed(j, 0, b), s[b].num);
@@ -142,42 +178,48 @@ inline void store_fixed_sums_f32(const ProgramF32& p, const ScratchF32<B, V::lan
 }
 
 // One solver step of B blocks, in the two phases of step_blocks (kernel_impl.hpp).
-template <class V, int B>
-inline void step_blocks_f32(const ProgramF32& p, double* state, const ScratchF32<B, V::lanes>& at) {
+template <class V, int B, class N>
+inline void step_blocks_f32(const ProgramF32& p, const N& n, double* state,
+                            const ScratchF32<B, V::lanes>& at) {
   constexpr int L = V::lanes;
   const long block = static_cast<long>(p.neurons) * L;
   for (int j = 0; j < p.integrated_count; ++j) {
-    store_denominators_f32<V, B>(p, at, p.chem_vary[j], p.chem_begin[j + 1]);
+    store_denominators_f32<V, B>(p, n, at, p.chem_vary[j], p.chem_begin[j + 1]);
     V r[B];
-    for (int b = 0; b < B; ++b) r[b] = V::set(p.leak[j]);
+    n.template get<V, B>(kFieldLeak, j, r);
     for (int k = p.gap_begin[j]; k < p.gap_begin[j + 1]; ++k) {
-      const V w = V::set(p.gap_w[k]);
-      for (int b = 0; b < B; ++b) r[b] = V::fma(w, V::load(at.shadow(p.gap_other[k], b)), r[b]);
+      V w[B];
+      n.template get<V, B>(kFieldGapW, k, w);
+      for (int b = 0; b < B; ++b)
+        r[b] = V::fma(w[b], V::load(at.shadow(p.gap_other[k], b)), r[b]);
     }
-    const V lin = V::set(p.lin[j]);
+    V lin[B];
+    n.template get<V, B>(kFieldLin, j, lin);
     for (int b = 0; b < B; ++b)
-      V::store(at.rest(j, b), V::fnma(lin, V::load(at.shadow(p.integrated[j], b)), r[b]));
+      V::store(at.rest(j, b), V::fnma(lin[b], V::load(at.shadow(p.integrated[j], b)), r[b]));
   }
   for (int j = 0; j < p.integrated_count; ++j) {
     NeuronSums<V> s[B];
     for (int b = 0; b < B; ++b)
       s[b] = {V::load(at.fixed(j, 0, b)), V::load(at.fixed(j, 1, b)), V::load(at.fixed(j, 2, b))};
-    add_synapses_f32<V, B>(p, at, p.chem_vary[j], p.chem_begin[j + 1], s);
-    const V den0 = V::set(p.den0[j]);
+    add_synapses_f32<V, B>(p, n, at, p.chem_vary[j], p.chem_begin[j + 1], s);
+    V den0[B];
+    n.template get<V, B>(kFieldDen0, j, den0);
     const int self = p.integrated[j];
     for (int b = 0; b < B; ++b) {
       const V v = V::load(at.shadow(self, b));
       const V numerator =
           V::fma(s[b].common, V::load(at.rest(j, b)), V::fnma(v, s[b].den, s[b].num));
-      const V change = numerator / V::fma(den0, s[b].common, s[b].den);
+      const V change = numerator / V::fma(den0[b], s[b].common, s[b].den);
       V::store(at.shadow(self, b),
                V::add_to_double(state + b * block + static_cast<long>(self) * L, change));
     }
   }
 }
 
-template <class V, int B>
-inline void advance_group_f32(const ProgramF32& program, double* state, float* scratch) {
+template <class V, int B, class N>
+inline void advance_group_f32(const ProgramF32& program, const N& n, double* state,
+                              float* scratch) {
   const ProgramF32 p = program;  // a local copy: the stores below cannot alias it
   constexpr int L = V::lanes;
   const long block = static_cast<long>(p.neurons) * L;
@@ -185,15 +227,28 @@ inline void advance_group_f32(const ProgramF32& program, double* state, float* s
   for (int i = 0; i < p.neurons; ++i)
     for (int b = 0; b < B; ++b)
       V::store(at.shadow(i, b), V::load_double(state + b * block + static_cast<long>(i) * L));
-  store_fixed_sums_f32<V, B>(p, at);
-  for (int u = 0; u < p.unfolds; ++u) step_blocks_f32<V, B>(p, state, at);
+  store_fixed_sums_f32<V, B>(p, n, at);
+  for (int u = 0; u < p.unfolds; ++u) step_blocks_f32<V, B>(p, n, state, at);
 }
 
 template <class V>
 inline void advance_f32(const ProgramF32& p, double* state, float* scratch, int blocks) {
   const long block = static_cast<long>(p.neurons) * V::lanes;
+  const SharedNumbersF32 numbers(p);
   in_groups(blocks, [&](auto group, int first) {
-    advance_group_f32<V, decltype(group)::value>(p, state + first * block, scratch);
+    advance_group_f32<V, decltype(group)::value>(p, numbers, state + first * block, scratch);
+  });
+}
+
+// `lane_numbers` as lane_layout_f32(p, V::lanes) lays them out, `blocks` blocks of them.
+template <class V>
+inline void advance_f32_lanes(const ProgramF32& p, const float* lane_numbers, double* state,
+                              float* scratch, int blocks) {
+  const long block = static_cast<long>(p.neurons) * V::lanes;
+  const LaneLayoutF32 layout = lane_layout_f32(p, V::lanes);
+  in_groups(blocks, [&](auto group, int first) {
+    const LaneNumbersF32 numbers{lane_numbers + first * layout.stride, layout};
+    advance_group_f32<V, decltype(group)::value>(p, numbers, state + first * block, scratch);
   });
 }
 

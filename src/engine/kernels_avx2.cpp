@@ -96,6 +96,11 @@ void advance_f32_avx2(const ProgramF32& program, double* state, float* scratch, 
   advance_f32<V256F>(program, state, scratch, blocks);
 }
 
+void advance_f32_lanes_avx2(const ProgramF32& program, const float* lane_numbers, double* state,
+                              float* scratch, int blocks) {
+  advance_f32_lanes<V256F>(program, lane_numbers, state, scratch, blocks);
+}
+
 void advance_f32_lane_fma(const ProgramF32& program, double* state, float* scratch, int blocks) {
   advance_f32<ScalarF32>(program, state, scratch, blocks);
 }

@@ -108,6 +108,11 @@ void advance_f32_avx512(const ProgramF32& program, double* state, float* scratch
   advance_f32<V512F>(program, state, scratch, blocks);
 }
 
+void advance_f32_lanes_avx512(const ProgramF32& program, const float* lane_numbers, double* state,
+                              float* scratch, int blocks) {
+  advance_f32_lanes<V512F>(program, lane_numbers, state, scratch, blocks);
+}
+
 void advance_avx512(const Program& program, double* state, double* scratch, int blocks) {
   advance<V512>(program, state, scratch, blocks);
 }

@@ -12,6 +12,11 @@ void advance_f32_scalar(const ProgramF32& program, double* state, float* scratch
   advance_f32<ScalarF32>(program, state, scratch, blocks);
 }
 
+void advance_f32_lanes_scalar(const ProgramF32& program, const float* lane_numbers, double* state,
+                              float* scratch, int blocks) {
+  advance_f32_lanes<ScalarF32>(program, lane_numbers, state, scratch, blocks);
+}
+
 float engine_exp2_f32(float t) {
   return exp2_f32(ScalarF32::set(t)).x;
 }

@@ -58,10 +58,35 @@ struct ProgramF32 {
   const float* chem_b = nullptr;
   const float* chem_w = nullptr;
   const float* chem_we = nullptr;
+  const unsigned char* chem_excitatory = nullptr;  // 1: an excitatory synapse (by kind)
   const int* gap_begin = nullptr;
   const int* gap_other = nullptr;
   const float* gap_w = nullptr;
 };
+
+// The numbers of a float32 circuit, one array each (ProgramF32's names).
+enum FieldF32 { kFieldLeak, kFieldDen0, kFieldLin, kFieldA, kFieldB, kFieldW, kFieldWe, kFieldGapW };
+inline constexpr int kFieldsF32 = 8;
+
+// A batch whose lanes run different circuits of one structure keeps every number per lane:
+// per block of L lanes, each field's entries one after the other, each entry L floats (lane
+// fastest); `offset` in floats from the block's start, `stride` floats per block.
+struct LaneLayoutF32 {
+  long offset[kFieldsF32];
+  long stride;
+};
+inline LaneLayoutF32 lane_layout_f32(const ProgramF32& p, int lanes) {
+  const long m = p.integrated_count, chemical = p.chem_begin[m], gaps = p.gap_begin[m];
+  const long count[kFieldsF32] = {m, m, m, chemical, chemical, chemical, chemical, gaps};
+  LaneLayoutF32 layout{};
+  long at = 0;
+  for (int f = 0; f < kFieldsF32; ++f) {
+    layout.offset[f] = at;
+    at += count[f] * lanes;
+  }
+  layout.stride = at;
+  return layout;
+}
 
 // The AVX-512 single-rollout kernels' view: one vector lane per integrated neuron (at most 8
 // for float64, 16 for float32), the potentials of at most 16 (float64) or 32 (float32) neurons
@@ -121,6 +146,7 @@ struct CompiledData {
   Program program;
 
   std::vector<float> f_leak, f_den0, f_lin, f_a, f_b, f_w, f_we, f_gap_w;
+  std::vector<unsigned char> chem_excitatory;
   ProgramF32 program_f32;
 
   RegisterTables<double, std::int64_t> registers;
@@ -162,6 +188,14 @@ void advance_f32_scalar(const ProgramF32& program, double* state, float* scratch
 void advance_f32_avx2(const ProgramF32& program, double* state, float* scratch, int blocks);
 void advance_f32_avx512(const ProgramF32& program, double* state, float* scratch, int blocks);
 void advance_f32_lane_fma(const ProgramF32& program, double* state, float* scratch, int blocks);
+// The same with every number per lane (`lane_numbers`: `blocks` blocks as lane_layout_f32 lays
+// them out, program's own numbers unused).
+void advance_f32_lanes_scalar(const ProgramF32& program, const float* lane_numbers, double* state,
+                              float* scratch, int blocks);
+void advance_f32_lanes_avx2(const ProgramF32& program, const float* lane_numbers, double* state,
+                            float* scratch, int blocks);
+void advance_f32_lanes_avx512(const ProgramF32& program, const float* lane_numbers, double* state,
+                              float* scratch, int blocks);
 
 // The engine's 2^t in scalar form: the same operations every kernel lane performs.
 double engine_exp2(double t);

@@ -228,146 +228,239 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
   }
 }
 
-// One worker of episodes(): a batch of SIMD lanes, each running one episode. Episodes are
-// taken from a queue shared with the other workers; a lane whose episode ends takes the next
-// one, or, when the queue is empty, the last running lane moves into it so that the running
-// lanes stay packed and finished ones cost nothing. Every episode's result depends only on
-// its seed, so the split between workers does not matter.
+// One policy's episodes in a batch: what runs them, their seeds, results and bound.
+struct BatchShare {
+  const Task* task;
+  EnvironmentPool* pool;
+  const Interface* interface;
+  const CompiledCircuit* compiled;
+  std::span<const std::uint64_t> seeds;
+  std::span<EpisodeResult> results;
+  RejectionBound bound;
+};
+
+// The episodes a worker takes, in order: (share, episode) pairs behind one atomic counter,
+// which workers of one share's episodes have in common.
+class EpisodeQueue {
+ public:
+  explicit EpisodeQueue(std::span<const BatchShare> shares) {
+    for (const auto& share : shares) {
+      first_.push_back(total_);
+      total_ += share.seeds.size();
+    }
+  }
+  // The next (share, episode), or false when none is left.
+  bool pop(std::size_t& share, std::size_t& episode) {
+    const std::size_t i = next_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= total_) return false;
+    share = static_cast<std::size_t>(std::upper_bound(first_.begin(), first_.end(), i) -
+                                     first_.begin()) -
+            1;
+    episode = i - first_[share];
+    return true;
+  }
+  std::size_t size() const { return total_; }
+
+ private:
+  std::vector<std::size_t> first_;  // of each share
+  std::size_t total_ = 0;
+  std::atomic<std::size_t> next_{0};
+};
+
+// One worker of episodes(): a batch of SIMD lanes, each running one episode of one of the
+// shares (policies of one structure: with several, each lane holds its policy's circuit,
+// LaneCircuits::per_lane). Episodes are taken from a queue, possibly shared with other
+// workers; a lane whose episode ends takes the next one, or, when the queue is empty, the last
+// running lane moves into it so that the running lanes stay packed and finished ones cost
+// nothing. Every episode's result depends only on its policy and seed, so neither the split
+// between workers nor the lane it ran in matters.
 class BatchWorker {
  public:
-  BatchWorker(const Task& task, EnvironmentPool& pool, const Interface& interface,
-              const CompiledCircuit& compiled, Isa isa, int lanes)
-      : task_(task),
-        rules_(task),
-        pool_(pool),
-        interface_(interface),
-        batch_(compiled, lanes, isa),
+  BatchWorker(std::span<const BatchShare> shares, Isa isa, int lanes)
+      : shares_(shares),
+        batch_(*shares.front().compiled, lanes, isa,
+               shares.size() > 1 ? LaneCircuits::per_lane : LaneCircuits::shared),
         lanes_(static_cast<std::size_t>(lanes)),
-        clamp_(interface.clamped_neurons().size()),
-        potentials_(static_cast<std::size_t>(compiled.size())) {}
+        circuit_of_(static_cast<std::size_t>(lanes), kNoCircuit),
+        ended_(shares.size()),
+        clamp_(shares.front().interface->clamped_neurons().size()),
+        potentials_(static_cast<std::size_t>(shares.front().compiled->size())) {
+    for (const auto& share : shares) rules_.emplace_back(*share.task);
+  }
   ~BatchWorker() {
-    for (auto& lane : lanes_) pool_.release(std::move(lane.env));
+    for (auto& lane : lanes_)
+      if (lane.env) lane.pool->release(std::move(lane.env));
   }
   BatchWorker(const BatchWorker&) = delete;
   BatchWorker& operator=(const BatchWorker&) = delete;
 
-  // With `stop_early` every episode must start at once (quota >= seeds.size()), so that the
-  // lanes stay in step and the stop is the one apply_rejection_bound() finds. Without it the
-  // episodes only keep what apply_rejection_bound() needs to find it afterwards.
-  void run(std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
-           std::span<EpisodeResult> results, int quota, const RejectionBound& bound,
-           bool stop_early) {
-    while (active_ < quota && start(active_, seeds, next, results)) ++active_;
-    std::vector<double> ended;  // training returns of the episodes ended so far
+  // Runs episodes from `queue`, at most `quota` at a time. With `stop_early` (every episode of
+  // every share starts at once) a share's running episodes stop once the ones that ended, or
+  // fell below its bound, prove its rejection.
+  void run(EpisodeQueue& queue, int quota, bool stop_early) {
+    while (active_ < quota && start(active_, queue)) ++active_;
     while (active_ > 0) {
       for (int lane = 0; lane < active_; ++lane) {
-        interface_.encode(lanes_[lane].observation, clamp_);
+        shares_[lanes_[lane].share].interface->encode(lanes_[lane].observation, clamp_);
         batch_.set_inputs(lane, clamp_);
       }
       batch_.advance(active_);
-      bool news = false;  // an episode ended or fell below the bound at this step
+      std::vector<std::size_t> news;  // shares of which an episode ended or fell at this step
       for (int lane = 0; lane < active_;) {
-        const int fell_before = lanes_[lane].result.fell_below_at;
-        const bool done = finish_step(lane, bound);
-        news = news || done || lanes_[lane].result.fell_below_at != fell_before;
+        Lane& l = lanes_[lane];
+        const int fell_before = l.result.fell_below_at;
+        const bool done = finish_step(lane);
+        if (done || l.result.fell_below_at != fell_before) news.push_back(l.share);
         if (!done) {
           ++lane;
           continue;
         }
-        results[lanes_[lane].index] = lanes_[lane].result;
-        ended.push_back(lanes_[lane].result.training_return);
-        if (start(lane, seeds, next, results)) {
+        shares_[l.share].results[l.index] = l.result;
+        ended_[l.share].push_back(l.result.training_return);
+        if (start(lane, queue)) {
           ++lane;
           continue;
         }
-        // Close the gap with the last running lane (already advanced, not yet stepped).
-        --active_;
-        if (lane != active_) {
-          batch_.move_lane(active_, lane);
-          std::swap(lanes_[lane], lanes_[active_]);
-        }
+        remove(lane);
       }
-      if (stop_early && news && proves_rejection(known(ended), bound)) abandon(results);
+      if (!stop_early) continue;
+      for (const std::size_t share : news)
+        if (proves_rejection(known(share), shares_[share].bound)) abandon(share);
     }
   }
 
  private:
   struct Lane {
     std::unique_ptr<Environment> env;
-    std::size_t index = 0;  // into seeds and results
+    EnvironmentPool* pool = nullptr;  // env's
+    std::size_t share = 0;
+    std::size_t index = 0;  // into the share's seeds and results
     std::uint64_t seed = 0;
     bool warming_up = false;
     EpisodeResult result;
     std::vector<double> observation, action;
   };
 
-  // The ended returns and the running returns at which running lanes fell below the bound.
-  std::vector<double> known(std::vector<double> values) const {
+  // The returns that bound the share's estimate from above: of its ended episodes, and of its
+  // running ones that fell below its bound.
+  std::vector<double> known(std::size_t share) const {
+    std::vector<double> values = ended_[share];
     for (int lane = 0; lane < active_; ++lane)
-      if (lanes_[lane].result.fell_below_at > 0)
+      if (lanes_[lane].share == share && lanes_[lane].result.fell_below_at > 0)
         values.push_back(lanes_[lane].result.return_when_fell);
     return values;
   }
 
-  void abandon(std::span<EpisodeResult> results) {
-    for (int lane = 0; lane < active_; ++lane) {
-      results[lanes_[lane].index] = lanes_[lane].result;
-      results[lanes_[lane].index].abandoned = true;
+  void abandon(std::size_t share) {
+    for (int lane = 0; lane < active_;) {
+      Lane& l = lanes_[lane];
+      if (l.share != share) {
+        ++lane;
+        continue;
+      }
+      shares_[share].results[l.index] = l.result;
+      shares_[share].results[l.index].abandoned = true;
+      remove(lane);
     }
-    active_ = 0;
+  }
+
+  // The last running lane takes the place of `lane`, whose episode is over.
+  void remove(int lane) {
+    --active_;
+    if (lane == active_) return;
+    batch_.move_lane(active_, lane);
+    std::swap(lanes_[lane], lanes_[active_]);
+    // The moved circuit is in both lanes now.
+    circuit_of_[static_cast<std::size_t>(lane)] = circuit_of_[static_cast<std::size_t>(active_)];
   }
 
   // Starts the next queued episode in `lane`; false when the queue is empty.
-  bool start(int lane, std::span<const std::uint64_t> seeds, std::atomic<std::size_t>& next,
-             std::span<EpisodeResult> results) {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= seeds.size()) return false;
-      if (task_.horizon <= 0) {  // nothing to run, as in the single-episode loop
-        results[i] = EpisodeResult{};
+  bool start(int lane, EpisodeQueue& queue) {
+    std::size_t share = 0, i = 0;
+    while (queue.pop(share, i)) {
+      const BatchShare& s = shares_[share];
+      if (s.task->horizon <= 0) {  // nothing to run, as in the single-episode loop
+        s.results[i] = EpisodeResult{};
         continue;
       }
       Lane& l = lanes_[lane];
-      if (!l.env) l.env = pool_.acquire();  // kept for the lane's next episode
+      if (l.env && l.pool != s.pool) l.pool->release(std::move(l.env));
+      if (!l.env) {  // kept for the lane's next episode
+        l.env = s.pool->acquire();
+        l.pool = s.pool;
+      }
+      use_circuit(lane, share);
+      l.share = share;
       l.index = i;
-      l.warming_up = task_.warmup_step;
+      l.warming_up = s.task->warmup_step;
       l.result = EpisodeResult{};
       l.observation.assign(static_cast<std::size_t>(l.env->observation_size()), 0.0);
       l.action.assign(static_cast<std::size_t>(l.env->action_size()), 0.0);
-      l.env->reset(seeds[i], l.observation);
-      l.seed = seeds[i];
+      l.env->reset(s.seeds[i], l.observation);
+      l.seed = s.seeds[i];
       require_finite(l.observation, "observation", *l.env, l.seed, 0);
       batch_.reset(lane);
       return true;
     }
+    return false;
+  }
+
+  void use_circuit(int lane, std::size_t share) {
+    if (batch_.lane_circuits() != LaneCircuits::per_lane) return;
+    auto& current = circuit_of_[static_cast<std::size_t>(lane)];
+    if (current == share) return;
+    batch_.set_circuit(lane, *shares_[share].compiled);
+    current = share;
   }
 
   // Reads the lane's action and steps its environment; true when its episode has ended.
-  bool finish_step(int lane, const RejectionBound& bound) {
+  bool finish_step(int lane) {
     Lane& l = lanes_[lane];
-    for (const int neuron : interface_.motor_neurons())  // all that decode() reads
+    const BatchShare& s = shares_[l.share];
+    for (const int neuron : s.interface->motor_neurons())  // all that decode() reads
       potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
-    interface_.decode(potentials_, l.action);
+    s.interface->decode(potentials_, l.action);
     if (l.warming_up) {  // the discarded policy step on the first observation
       l.warming_up = false;
       return false;
     }
-    rules_.check_action(l.action, *l.env, l.seed, l.result);
+    const EpisodeRules& rules = rules_[l.share];
+    rules.check_action(l.action, *l.env, l.seed, l.result);
     const auto outcome = l.env->step(l.action, l.observation);
-    rules_.book(outcome, l.observation, *l.env, l.seed, l.result);
-    track_fall(l.result, bound);
-    return rules_.ended(outcome, l.result);
+    rules.book(outcome, l.observation, *l.env, l.seed, l.result);
+    track_fall(l.result, s.bound);
+    return rules.ended(outcome, l.result);
   }
 
-  const Task& task_;
-  const EpisodeRules rules_;
-  EnvironmentPool& pool_;
-  const Interface& interface_;
+  static constexpr std::size_t kNoCircuit = static_cast<std::size_t>(-1);
+  std::span<const BatchShare> shares_;
+  std::vector<EpisodeRules> rules_;
   BatchSolver batch_;
   std::vector<Lane> lanes_;
+  std::vector<std::size_t> circuit_of_;  // the share whose circuit each lane holds (per-lane)
+  std::vector<std::vector<double>> ended_;  // per share: training returns of its ended episodes
   std::vector<double> clamp_, potentials_;
   int active_ = 0;
 };
+
+// body(i) for every i in [0, count), in parallel when count > 1. Isolated: while waiting for
+// the others this thread must not pick up unrelated tasks (another agent's whole run, when
+// called from the trainer's parallel loop).
+template <class Body>
+void in_parallel(std::size_t count, Body&& body) {
+  if (count == 1) {
+    body(std::size_t{0});
+    return;
+  }
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, count, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) body(i);
+        },
+        tbb::simple_partitioner());
+  });
+}
 
 }  // namespace
 
@@ -437,28 +530,78 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   const std::size_t workers = std::min(blocks, static_cast<std::size_t>(threads));
   const std::size_t quota = (seeds.size() + workers - 1) / workers;
   const int lanes = static_cast<int>((quota + width - 1) / width * width);
-  std::atomic<std::size_t> next{0};
+  const BatchShare share{&task_, pool_.get(), interface_.get(), compiled_.get(), seeds, results,
+                         bound};
+  EpisodeQueue queue({&share, 1});
   // Several batches, or a batch that queues episodes, would stop at steps that depend on the
   // threads; they run everything and apply_rejection_bound() cuts the result instead.
   const bool one_batch = workers == 1 && quota >= seeds.size();
-  const auto work = [&] {
-    BatchWorker worker(task_, *pool_, *interface_, *compiled_, isa, lanes);
-    worker.run(seeds, next, results, static_cast<int>(quota), bound, one_batch);
-  };
-  if (workers == 1) {
-    work();
-  } else {
-    // Isolated: while waiting for its workers this thread must not pick up unrelated tasks
-    // (another agent's whole run, when called from the trainer's parallel loop).
-    tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(
-          tbb::blocked_range<std::size_t>(0, workers, 1),
-          [&](const tbb::blocked_range<std::size_t>& range) {
-            for (std::size_t w = range.begin(); w != range.end(); ++w) work();
-          },
-          tbb::simple_partitioner());
-    });
+  in_parallel(workers, [&](std::size_t) {
+    BatchWorker worker({&share, 1}, isa, lanes);
+    worker.run(queue, static_cast<int>(quota), one_batch);
+  });
+  return results;
+}
+
+namespace {
+
+// At most this many lanes per worker of episodes_together(): every lane holds an environment
+// (a MuJoCo one about 3 MB).
+constexpr std::size_t kMaxLanesTogether = 128;
+
+}  // namespace
+
+std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const EpisodeRequest> requests,
+                                                          Isa isa, int max_workers) {
+  std::vector<std::vector<EpisodeResult>> results(requests.size());
+  for (std::size_t r = 0; r < requests.size(); ++r) results[r].resize(requests[r].seeds.size());
+  if (requests.empty()) return results;
+  const int threads =
+      max_workers > 0 ? std::min(max_workers, available_threads()) : available_threads();
+  const Evaluator& first = *requests.front().evaluator;
+  bool together = !first.network_ && first.task_.solver.precision == Precision::float32;
+  for (const auto& r : requests)
+    together = together && !r.evaluator->network_ &&
+               r.evaluator->compiled_->structure_difference(*first.compiled_).empty();
+  if (!together) {
+    const auto run = [&](std::size_t r) {
+      results[r] = requests[r].evaluator->episodes(requests[r].seeds, isa, 1, requests[r].bound);
+    };
+    if (threads == 1)
+      for (std::size_t r = 0; r < requests.size(); ++r) run(r);
+    else
+      in_parallel(requests.size(), run);
+    return results;
   }
+  std::vector<BatchShare> shares;
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < requests.size(); ++r) {
+    const Evaluator& e = *requests[r].evaluator;
+    shares.push_back({&e.task_, e.pool_.get(), e.interface_.get(), e.compiled_.get(),
+                      requests[r].seeds, results[r], requests[r].bound});
+    total += requests[r].seeds.size();
+  }
+  // Each worker takes whole requests, consecutive ones with about equal numbers of episodes,
+  // so that a request's episodes run side by side in one batch and may stop early.
+  const std::size_t workers = std::min(shares.size(), static_cast<std::size_t>(threads));
+  std::vector<std::size_t> begin{0};
+  std::size_t counted = 0;
+  for (std::size_t r = 0; r < shares.size(); ++r) {
+    counted += shares[r].seeds.size();
+    if (begin.size() < workers && counted * workers >= total * begin.size() &&
+        r + 1 < shares.size())
+      begin.push_back(r + 1);
+  }
+  begin.push_back(shares.size());
+  const std::size_t width = static_cast<std::size_t>(block_lanes(isa, Precision::float32));
+  in_parallel(begin.size() - 1, [&](std::size_t w) {
+    const std::span<const BatchShare> mine(shares.data() + begin[w], begin[w + 1] - begin[w]);
+    EpisodeQueue queue(mine);
+    if (queue.size() == 0) return;
+    const std::size_t quota = std::min(queue.size(), kMaxLanesTogether);
+    BatchWorker worker(mine, isa, static_cast<int>((quota + width - 1) / width * width));
+    worker.run(queue, static_cast<int>(quota), quota == queue.size());
+  });
   return results;
 }
 

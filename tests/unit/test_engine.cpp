@@ -340,6 +340,97 @@ TEST(Engine, PartialBatchesAndMovedLanes) {
   }
 }
 
+// `circuit` with every parameter drawn anew within its bounds (seed `seed`), and with
+// `zero_inhibitory` the first inhibitory synapse's weight exactly 0 (its own batch runs it on
+// the excitatory path, we = 0; a per-lane batch decides by kind).
+Circuit redrawn(const Circuit& circuit, std::uint64_t seed, bool zero_inhibitory = false) {
+  ncp::Random random(seed);
+  const auto layout = circuit.parameter_layout();
+  std::vector<double> theta;
+  for (const auto& p : layout) theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
+  Circuit c = circuit;
+  c.set_parameters(theta);
+  if (zero_inhibitory) {
+    for (std::size_t i = 0; i < layout.size(); ++i) {
+      const auto& p = layout[i];
+      if (p.kind != ncp::ParameterKind::weight) continue;
+      if (circuit.synapses()[static_cast<std::size_t>(p.synapse)].kind !=
+          ncp::SynapseKind::inhibitory)
+        continue;
+      theta[i] = 0;
+      break;
+    }
+    c.set_parameters(theta);
+  }
+  return c;
+}
+
+TEST(Engine, LanesOfDifferentCircuitsGiveEachCircuitsOwnResults) {
+  const Circuit base = reference_circuit("tw_pure.bnn");
+  std::vector<ncp::CompiledCircuit> variants;
+  for (std::uint64_t v = 0; v < 5; ++v)
+    variants.emplace_back(redrawn(base, 100 + v, v == 2), kTwSensory);
+  constexpr int kLanes = 37;  // three 16-lane blocks, the last partial
+  for (const ncp::Isa isa : ncp::supported_isas()) {
+    SCOPED_TRACE(std::string(ncp::to_string(isa)));
+    ncp::BatchSolver batch(variants[0], kLanes, isa, ncp::LaneCircuits::per_lane);
+    std::vector<ncp::RealtimeSolver> alone;
+    std::vector<ncp::BatchSolver> shared;  // each lane's circuit in a batch of its own
+    for (int lane = 0; lane < kLanes; ++lane) {
+      const auto& circuit = variants[static_cast<std::size_t>(lane) % variants.size()];
+      batch.set_circuit(lane, circuit);
+      batch.reset(lane);
+      alone.emplace_back(circuit, isa);
+      shared.emplace_back(circuit, 1, isa);
+    }
+    const auto step = [&](int active, int t, const std::vector<int>& rollout_of_lane) {
+      for (int lane = 0; lane < active; ++lane) {
+        const auto in = inputs(4, rollout_of_lane[lane], t);
+        batch.set_inputs(lane, in);
+        alone[rollout_of_lane[lane]].advance(in);
+        shared[rollout_of_lane[lane]].set_inputs(0, in);
+        shared[rollout_of_lane[lane]].advance(1);
+      }
+      batch.advance(active);
+    };
+    std::vector<int> rollout_of_lane(kLanes);
+    for (int lane = 0; lane < kLanes; ++lane) rollout_of_lane[lane] = lane;
+    for (int t = 0; t < 150; ++t) step(kLanes, t, rollout_of_lane);
+    // The last lane, of another circuit than lane 3's, takes lane 3's place; 4 lanes go on.
+    batch.move_lane(kLanes - 1, 3);
+    rollout_of_lane[3] = kLanes - 1;
+    for (int t = 150; t < 300; ++t) step(4, t, rollout_of_lane);
+    for (int lane = 0; lane < 4; ++lane) {
+      const int r = rollout_of_lane[lane];
+      for (int i = 0; i < base.size(); ++i) {
+        ASSERT_EQ(batch.potential(lane, i), alone[r].potentials()[i]) << "lane " << lane;
+        ASSERT_EQ(batch.potential(lane, i), shared[r].potential(0, i)) << "lane " << lane;
+      }
+    }
+  }
+}
+
+TEST(Engine, LanesOfDifferentCircuitsMustShareTheStructure) {
+  const Circuit base = reference_circuit("tw_pure.bnn");
+  const ncp::CompiledCircuit compiled(base, kTwSensory);
+  ncp::BatchSolver batch(compiled, 16, ncp::best_isa(), ncp::LaneCircuits::per_lane);
+  const ncp::CompiledCircuit other(random_circuit(5, 11, 4, 28), kTwSensory);
+  EXPECT_NE(ncp::test::error_of([&] { batch.set_circuit(0, other); }).find("cannot run in one of its lanes"),
+            std::string::npos);
+  const ncp::CompiledCircuit fewer_inputs(base, {0, 1, 6});
+  EXPECT_NE(
+      ncp::test::error_of([&] { batch.set_circuit(0, fewer_inputs); }).find("clamped neurons"),
+      std::string::npos);
+  ncp::BatchSolver one_circuit(compiled, 16);
+  EXPECT_NE(ncp::test::error_of([&] { one_circuit.set_circuit(0, compiled); }).find("share"),
+            std::string::npos);
+  const ncp::CompiledCircuit doubles(base, kTwSensory, with_precision(ncp::Precision::float64));
+  EXPECT_NE(ncp::test::error_of([&] {
+              ncp::BatchSolver(doubles, 16, ncp::best_isa(), ncp::LaneCircuits::per_lane);
+            }).find("float32"),
+            std::string::npos);
+}
+
 TEST(Engine, RejectsBadInput) {
   const Circuit circuit = reference_circuit("tw_pure.bnn");
   EXPECT_THROW(ncp::CompiledCircuit(circuit, {0, 11}), ncp::Error);
