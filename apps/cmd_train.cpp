@@ -31,6 +31,7 @@ struct TrainCliOptions {
   bool resume = false;
   std::string method;  // empty: the task's (search.method; default "restarts")
   std::string policy;  // empty or "circuit": the circuit; else a network (parse_network_spec)
+  std::string lane_sharing = "auto";
 };
 
 // What to train: the task's circuit (or --circuit's, which may be a network file), or a fresh
@@ -220,6 +221,9 @@ int train_command(TrainCliOptions& o, const Session* session) {
   options.seed = o.seed;
   options.out_dir = o.out;
   options.resume = o.resume;
+  options.lane_sharing = o.lane_sharing == "on"    ? LaneSharing::always
+                         : o.lane_sharing == "off" ? LaneSharing::never
+                                                   : LaneSharing::automatic;
   const int agents = o.agents > 0 ? o.agents : task.search.agents;
 #if defined(NCP_WITH_MPI)
   // Under MPI a stop must not be seen by one process sooner than by another (their agents
@@ -310,6 +314,12 @@ void add_train_command(CLI::App& app, Action& action) {
                       "What to train: circuit (the default: the task's circuit, or --circuit's), "
                       "or a baseline network: mlp:H[,H...] (tanh hidden layers, linear output), "
                       "mlp (linear), lstm:H (docs/training.md, \"Baseline networks\")");
+  command
+      ->add_option("--lane-sharing", options->lane_sharing,
+                   "Whether the agents' rollouts share SIMD blocks: auto (the default: when an "
+                   "estimate's rollouts fill at most half a block, as parking's one), on, off; "
+                   "the results are the same (docs/performance.md)")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   command->footer(
 #if defined(NCP_WITH_MPI)
       "Distributed: mpirun -n R ncp train ... spreads the rollouts over R processes (machines) "

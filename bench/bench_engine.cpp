@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,46 @@ void batched(benchmark::State& state) {
 }
 BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}})->ComputeStatistics("min", min_of);
 
+// The TW circuit with parameters drawn within their bounds (seed `seed`): another agent's.
+ncp::Circuit redrawn_tw(std::uint64_t seed) {
+  ncp::Random random(seed);
+  std::vector<double> theta;
+  for (const auto& p : tw().parameter_layout())
+    theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
+  ncp::Circuit c = tw();
+  c.set_parameters(theta);
+  return c;
+}
+
+// As batched, float32, each lane with its own circuit (LaneCircuits::per_lane).
+void batched_per_lane(benchmark::State& state) {
+  const auto isa = static_cast<ncp::Isa>(state.range(0));
+  const int lanes = static_cast<int>(state.range(1));
+  const auto isas = ncp::supported_isas();
+  if (std::find(isas.begin(), isas.end(), isa) == isas.end()) {
+    state.SkipWithError("the CPU lacks this instruction set");
+    return;
+  }
+  const ncp::CompiledCircuit compiled(tw(), kTwSensory);
+  ncp::BatchSolver batch(compiled, lanes, isa, ncp::LaneCircuits::per_lane);
+  for (int lane = 0; lane < lanes; ++lane)
+    batch.set_circuit(lane, ncp::CompiledCircuit(redrawn_tw(static_cast<std::uint64_t>(lane)),
+                                                 kTwSensory));
+  const auto in = input_walk(4 * kInputSteps);
+  std::size_t t = 0;
+  for (auto _ : state) {
+    const auto values = std::span(in).subspan(4 * (t++ % kInputSteps), 4);
+    for (int lane = 0; lane < lanes; ++lane) batch.set_inputs(lane, values);
+    batch.advance(lanes);
+    benchmark::DoNotOptimize(batch.potential(0, 9));
+  }
+  state.SetItemsProcessed(state.iterations() * lanes);
+  state.SetLabel(std::string(ncp::to_string(isa)));
+}
+BENCHMARK(batched_per_lane)
+    ->ArgsProduct({{0, 1, 2}, {20, 32, 40, 80, 120}})
+    ->ComputeStatistics("min", min_of);
+
 void single(benchmark::State& state) {
   const auto isa = static_cast<ncp::Isa>(state.range(0));
   const auto isas = ncp::supported_isas();
@@ -112,6 +153,36 @@ void estimate(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(estimate)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", min_of);
+
+// The estimates of `agents` agents (20 rollouts of mountaincar-gym each, each agent its own
+// circuit) in one episodes_together() call on one thread. Items = environment steps.
+void estimates_together(benchmark::State& state) {
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const auto task = ncp::load_task("mountaincar-gym");
+  const auto agents = static_cast<std::size_t>(state.range(0));
+  std::vector<std::unique_ptr<ncp::Evaluator>> evaluators;
+  for (std::size_t a = 0; a < agents; ++a)
+    evaluators.push_back(std::make_unique<ncp::Evaluator>(task, redrawn_tw(a)));
+  const auto isa = ncp::best_isa();
+  std::uint64_t seed = 0;
+  long steps = 0;
+  for (auto _ : state) {
+    std::vector<std::vector<std::uint64_t>> seeds;
+    for (std::size_t a = 0; a < agents; ++a) seeds.push_back(ncp::episode_seeds(seed++, 20));
+    std::vector<ncp::EpisodeRequest> requests;
+    for (std::size_t a = 0; a < agents; ++a) requests.push_back({evaluators[a].get(), seeds[a]});
+    for (const auto& results : ncp::episodes_together(requests, isa, 1))
+      for (const auto& r : results) steps += r.steps;
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(estimates_together)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(6)
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of);
 
 }  // namespace
 

@@ -119,6 +119,7 @@ class Evaluator {
 
   friend std::vector<std::vector<EpisodeResult>> episodes_together(
       std::span<const EpisodeRequest> requests, Isa isa, int max_workers);
+  friend class EpisodeServer;
 
   Task task_;  // a copy: an evaluator may outlive the Task it was made from
   std::shared_ptr<EnvironmentPool> pool_;
@@ -137,15 +138,40 @@ struct EpisodeRequest {
 };
 // The episodes of several policies, results[r] those of requests[r] in seed order. Raw, as
 // Evaluator::episodes() gives them: after apply_rejection_bound() each request's are exactly
-// what requests[r].evaluator->episodes(seeds, isa, 1, bound) gives (and before it too when
-// a worker's episodes all fit its lanes, at most 128, so that they start at once and stop
-// early in the engine; more are queued and run to their ends). When every policy is a float32 circuit of one structure (the
+// what requests[r].evaluator->episodes(seeds, isa, 1, bound) gives, and before it too for a
+// request of at most 128 episodes: its episodes start at once in one batch and stop early in
+// the engine (a larger one's are queued and run to their ends). When every policy is a float32 circuit of one structure (the
 // agents of an ensemble, the candidates of a population: BatchSolver's LaneCircuits::per_lane)
 // their episodes share SIMD blocks, so 20 rollouts each of several circuits fill the blocks
 // that one circuit's 20 would leave partly empty; otherwise each runs on its own. Spread over
-// at most `max_workers` threads (0: as many as there are), each taking whole requests.
+// batches of whole requests, on at most `max_workers` threads (0: as many as there are).
 std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const EpisodeRequest> requests,
                                                           Isa isa, int max_workers = 0);
+
+// Serves the episodes of requests made from many threads at once (the agents of an ensemble,
+// each on a thread of its own) with `workers` threads of its own, each stepping one batch of
+// SIMD lanes: a request joins a batch with room for all its episodes at the batch's next
+// step, whatever else runs there, and its caller has its results as soon as its own episodes
+// are over (continuous batching). Results are raw, as Evaluator::episodes(seeds, isa, 1,
+// bound) gives them: each request's episodes start at once and stop early as there. Requests
+// that cannot share lanes with the first one served (another structure, float64, a network)
+// or have more than 128 episodes run on the caller's thread. An error in a batch (a non-finite
+// observation, a positive reward where none may be) is thrown to every caller whose episodes
+// were in it.
+class EpisodeServer {
+ public:
+  explicit EpisodeServer(int workers, Isa isa);
+  ~EpisodeServer();
+  EpisodeServer(const EpisodeServer&) = delete;
+  EpisodeServer& operator=(const EpisodeServer&) = delete;
+  // `seconds`: set to the part of the workers' time this request's lanes took.
+  std::vector<EpisodeResult> run(const EpisodeRequest& request, double* seconds = nullptr);
+
+ private:
+  struct Job;
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // Threads the current TBB arena and global limit allow (at least 1): what episodes() spreads over.
 int available_threads();

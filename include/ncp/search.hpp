@@ -41,6 +41,8 @@ using AgentScheduler = std::function<void(int agents, const std::function<void(i
 using CheckpointSource =
     std::function<std::optional<std::string>(int agent, const std::filesystem::path& file)>;
 
+enum class LaneSharing { automatic, always, never };
+
 struct TrainOptions {
   int agents = 0;       // 0: the task's
   int iterations = -1;  // -1: the task's
@@ -53,6 +55,11 @@ struct TrainOptions {
   bool write_outputs = true;                // false on all but one process of a distributed run
   AgentScheduler schedule_agents;           // empty: a parallel_for over the agents
   CheckpointSource checkpoint_source;       // empty: read out_dir/agent-NN/checkpoint.json
+  // Whether the agents' rollouts share SIMD blocks (an EpisodeServer; float32 circuits, more
+  // agents than threads, no runner or scheduler of the caller's): automatic does when an
+  // objective estimate's rollouts fill at most half a block (parking's one), where it pays
+  // (docs/performance.md). The results are the same either way.
+  LaneSharing lane_sharing = LaneSharing::automatic;
 };
 
 // One row of an agent's learning curve.
@@ -175,6 +182,9 @@ class RandomSearchAgent {
                     std::uint64_t seed, AgentState state, RolloutRunner runner = {});
 
   void iterate();  // one iteration of the task's search method
+  // The clock of the agent's elapsed_seconds: seconds spent on this agent so far (default:
+  // the steady clock; agents stepped in lockstep are charged their share of shared batches).
+  void use_clock(std::function<double()> seconds) { clock_ = std::move(seconds); }
   const AgentState& state() const { return state_; }
   Trainable policy() const;                               // with the current theta
   Circuit circuit() const { return policy().circuit(); }  // throws for a network
@@ -222,8 +232,11 @@ class RandomSearchAgent {
   std::vector<Bounds> bounds_;
   std::array<std::vector<int>, kScheduledKinds> indices_;  // a circuit's parameter indices by kind
   std::vector<int> projection_indices_;
+  double now() const;
+
   Random random_;
   AgentState state_;
+  std::function<double()> clock_;  // empty: the steady clock
 };
 
 }  // namespace ncp

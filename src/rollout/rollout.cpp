@@ -8,9 +8,15 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <memory>
 #include <numeric>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -228,19 +234,25 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
   }
 }
 
-// One policy's episodes in a batch: what runs them, their seeds, results and bound.
+// One policy's episodes in a batch: what runs them, their seeds, results and bound, and how
+// they are doing.
 struct BatchShare {
   const Task* task;
-  EnvironmentPool* pool;
+  std::shared_ptr<EnvironmentPool> pool;  // shared: a served batch's lanes keep environments
   const Interface* interface;
   const CompiledCircuit* compiled;
   std::span<const std::uint64_t> seeds;
   std::span<EpisodeResult> results;
   RejectionBound bound;
+  bool stop_early = false;      // all its episodes started at once: stop once rejected
+  int running = 0;              // episodes in lanes now
+  std::vector<double> ended{};  // training returns of its ended episodes
+  double seconds = 0;           // its lanes' part of the batch's time (served requests)
 };
 
-// The episodes a worker takes, in order: (share, episode) pairs behind one atomic counter,
-// which workers of one share's episodes have in common.
+// The episodes workers take, in order: (share, episode) pairs behind one atomic counter,
+// which workers of one share's episodes have in common (each with its own copies of the shares,
+// whose running counts are its own).
 class EpisodeQueue {
  public:
   explicit EpisodeQueue(std::span<const BatchShare> shares) {
@@ -267,26 +279,22 @@ class EpisodeQueue {
   std::atomic<std::size_t> next_{0};
 };
 
-// One worker of episodes(): a batch of SIMD lanes, each running one episode of one of the
-// shares (policies of one structure: with several, each lane holds its policy's circuit,
-// LaneCircuits::per_lane). Episodes are taken from a queue, possibly shared with other
-// workers; a lane whose episode ends takes the next one, or, when the queue is empty, the last
-// running lane moves into it so that the running lanes stay packed and finished ones cost
-// nothing. Every episode's result depends only on its policy and seed, so neither the split
-// between workers nor the lane it ran in matters.
+// A batch of SIMD lanes, each running one episode of a share (policies of one structure: with
+// LaneCircuits::per_lane each lane holds its policy's circuit). Episodes come from a queue
+// (run()), possibly shared with other workers, or a whole share at a time (admit(), step()).
+// A lane whose episode ends takes the next queued one, or the last running lane moves into it
+// so that the running lanes stay packed and finished ones cost nothing. Every episode's result
+// depends only on its policy and seed, so neither the split between workers nor the lane it
+// ran in matters; a share whose episodes all started at once stops them as soon as the ended
+// ones (or those fallen below its bound) prove its rejection, as one batch of its own would.
 class BatchWorker {
  public:
-  BatchWorker(std::span<const BatchShare> shares, Isa isa, int lanes)
-      : shares_(shares),
-        batch_(*shares.front().compiled, lanes, isa,
-               shares.size() > 1 ? LaneCircuits::per_lane : LaneCircuits::shared),
+  BatchWorker(const BatchShare& model, Isa isa, int lanes, LaneCircuits lane_circuits)
+      : batch_(*model.compiled, lanes, isa, lane_circuits),
         lanes_(static_cast<std::size_t>(lanes)),
-        circuit_of_(static_cast<std::size_t>(lanes), kNoCircuit),
-        ended_(shares.size()),
-        clamp_(shares.front().interface->clamped_neurons().size()),
-        potentials_(static_cast<std::size_t>(shares.front().compiled->size())) {
-    for (const auto& share : shares) rules_.emplace_back(*share.task);
-  }
+        circuit_of_(static_cast<std::size_t>(lanes), nullptr),
+        clamp_(model.interface->clamped_neurons().size()),
+        potentials_(static_cast<std::size_t>(model.compiled->size())) {}
   ~BatchWorker() {
     for (auto& lane : lanes_)
       if (lane.env) lane.pool->release(std::move(lane.env));
@@ -294,46 +302,79 @@ class BatchWorker {
   BatchWorker(const BatchWorker&) = delete;
   BatchWorker& operator=(const BatchWorker&) = delete;
 
-  // Runs episodes from `queue`, at most `quota` at a time. With `stop_early` (every episode of
-  // every share starts at once) a share's running episodes stop once the ones that ended, or
-  // fell below its bound, prove its rejection.
-  void run(EpisodeQueue& queue, int quota, bool stop_early) {
-    while (active_ < quota && start(active_, queue)) ++active_;
-    while (active_ > 0) {
-      for (int lane = 0; lane < active_; ++lane) {
-        shares_[lanes_[lane].share].interface->encode(lanes_[lane].observation, clamp_);
-        batch_.set_inputs(lane, clamp_);
+  int lanes() const { return static_cast<int>(lanes_.size()); }
+  int active() const { return active_; }
+
+  // Runs episodes from `queue` of `shares` (this worker's copies), at most `quota` at a time,
+  // to the last.
+  void run(EpisodeQueue& queue, std::span<BatchShare> shares, int quota) {
+    const Queued queued{&queue, shares};
+    while (active_ < quota && start_queued(active_, queued)) ++active_;
+    while (active_ > 0) step(&queued, nullptr);
+  }
+
+  // Starts every episode of `share` now (it needs lanes() - active() lanes).
+  void admit(BatchShare& share) {
+    share.stop_early = true;
+    // Circuits of shares served earlier are gone, and a new one may have the address of one.
+    std::fill(circuit_of_.begin() + active_, circuit_of_.end(), nullptr);
+    for (std::size_t i = 0; i < share.seeds.size(); ++i) {
+      if (share.task->horizon <= 0) {  // nothing to run, as in the single-episode loop
+        share.results[i] = EpisodeResult{};
+        continue;
       }
-      batch_.advance(active_);
-      std::vector<std::size_t> news;  // shares of which an episode ended or fell at this step
-      for (int lane = 0; lane < active_;) {
-        Lane& l = lanes_[lane];
-        const int fell_before = l.result.fell_below_at;
-        const bool done = finish_step(lane);
-        if (done || l.result.fell_below_at != fell_before) news.push_back(l.share);
-        if (!done) {
-          ++lane;
-          continue;
-        }
-        shares_[l.share].results[l.index] = l.result;
-        ended_[l.share].push_back(l.result.training_return);
-        if (start(lane, queue)) {
-          ++lane;
-          continue;
-        }
-        remove(lane);
-      }
-      if (!stop_early) continue;
-      for (const std::size_t share : news)
-        if (proves_rejection(known(share), shares_[share].bound)) abandon(share);
+      start(active_++, share, i);
     }
+  }
+
+  struct Queued {
+    EpisodeQueue* queue;
+    std::span<BatchShare> shares;
+  };
+
+  // One environment step of every running episode. A lane whose episode ends takes the next
+  // one of `queued`, if any; shares with no episode left running go to `done`.
+  void step(const Queued* queued, std::vector<BatchShare*>* done) {
+    for (int lane = 0; lane < active_; ++lane) {
+      lanes_[lane].share->interface->encode(lanes_[lane].observation, clamp_);
+      batch_.set_inputs(lane, clamp_);
+    }
+    batch_.advance(active_);
+    std::vector<BatchShare*> news;  // of which an episode ended or fell at this step
+    for (int lane = 0; lane < active_;) {
+      Lane& l = lanes_[lane];
+      BatchShare& share = *l.share;
+      const int fell_before = l.result.fell_below_at;
+      const bool ended = finish_step(lane);
+      if (ended || l.result.fell_below_at != fell_before) news.push_back(&share);
+      if (!ended) {
+        ++lane;
+        continue;
+      }
+      share.results[l.index] = l.result;
+      share.ended.push_back(l.result.training_return);
+      --share.running;
+      if (done && share.running == 0) done->push_back(&share);
+      if (queued && start_queued(lane, *queued)) {
+        ++lane;
+        continue;
+      }
+      remove(lane);
+    }
+    std::sort(news.begin(), news.end());
+    news.erase(std::unique(news.begin(), news.end()), news.end());
+    for (BatchShare* share : news)
+      if (share->stop_early && share->running > 0 && proves_rejection(known(*share), share->bound)) {
+        abandon(*share);
+        if (done) done->push_back(share);
+      }
   }
 
  private:
   struct Lane {
     std::unique_ptr<Environment> env;
-    EnvironmentPool* pool = nullptr;  // env's
-    std::size_t share = 0;
+    std::shared_ptr<EnvironmentPool> pool;  // env's
+    BatchShare* share = nullptr;
     std::size_t index = 0;  // into the share's seeds and results
     std::uint64_t seed = 0;
     bool warming_up = false;
@@ -343,23 +384,24 @@ class BatchWorker {
 
   // The returns that bound the share's estimate from above: of its ended episodes, and of its
   // running ones that fell below its bound.
-  std::vector<double> known(std::size_t share) const {
-    std::vector<double> values = ended_[share];
+  std::vector<double> known(const BatchShare& share) const {
+    std::vector<double> values = share.ended;
     for (int lane = 0; lane < active_; ++lane)
-      if (lanes_[lane].share == share && lanes_[lane].result.fell_below_at > 0)
+      if (lanes_[lane].share == &share && lanes_[lane].result.fell_below_at > 0)
         values.push_back(lanes_[lane].result.return_when_fell);
     return values;
   }
 
-  void abandon(std::size_t share) {
+  void abandon(BatchShare& share) {
     for (int lane = 0; lane < active_;) {
       Lane& l = lanes_[lane];
-      if (l.share != share) {
+      if (l.share != &share) {
         ++lane;
         continue;
       }
-      shares_[share].results[l.index] = l.result;
-      shares_[share].results[l.index].abandoned = true;
+      share.results[l.index] = l.result;
+      share.results[l.index].abandoned = true;
+      --share.running;
       remove(lane);
     }
   }
@@ -375,48 +417,50 @@ class BatchWorker {
   }
 
   // Starts the next queued episode in `lane`; false when the queue is empty.
-  bool start(int lane, EpisodeQueue& queue) {
-    std::size_t share = 0, i = 0;
-    while (queue.pop(share, i)) {
-      const BatchShare& s = shares_[share];
-      if (s.task->horizon <= 0) {  // nothing to run, as in the single-episode loop
-        s.results[i] = EpisodeResult{};
+  bool start_queued(int lane, const Queued& queued) {
+    std::size_t s = 0, i = 0;
+    while (queued.queue->pop(s, i)) {
+      BatchShare& share = queued.shares[s];
+      if (share.task->horizon <= 0) {  // nothing to run, as in the single-episode loop
+        share.results[i] = EpisodeResult{};
         continue;
       }
-      Lane& l = lanes_[lane];
-      if (l.env && l.pool != s.pool) l.pool->release(std::move(l.env));
-      if (!l.env) {  // kept for the lane's next episode
-        l.env = s.pool->acquire();
-        l.pool = s.pool;
-      }
-      use_circuit(lane, share);
-      l.share = share;
-      l.index = i;
-      l.warming_up = s.task->warmup_step;
-      l.result = EpisodeResult{};
-      l.observation.assign(static_cast<std::size_t>(l.env->observation_size()), 0.0);
-      l.action.assign(static_cast<std::size_t>(l.env->action_size()), 0.0);
-      l.env->reset(s.seeds[i], l.observation);
-      l.seed = s.seeds[i];
-      require_finite(l.observation, "observation", *l.env, l.seed, 0);
-      batch_.reset(lane);
+      start(lane, share, i);
       return true;
     }
     return false;
   }
 
-  void use_circuit(int lane, std::size_t share) {
-    if (batch_.lane_circuits() != LaneCircuits::per_lane) return;
-    auto& current = circuit_of_[static_cast<std::size_t>(lane)];
-    if (current == share) return;
-    batch_.set_circuit(lane, *shares_[share].compiled);
-    current = share;
+  void start(int lane, BatchShare& share, std::size_t i) {
+    Lane& l = lanes_[lane];
+    if (l.env && l.pool != share.pool) l.pool->release(std::move(l.env));
+
+    if (!l.env) {  // kept for the lane's next episode
+      l.env = share.pool->acquire();
+      l.pool = share.pool;
+    }
+    if (batch_.lane_circuits() == LaneCircuits::per_lane &&
+        circuit_of_[static_cast<std::size_t>(lane)] != share.compiled) {
+      batch_.set_circuit(lane, *share.compiled);
+      circuit_of_[static_cast<std::size_t>(lane)] = share.compiled;
+    }
+    l.share = &share;
+    l.index = i;
+    l.warming_up = share.task->warmup_step;
+    l.result = EpisodeResult{};
+    l.observation.assign(static_cast<std::size_t>(l.env->observation_size()), 0.0);
+    l.action.assign(static_cast<std::size_t>(l.env->action_size()), 0.0);
+    l.env->reset(share.seeds[i], l.observation);
+    l.seed = share.seeds[i];
+    require_finite(l.observation, "observation", *l.env, l.seed, 0);
+    batch_.reset(lane);
+    ++share.running;
   }
 
   // Reads the lane's action and steps its environment; true when its episode has ended.
   bool finish_step(int lane) {
     Lane& l = lanes_[lane];
-    const BatchShare& s = shares_[l.share];
+    const BatchShare& s = *l.share;
     for (const int neuron : s.interface->motor_neurons())  // all that decode() reads
       potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
     s.interface->decode(potentials_, l.action);
@@ -424,7 +468,7 @@ class BatchWorker {
       l.warming_up = false;
       return false;
     }
-    const EpisodeRules& rules = rules_[l.share];
+    const EpisodeRules rules(*s.task);
     rules.check_action(l.action, *l.env, l.seed, l.result);
     const auto outcome = l.env->step(l.action, l.observation);
     rules.book(outcome, l.observation, *l.env, l.seed, l.result);
@@ -432,24 +476,20 @@ class BatchWorker {
     return rules.ended(outcome, l.result);
   }
 
-  static constexpr std::size_t kNoCircuit = static_cast<std::size_t>(-1);
-  std::span<const BatchShare> shares_;
-  std::vector<EpisodeRules> rules_;
   BatchSolver batch_;
   std::vector<Lane> lanes_;
-  std::vector<std::size_t> circuit_of_;  // the share whose circuit each lane holds (per-lane)
-  std::vector<std::vector<double>> ended_;  // per share: training returns of its ended episodes
+  std::vector<const CompiledCircuit*> circuit_of_;  // whose numbers each lane holds (per-lane)
   std::vector<double> clamp_, potentials_;
   int active_ = 0;
 };
 
-// body(i) for every i in [0, count), in parallel when count > 1. Isolated: while waiting for
+// body(i) for every i in [0, count), in parallel unless `threads` is 1. Isolated: while waiting for
 // the others this thread must not pick up unrelated tasks (another agent's whole run, when
 // called from the trainer's parallel loop).
 template <class Body>
-void in_parallel(std::size_t count, Body&& body) {
-  if (count == 1) {
-    body(std::size_t{0});
+void in_parallel(std::size_t count, Body&& body, int threads = 2) {
+  if (count == 1 || threads == 1) {
+    for (std::size_t i = 0; i < count; ++i) body(i);
     return;
   }
   tbb::this_task_arena::isolate([&] {
@@ -530,15 +570,15 @@ std::vector<EpisodeResult> Evaluator::episodes(std::span<const std::uint64_t> se
   const std::size_t workers = std::min(blocks, static_cast<std::size_t>(threads));
   const std::size_t quota = (seeds.size() + workers - 1) / workers;
   const int lanes = static_cast<int>((quota + width - 1) / width * width);
-  const BatchShare share{&task_, pool_.get(), interface_.get(), compiled_.get(), seeds, results,
-                         bound};
+  BatchShare share{&task_, pool_, interface_.get(), compiled_.get(), seeds, results, bound};
   EpisodeQueue queue({&share, 1});
   // Several batches, or a batch that queues episodes, would stop at steps that depend on the
   // threads; they run everything and apply_rejection_bound() cuts the result instead.
-  const bool one_batch = workers == 1 && quota >= seeds.size();
+  share.stop_early = workers == 1 && quota >= seeds.size();
   in_parallel(workers, [&](std::size_t) {
-    BatchWorker worker({&share, 1}, isa, lanes);
-    worker.run(queue, static_cast<int>(quota), one_batch);
+    BatchShare mine = share;
+    BatchWorker worker(mine, isa, lanes, LaneCircuits::shared);
+    worker.run(queue, {&mine, 1}, static_cast<int>(quota));
   });
   return results;
 }
@@ -567,41 +607,224 @@ std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const Episod
     const auto run = [&](std::size_t r) {
       results[r] = requests[r].evaluator->episodes(requests[r].seeds, isa, 1, requests[r].bound);
     };
-    if (threads == 1)
-      for (std::size_t r = 0; r < requests.size(); ++r) run(r);
-    else
-      in_parallel(requests.size(), run);
+    in_parallel(requests.size(), run, threads);
     return results;
   }
   std::vector<BatchShare> shares;
   std::size_t total = 0;
   for (std::size_t r = 0; r < requests.size(); ++r) {
     const Evaluator& e = *requests[r].evaluator;
-    shares.push_back({&e.task_, e.pool_.get(), e.interface_.get(), e.compiled_.get(),
+    shares.push_back({&e.task_, e.pool_, e.interface_.get(), e.compiled_.get(),
                       requests[r].seeds, results[r], requests[r].bound});
     total += requests[r].seeds.size();
   }
-  // Each worker takes whole requests, consecutive ones with about equal numbers of episodes,
-  // so that a request's episodes run side by side in one batch and may stop early.
-  const std::size_t workers = std::min(shares.size(), static_cast<std::size_t>(threads));
+  // Batches of whole requests, consecutive ones, so that a request's episodes run side by side
+  // and may stop early: about an equal share of the episodes for each thread, at most
+  // kMaxLanesTogether lanes (a request with more episodes is a batch of its own, queued).
+  const std::size_t target = std::clamp<std::size_t>((total + static_cast<std::size_t>(threads) - 1) /
+                                                         static_cast<std::size_t>(threads),
+                                                     1, kMaxLanesTogether);
   std::vector<std::size_t> begin{0};
-  std::size_t counted = 0;
+  std::size_t in_batch = 0;
   for (std::size_t r = 0; r < shares.size(); ++r) {
-    counted += shares[r].seeds.size();
-    if (begin.size() < workers && counted * workers >= total * begin.size() &&
-        r + 1 < shares.size())
-      begin.push_back(r + 1);
+    const std::size_t episodes = shares[r].seeds.size();
+    if (in_batch > 0 && in_batch + episodes > target) {
+      begin.push_back(r);
+      in_batch = 0;
+    }
+    in_batch += episodes;
   }
   begin.push_back(shares.size());
   const std::size_t width = static_cast<std::size_t>(block_lanes(isa, Precision::float32));
-  in_parallel(begin.size() - 1, [&](std::size_t w) {
-    const std::span<const BatchShare> mine(shares.data() + begin[w], begin[w + 1] - begin[w]);
-    EpisodeQueue queue(mine);
-    if (queue.size() == 0) return;
-    const std::size_t quota = std::min(queue.size(), kMaxLanesTogether);
-    BatchWorker worker(mine, isa, static_cast<int>((quota + width - 1) / width * width));
-    worker.run(queue, static_cast<int>(quota), quota == queue.size());
-  });
+  in_parallel(
+      begin.size() - 1,
+      [&](std::size_t b) {
+        const std::span<BatchShare> mine(shares.data() + begin[b], begin[b + 1] - begin[b]);
+        EpisodeQueue queue(mine);
+        if (queue.size() == 0) return;
+        const std::size_t quota = std::min(queue.size(), kMaxLanesTogether);
+        for (auto& share : mine) share.stop_early = quota == queue.size();
+        BatchWorker worker(mine.front(), isa,
+                           static_cast<int>((quota + width - 1) / width * width),
+                           LaneCircuits::per_lane);
+        worker.run(queue, mine, static_cast<int>(quota));
+      },
+      threads);
+  return results;
+}
+
+// ---------------------------------------------------------------------------------------
+// Served episodes
+
+namespace {
+// Lanes of one server worker's batch: eight 16-lane blocks, the 20 rollouts of six agents.
+constexpr int kServerLanes = 128;
+}  // namespace
+
+struct EpisodeServer::Job {
+  explicit Job(BatchShare s) : share(std::move(s)) {}
+  BatchShare share;
+  bool done = false;
+  std::exception_ptr failure;
+  std::condition_variable finished;
+};
+
+struct EpisodeServer::State {
+  Isa isa;
+  std::mutex mutex;
+  std::condition_variable work;
+  std::deque<Job*> queue;
+  std::atomic<std::size_t> queued{0};  // jobs in the queue: read without the mutex
+  std::size_t queued_lanes = 0;        // their episodes
+  std::vector<std::size_t> reserved;   // per worker: the episodes of the jobs it runs
+  bool stopping = false;
+  std::optional<CompiledCircuit> model;  // the first request's: the structure served
+  std::vector<std::thread> threads;
+
+  void serve(std::size_t worker);
+  // Moves queued jobs into the worker's batch while they fit and its share of the episodes
+  // allows (the caller holds the mutex).
+  void admit(std::size_t worker, std::unique_ptr<BatchWorker>& batch, std::vector<Job*>& admitted);
+  // Marks `job` done (the caller holds the mutex).
+  static void finish(Job& job, std::exception_ptr failure = {}) {
+    job.failure = std::move(failure);
+    job.done = true;
+    job.finished.notify_one();
+  }
+  // Ends the worker's jobs with `failure` and drops its batch (the caller holds the mutex).
+  void fail(std::size_t worker, std::unique_ptr<BatchWorker>& batch, std::vector<Job*>& admitted,
+            const std::exception_ptr& failure) {
+    for (Job* j : admitted) finish(*j, failure);
+    admitted.clear();
+    reserved[worker] = 0;
+    batch.reset();
+  }
+};
+
+void EpisodeServer::State::admit(std::size_t worker, std::unique_ptr<BatchWorker>& batch,
+                                 std::vector<Job*>& admitted) {
+  // In order, so that a large request is not passed over for ever; a worker takes no more than
+  // its part of all episodes, so that every worker has some (a worker without any takes one).
+  while (!queue.empty()) {
+    Job& job = *queue.front();
+    const std::size_t episodes = job.share.seeds.size();
+    std::size_t all = queued_lanes;
+    for (const std::size_t r : reserved) all += r;
+    const std::size_t fair = (all + reserved.size() - 1) / reserved.size();
+    if (reserved[worker] > 0 && reserved[worker] + episodes > fair) return;
+    if (!batch)
+      batch = std::make_unique<BatchWorker>(job.share, isa, kServerLanes, LaneCircuits::per_lane);
+    if (batch->lanes() - batch->active() < static_cast<int>(episodes)) return;
+    queue.pop_front();
+    --queued;
+    queued_lanes -= episodes;
+    try {
+      batch->admit(job.share);
+    } catch (...) {  // an environment failed to reset: the batch's jobs fail with the error
+      const auto failure = std::current_exception();
+      finish(job, failure);
+      fail(worker, batch, admitted, failure);
+      return;
+    }
+    if (job.share.running == 0) {
+      finish(job);
+      continue;
+    }
+    admitted.push_back(&job);
+    reserved[worker] += episodes;
+  }
+}
+
+void EpisodeServer::State::serve(std::size_t worker) {
+  std::unique_ptr<BatchWorker> batch;
+  std::vector<Job*> admitted;
+  std::vector<BatchShare*> done;
+  std::vector<int> lanes;
+  for (;;) {
+    if (queued.load() > 0 || !batch || batch->active() == 0) {
+      std::unique_lock lock(mutex);
+      admit(worker, batch, admitted);
+      if (!batch || batch->active() == 0) {
+        if (stopping && queue.empty()) return;
+        work.wait(lock);
+        continue;
+      }
+    }
+    lanes.clear();  // each admitted job's in this step
+    for (const Job* j : admitted) lanes.push_back(j->share.running);
+    const int active = batch->active();
+    const auto start = std::chrono::steady_clock::now();
+    std::exception_ptr failure;
+    done.clear();
+    try {
+      batch->step(nullptr, &done);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t i = 0; i < admitted.size(); ++i)  // the step's time, by lanes
+      admitted[i]->share.seconds += seconds * lanes[i] / active;
+    if (!failure && done.empty()) continue;
+    const std::lock_guard lock(mutex);
+    if (failure) {  // the batch's state is unknown: every job in it fails with the error
+      fail(worker, batch, admitted, failure);
+      continue;
+    }
+    for (BatchShare* share : done) {
+      const auto it = std::find_if(admitted.begin(), admitted.end(),
+                                   [&](const Job* j) { return &j->share == share; });
+      if (it == admitted.end()) continue;
+      reserved[worker] -= share->seeds.size();
+      finish(**it);
+      admitted.erase(it);
+    }
+    if (queued.load() > 0) work.notify_all();  // the others' part of the queue may have grown
+  }
+}
+
+EpisodeServer::EpisodeServer(int workers, Isa isa) : state_(std::make_unique<State>()) {
+  state_->isa = isa;
+  state_->reserved.assign(static_cast<std::size_t>(std::max(1, workers)), 0);
+  for (std::size_t w = 0; w < state_->reserved.size(); ++w)
+    state_->threads.emplace_back([state = state_.get(), w] { state->serve(w); });
+}
+
+EpisodeServer::~EpisodeServer() {
+  {
+    const std::lock_guard lock(state_->mutex);
+    state_->stopping = true;
+  }
+  state_->work.notify_all();
+  for (auto& t : state_->threads) t.join();
+}
+
+std::vector<EpisodeResult> EpisodeServer::run(const EpisodeRequest& request, double* seconds) {
+  const Evaluator& e = *request.evaluator;
+  std::vector<EpisodeResult> results(request.seeds.size());
+  Job job(BatchShare{&e.task_, e.pool_, e.interface_.get(), e.compiled_.get(), request.seeds,
+                     results, request.bound});
+  std::unique_lock lock(state_->mutex);
+  if (!state_->model && !e.network_ && e.task_.solver.precision == Precision::float32)
+    state_->model = *e.compiled_;
+  const bool served = !e.network_ && state_->model &&
+                      request.seeds.size() <= static_cast<std::size_t>(kServerLanes) &&
+                      e.compiled_->structure_difference(*state_->model).empty();
+  if (!served) {
+    lock.unlock();
+    const auto start = std::chrono::steady_clock::now();
+    results = e.episodes(request.seeds, state_->isa, 1, request.bound);
+    if (seconds)
+      *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return results;
+  }
+  state_->queue.push_back(&job);
+  ++state_->queued;
+  state_->queued_lanes += request.seeds.size();
+  state_->work.notify_all();  // an idle worker takes it, whichever has room
+  job.finished.wait(lock, [&] { return job.done; });
+  if (job.failure) std::rethrow_exception(job.failure);
+  if (seconds) *seconds = job.share.seconds;
   return results;
 }
 

@@ -356,13 +356,17 @@ void RandomSearchAgent::settle_on_result() {
     state_.theta = state_.elite_theta;
 }
 
+double RandomSearchAgent::now() const {
+  if (clock_) return clock_();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 void RandomSearchAgent::iterate() {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = now();
   random_.restore(state_.random);
   perturbation_step();
   ++state_.iteration;
-  state_.elapsed_seconds +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  state_.elapsed_seconds += now() - start;
   if (state_.iteration % task_.search.eval_interval == 0) {
     const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt);
     record_curve_point(evaluation);

@@ -11,6 +11,7 @@
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
 #include "search/checkpoint.hpp"
+#include "search/lockstep.hpp"
 #include "search/run_identity.hpp"
 
 namespace ncp {
@@ -285,11 +286,19 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
   const int checkpoint_every = std::max(1, task.search.eval_interval);
-  const RolloutRunner runner = o.runner ? o.runner : default_runner(agents);
+  std::unique_ptr<detail::Lockstep> lockstep;
+  if (const int threads = available_threads();
+      detail::uses_lockstep(task, initial, o, agents, threads, best_isa()))
+    lockstep = std::make_unique<detail::Lockstep>(agents, threads, best_isa());
+  const RolloutRunner runner = o.runner     ? o.runner
+                               : lockstep ? lockstep->runner()
+                                          : default_runner(agents);
   const AgentScheduler schedule =
-      o.schedule_agents ? o.schedule_agents : [](int n, const std::function<void(int)>& body) {
-        tbb::parallel_for(0, n, body);
-      };
+      o.schedule_agents ? o.schedule_agents
+      : lockstep        ? lockstep->scheduler()
+                        : [](int n, const std::function<void(int)>& body) {
+                            tbb::parallel_for(0, n, body);
+                          };
   schedule(agents, [&](int a) {
     result.agents[a].agent = a;
     if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
@@ -298,6 +307,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
     }
     std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(budgeted, initial, o, env, runner, a, iterations, agent);
+    if (lockstep) agent->use_clock([&lockstep, a] { return lockstep->seconds(a); });
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();

@@ -116,9 +116,9 @@ TEST(EpisodesTogether, OneEpisodeEachStopsWhereEachFalls) {
   }
 }
 
-TEST(EpisodesTogether, MoreEpisodesThanLanesAreQueuedAndCutAfterwards) {
-  // 300 episodes: more than one worker's lanes, so they queue and run to their ends.
-  Ensemble e("invpend-roboschool", 5, 60, 0.05, {"horizon=200"});
+TEST(EpisodesTogether, LargerRequestsAreQueuedAndCutAfterwards) {
+  // 200 episodes each: more than a batch's lanes, so they queue and run to their ends.
+  Ensemble e("invpend-roboschool", 3, 200, 0.05, {"horizon=100"});
   for (std::size_t p = 0; p < e.requests.size(); ++p) {
     const auto full = e.alone(p, best_isa());
     e.requests[p].bound = {10, mean_of_worst(training_returns(full), 10) + 1.0};

@@ -1,0 +1,82 @@
+#include "search/lockstep.hpp"
+
+#include <exception>
+#include <thread>
+
+namespace ncp::detail {
+
+namespace {
+// More agents than this run as before, a pool of threads taking them one after the other.
+constexpr int kMaxLockstepAgents = 256;
+}  // namespace
+
+bool uses_lockstep(const Task& task, const Trainable& initial, const TrainOptions& options,
+                   int agents, int threads, Isa isa) {
+  const bool possible = !initial.is_network() && task.solver.precision == Precision::float32 &&
+                        agents > threads && agents <= kMaxLockstepAgents && !options.runner &&
+                        !options.schedule_agents;
+  switch (options.lane_sharing) {
+    case LaneSharing::never:
+      return false;
+    case LaneSharing::always:
+      return possible;
+    case LaneSharing::automatic:
+      // Measured: 2.7x less CPU on parking (one rollout per estimate), but no gain on the
+      // estimates of 20 rollouts, which fill 62% of their blocks already.
+      return possible && 2 * task.objective.rollouts <= block_lanes(isa, Precision::float32);
+  }
+  return false;
+}
+
+Lockstep::Lockstep(int agents, int threads, Isa isa)
+    : server_(threads, isa),
+      seconds_(static_cast<std::size_t>(agents), 0.0),
+      computing_since_(static_cast<std::size_t>(agents), Clock::now()) {}
+
+RolloutRunner Lockstep::runner() {
+  return [this](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent,
+                const RejectionBound& bound) {
+    count_own_time(agent);
+    double served = 0;
+    auto results = server_.run({&evaluator, seeds, bound}, &served);
+    seconds_[static_cast<std::size_t>(agent)] += served;
+    computing_since_[static_cast<std::size_t>(agent)] = Clock::now();
+    return results;
+  };
+}
+
+AgentScheduler Lockstep::scheduler() {
+  return [this](int agents, const std::function<void(int)>& body) {
+    std::vector<std::exception_ptr> failures(static_cast<std::size_t>(agents));
+    const auto agent = [&](int a) {
+      computing_since_[static_cast<std::size_t>(a)] = Clock::now();
+      try {
+        body(a);
+      } catch (...) {
+        failures[static_cast<std::size_t>(a)] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int a = 1; a < agents; ++a) threads.emplace_back(agent, a);
+    // Agent 0 on the calling thread: a caller that can only see signals on its own thread
+    // (Python's Ctrl-C, checked in the progress callback) keeps seeing them.
+    agent(0);
+    for (auto& t : threads) t.join();
+    for (const auto& f : failures)
+      if (f) std::rethrow_exception(f);
+  };
+}
+
+void Lockstep::count_own_time(int agent) {
+  auto& since = computing_since_[static_cast<std::size_t>(agent)];
+  const auto now = Clock::now();
+  seconds_[static_cast<std::size_t>(agent)] += std::chrono::duration<double>(now - since).count();
+  since = now;
+}
+
+double Lockstep::seconds(int agent) {
+  count_own_time(agent);
+  return seconds_[static_cast<std::size_t>(agent)];
+}
+
+}  // namespace ncp::detail

@@ -1,0 +1,79 @@
+// Agents whose rollouts share SIMD blocks (TrainOptions::lane_sharing, an EpisodeServer)
+// give the results of agents trained one by one, whatever the threads; an error in a shared
+// batch ends the run with that error instead of a hang.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <string>
+#include <vector>
+
+#include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
+#include "ncp/search.hpp"
+#include "ncp/task.hpp"
+#include "short_runs.hpp"
+#include "test_support.hpp"
+
+namespace ncp {
+namespace {
+
+TrainResult run(const Task& task, const Circuit& circuit, int agents, int iterations, int threads,
+                bool share_lanes) {
+  const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                  static_cast<std::size_t>(threads));
+  TrainOptions o;
+  o.agents = agents;
+  o.iterations = iterations;
+  o.seed = 4;
+  o.lane_sharing = share_lanes ? LaneSharing::always : LaneSharing::never;
+  return train(task, circuit, o);
+}
+
+void expect_same(const TrainResult& a, const TrainResult& b) {
+  ASSERT_EQ(a.agents.size(), b.agents.size());
+  for (std::size_t i = 0; i < a.agents.size(); ++i) {
+    SCOPED_TRACE("agent " + std::to_string(i));
+    const auto& x = a.agents[i];
+    const auto& y = b.agents[i];
+    EXPECT_EQ(x.policy.parameters(), y.policy.parameters());
+    EXPECT_EQ(x.final_mean, y.final_mean);
+    EXPECT_EQ(x.final_std, y.final_std);
+    EXPECT_EQ(x.average_over_training, y.average_over_training);
+    EXPECT_EQ(x.environment_steps, y.environment_steps);
+    EXPECT_EQ(x.estimates, y.estimates);
+    EXPECT_EQ(x.rejected_early, y.rejected_early);
+    EXPECT_EQ(x.restarts, y.restarts);
+    EXPECT_EQ(x.first_success_steps, y.first_success_steps);
+  }
+}
+
+TEST(Lockstep, AgentsInLockstepGiveTheResultsOfAgentsAlone) {
+  // A pendulum with restarts and early rejection, and parking, whose single episodes stop
+  // where their returns fall below the current estimate.
+  const std::vector<std::pair<Task, Circuit>> cases{
+      {test::pendulum_task(), load_circuit("tw")},
+      {load_task("parking", std::vector<std::string>{"search.restart_patience=40",
+                                                     "search.eval_interval=20"}),
+       load_circuit("parking")}};
+  for (const auto& [task, circuit] : cases) {
+    SCOPED_TRACE(task.name);
+    const TrainResult alone = run(task, circuit, 5, 60, 2, false);
+    for (const int threads : {1, 2}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads");
+      expect_same(run(task, circuit, 5, 60, threads, true), alone);
+    }
+    EXPECT_GT(alone.agents[0].rejected_early + alone.agents[1].rejected_early, 0u);
+  }
+}
+
+TEST(Lockstep, AnErrorInASharedBatchEndsTheRunWithIt) {
+  // The pendulum's rewards are positive: declaring them non-positive is caught in the episodes
+  // of the first estimates, which all agents run together.
+  const Task task = test::pendulum_task({"objective.nonpositive_rewards=true"});
+  const auto message = test::error_of([&] { run(task, load_circuit("tw"), 4, 10, 2, true); });
+  EXPECT_NE(message.find("objective.nonpositive_rewards is true, but step"), std::string::npos)
+      << message;
+}
+
+}  // namespace
+}  // namespace ncp
