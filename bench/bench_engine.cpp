@@ -102,8 +102,8 @@ void batched_per_lane(benchmark::State& state) {
   const ncp::CompiledCircuit compiled(tw(), kTwSensory);
   ncp::BatchSolver batch(compiled, lanes, isa, ncp::LaneCircuits::per_lane);
   for (int lane = 0; lane < lanes; ++lane)
-    batch.set_circuit(lane, ncp::CompiledCircuit(redrawn_tw(static_cast<std::uint64_t>(lane)),
-                                                 kTwSensory));
+    batch.set_circuit(
+        lane, ncp::CompiledCircuit(redrawn_tw(static_cast<std::uint64_t>(lane)), kTwSensory));
   const auto in = input_walk(4 * kInputSteps);
   std::size_t t = 0;
   for (auto _ : state) {

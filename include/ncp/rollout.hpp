@@ -140,11 +140,12 @@ struct EpisodeRequest {
 // Evaluator::episodes() gives them: after apply_rejection_bound() each request's are exactly
 // what requests[r].evaluator->episodes(seeds, isa, 1, bound) gives, and before it too for a
 // request of at most 128 episodes: its episodes start at once in one batch and stop early in
-// the engine (a larger one's are queued and run to their ends). When every policy is a float32 circuit of one structure (the
-// agents of an ensemble, the candidates of a population: BatchSolver's LaneCircuits::per_lane)
-// their episodes share SIMD blocks, so 20 rollouts each of several circuits fill the blocks
-// that one circuit's 20 would leave partly empty; otherwise each runs on its own. Spread over
-// batches of whole requests, on at most `max_workers` threads (0: as many as there are).
+// the engine (a larger one's are queued and run to their ends). When every policy is a float32
+// circuit of one structure (the agents of an ensemble, the candidates of a population:
+// BatchSolver's LaneCircuits::per_lane) their episodes share SIMD blocks, so 20 rollouts each of
+// several circuits fill the blocks that one circuit's 20 would leave partly empty; otherwise each
+// runs on its own. Spread over batches of whole requests, on at most `max_workers` threads (0: as
+// many as there are).
 std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const EpisodeRequest> requests,
                                                           Isa isa, int max_workers = 0);
 
@@ -160,7 +161,10 @@ std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const Episod
 // were in it.
 class EpisodeServer {
  public:
-  explicit EpisodeServer(int workers, Isa isa);
+  // `lanes`: the episodes a worker runs at once (at most 128; a worker with none takes any
+  // request of up to 128). Fewer lanes than the callers ask for at a time keep a backlog
+  // that fills every block.
+  EpisodeServer(int workers, Isa isa, int lanes = 128);
   ~EpisodeServer();
   EpisodeServer(const EpisodeServer&) = delete;
   EpisodeServer& operator=(const EpisodeServer&) = delete;

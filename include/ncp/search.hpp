@@ -176,10 +176,14 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
 // One agent's search, step by step (the building block of train()).
 class RandomSearchAgent {
  public:
+  // `environments`: a pool the agent's episodes take environments from (of `environment`'s
+  // kind; several agents may share one); empty: a pool of its own.
   RandomSearchAgent(const Task& task, const Trainable& initial, EnvironmentFactory environment,
-                    std::uint64_t seed, int agent, RolloutRunner runner = {});
+                    std::uint64_t seed, int agent, RolloutRunner runner = {},
+                    std::shared_ptr<EnvironmentPool> environments = {});
   RandomSearchAgent(const Task& task, const Trainable& initial, EnvironmentFactory environment,
-                    std::uint64_t seed, AgentState state, RolloutRunner runner = {});
+                    std::uint64_t seed, AgentState state, RolloutRunner runner = {},
+                    std::shared_ptr<EnvironmentPool> environments = {});
 
   void iterate();  // one iteration of the task's search method
   // The clock of the agent's elapsed_seconds: seconds spent on this agent so far (default:

@@ -364,11 +364,11 @@ void BatchSolver::set_circuit(int lane, const CompiledCircuit& circuit) {
   const auto layout = engine::lane_layout_f32(p, width);
   float* at = buffers_->lane_numbers.data() + static_cast<long>(lane >> shift_) * layout.stride +
               (lane & (width - 1));
-  const float* field[engine::kFieldsF32] = {p.leak,   p.den0,   p.lin,   p.chem_a,
+  const float* field[engine::kFieldsF32] = {p.leak,   p.den0,   p.lin,     p.chem_a,
                                             p.chem_b, p.chem_w, p.chem_we, p.gap_w};
   const long m = p.integrated_count;
-  const long count[engine::kFieldsF32] = {m, m, m, p.chem_begin[m], p.chem_begin[m],
-                                          p.chem_begin[m], p.chem_begin[m], p.gap_begin[m]};
+  const long count[engine::kFieldsF32] = {
+      m, m, m, p.chem_begin[m], p.chem_begin[m], p.chem_begin[m], p.chem_begin[m], p.gap_begin[m]};
   for (int f = 0; f < engine::kFieldsF32; ++f)
     for (long i = 0; i < count[f]; ++i) at[layout.offset[f] + i * width] = field[f][i];
   // The kernel decides the excitatory path by kind; an inhibitory synapse of weight 0, which

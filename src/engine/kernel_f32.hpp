@@ -190,8 +190,7 @@ inline void step_blocks_f32(const ProgramF32& p, const N& n, double* state,
     for (int k = p.gap_begin[j]; k < p.gap_begin[j + 1]; ++k) {
       V w[B];
       n.template get<V, B>(kFieldGapW, k, w);
-      for (int b = 0; b < B; ++b)
-        r[b] = V::fma(w[b], V::load(at.shadow(p.gap_other[k], b)), r[b]);
+      for (int b = 0; b < B; ++b) r[b] = V::fma(w[b], V::load(at.shadow(p.gap_other[k], b)), r[b]);
     }
     V lin[B];
     n.template get<V, B>(kFieldLin, j, lin);

@@ -97,7 +97,7 @@ void advance_f32_avx2(const ProgramF32& program, double* state, float* scratch, 
 }
 
 void advance_f32_lanes_avx2(const ProgramF32& program, const float* lane_numbers, double* state,
-                              float* scratch, int blocks) {
+                            float* scratch, int blocks) {
   advance_f32_lanes<V256F>(program, lane_numbers, state, scratch, blocks);
 }
 

@@ -65,7 +65,16 @@ struct ProgramF32 {
 };
 
 // The numbers of a float32 circuit, one array each (ProgramF32's names).
-enum FieldF32 { kFieldLeak, kFieldDen0, kFieldLin, kFieldA, kFieldB, kFieldW, kFieldWe, kFieldGapW };
+enum FieldF32 {
+  kFieldLeak,
+  kFieldDen0,
+  kFieldLin,
+  kFieldA,
+  kFieldB,
+  kFieldW,
+  kFieldWe,
+  kFieldGapW
+};
 inline constexpr int kFieldsF32 = 8;
 
 // A batch whose lanes run different circuits of one structure keeps every number per lane:

@@ -9,14 +9,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <deque>
-#include <mutex>
-#include <thread>
-#include <cmath>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -364,7 +364,8 @@ class BatchWorker {
     std::sort(news.begin(), news.end());
     news.erase(std::unique(news.begin(), news.end()), news.end());
     for (BatchShare* share : news)
-      if (share->stop_early && share->running > 0 && proves_rejection(known(*share), share->bound)) {
+      if (share->stop_early && share->running > 0 &&
+          proves_rejection(known(*share), share->bound)) {
         abandon(*share);
         if (done) done->push_back(share);
       }
@@ -614,16 +615,16 @@ std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const Episod
   std::size_t total = 0;
   for (std::size_t r = 0; r < requests.size(); ++r) {
     const Evaluator& e = *requests[r].evaluator;
-    shares.push_back({&e.task_, e.pool_, e.interface_.get(), e.compiled_.get(),
-                      requests[r].seeds, results[r], requests[r].bound});
+    shares.push_back({&e.task_, e.pool_, e.interface_.get(), e.compiled_.get(), requests[r].seeds,
+                      results[r], requests[r].bound});
     total += requests[r].seeds.size();
   }
   // Batches of whole requests, consecutive ones, so that a request's episodes run side by side
   // and may stop early: about an equal share of the episodes for each thread, at most
   // kMaxLanesTogether lanes (a request with more episodes is a batch of its own, queued).
-  const std::size_t target = std::clamp<std::size_t>((total + static_cast<std::size_t>(threads) - 1) /
-                                                         static_cast<std::size_t>(threads),
-                                                     1, kMaxLanesTogether);
+  const std::size_t target = std::clamp<std::size_t>(
+      (total + static_cast<std::size_t>(threads) - 1) / static_cast<std::size_t>(threads), 1,
+      kMaxLanesTogether);
   std::vector<std::size_t> begin{0};
   std::size_t in_batch = 0;
   for (std::size_t r = 0; r < shares.size(); ++r) {
@@ -644,8 +645,7 @@ std::vector<std::vector<EpisodeResult>> episodes_together(std::span<const Episod
         if (queue.size() == 0) return;
         const std::size_t quota = std::min(queue.size(), kMaxLanesTogether);
         for (auto& share : mine) share.stop_early = quota == queue.size();
-        BatchWorker worker(mine.front(), isa,
-                           static_cast<int>((quota + width - 1) / width * width),
+        BatchWorker worker(mine.front(), isa, static_cast<int>((quota + width - 1) / width * width),
                            LaneCircuits::per_lane);
         worker.run(queue, mine, static_cast<int>(quota));
       },
@@ -671,6 +671,7 @@ struct EpisodeServer::Job {
 
 struct EpisodeServer::State {
   Isa isa;
+  int lanes = kServerLanes;  // a worker's episodes at once, unless it has none
   std::mutex mutex;
   std::condition_variable work;
   std::deque<Job*> queue;
@@ -714,7 +715,11 @@ void EpisodeServer::State::admit(std::size_t worker, std::unique_ptr<BatchWorker
     if (reserved[worker] > 0 && reserved[worker] + episodes > fair) return;
     if (!batch)
       batch = std::make_unique<BatchWorker>(job.share, isa, kServerLanes, LaneCircuits::per_lane);
-    if (batch->lanes() - batch->active() < static_cast<int>(episodes)) return;
+    // Within `lanes` (a worker without episodes takes any that fit its batch): a backlog of
+    // waiting requests keeps the blocks full, where room for all would leave lanes idle while
+    // each agent prepares its next request.
+    const int room = (batch->active() == 0 ? kServerLanes : lanes) - batch->active();
+    if (room < static_cast<int>(episodes)) return;
     queue.pop_front();
     --queued;
     queued_lanes -= episodes;
@@ -739,7 +744,7 @@ void EpisodeServer::State::serve(std::size_t worker) {
   std::unique_ptr<BatchWorker> batch;
   std::vector<Job*> admitted;
   std::vector<BatchShare*> done;
-  std::vector<int> lanes;
+  std::vector<int> share_lanes;
   for (;;) {
     if (queued.load() > 0 || !batch || batch->active() == 0) {
       std::unique_lock lock(mutex);
@@ -750,8 +755,8 @@ void EpisodeServer::State::serve(std::size_t worker) {
         continue;
       }
     }
-    lanes.clear();  // each admitted job's in this step
-    for (const Job* j : admitted) lanes.push_back(j->share.running);
+    share_lanes.clear();  // each admitted job's in this step
+    for (const Job* j : admitted) share_lanes.push_back(j->share.running);
     const int active = batch->active();
     const auto start = std::chrono::steady_clock::now();
     std::exception_ptr failure;
@@ -764,7 +769,7 @@ void EpisodeServer::State::serve(std::size_t worker) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (std::size_t i = 0; i < admitted.size(); ++i)  // the step's time, by lanes
-      admitted[i]->share.seconds += seconds * lanes[i] / active;
+      admitted[i]->share.seconds += seconds * share_lanes[i] / active;
     if (!failure && done.empty()) continue;
     const std::lock_guard lock(mutex);
     if (failure) {  // the batch's state is unknown: every job in it fails with the error
@@ -783,8 +788,9 @@ void EpisodeServer::State::serve(std::size_t worker) {
   }
 }
 
-EpisodeServer::EpisodeServer(int workers, Isa isa) : state_(std::make_unique<State>()) {
+EpisodeServer::EpisodeServer(int workers, Isa isa, int lanes) : state_(std::make_unique<State>()) {
   state_->isa = isa;
+  state_->lanes = std::clamp(lanes, 1, kServerLanes);
   state_->reserved.assign(static_cast<std::size_t>(std::max(1, workers)), 0);
   for (std::size_t w = 0; w < state_->reserved.size(); ++w)
     state_->threads.emplace_back([state = state_.get(), w] { state->serve(w); });

@@ -39,12 +39,14 @@ bool draws_projection(const Task& task, const Trainable& initial) {
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
                                      EnvironmentFactory environment, std::uint64_t seed,
-                                     AgentState state, RolloutRunner runner)
+                                     AgentState state, RolloutRunner runner,
+                                     std::shared_ptr<EnvironmentPool> environments)
     : task_(task),
       base_(with_projection_of(task, initial, environment)),
       draw_projection_(draws_projection(task, initial)),
       environment_(environment ? std::move(environment) : environment_factory(task.environment)),
-      pool_(std::make_shared<EnvironmentPool>(environment_)),
+      pool_(environments ? std::move(environments)
+                         : std::make_shared<EnvironmentPool>(environment_)),
       runner_(std::move(runner)),
       seed_(agent_seed(seed, state.agent)),
       bounds_(base_.parameter_bounds()),
@@ -74,7 +76,8 @@ void RandomSearchAgent::index_circuit_parameters() {
 
 RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
                                      EnvironmentFactory environment, std::uint64_t seed, int agent,
-                                     RolloutRunner runner)
+                                     RolloutRunner runner,
+                                     std::shared_ptr<EnvironmentPool> environments)
     : RandomSearchAgent(
           task, initial, std::move(environment), seed,
           [&] {
@@ -82,7 +85,7 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
             s.agent = agent;
             return s;
           }(),
-          std::move(runner)) {
+          std::move(runner), std::move(environments)) {
   random_.reseed(seed_);
   start_run();
   state_.random = random_.state();

@@ -28,8 +28,17 @@ bool uses_lockstep(const Task& task, const Trainable& initial, const TrainOption
   return false;
 }
 
-Lockstep::Lockstep(int agents, int threads, Isa isa)
-    : server_(threads, isa),
+namespace {
+// Three quarters of the agents' episodes at once over the workers, in whole SIMD blocks.
+int server_lanes(int agents, int threads, Isa isa, int rollouts) {
+  const int block = block_lanes(isa, Precision::float32);
+  const long wanted = 3L * agents * rollouts / (4L * std::max(1, threads));
+  return static_cast<int>(std::max<long>(block, wanted / block * block));
+}
+}  // namespace
+
+Lockstep::Lockstep(int agents, int threads, Isa isa, int rollouts)
+    : server_(threads, isa, server_lanes(agents, threads, isa, rollouts)),
       seconds_(static_cast<std::size_t>(agents), 0.0),
       computing_since_(static_cast<std::size_t>(agents), Clock::now()) {}
 

@@ -18,7 +18,9 @@ namespace ncp::detail {
 // nothing.
 class Lockstep {
  public:
-  Lockstep(int agents, int threads, Isa isa);
+  // `rollouts`: of an objective estimate, so that the workers' lanes can be fewer than all
+  // agents' at once (a backlog keeps their blocks full).
+  Lockstep(int agents, int threads, Isa isa, int rollouts);
   RolloutRunner runner();
   AgentScheduler scheduler();
   // The seconds spent on `agent` so far: its own computing, and of each batch the part its

@@ -118,7 +118,8 @@ Trainable searched_structure(const Task& task, const Trainable& initial,
 }
 
 AgentState load_or_start(const Task& task, const Trainable& initial, const TrainOptions& o,
-                         const EnvironmentFactory& env, const RolloutRunner& runner, int agent,
+                         const EnvironmentFactory& env, const RolloutRunner& runner,
+                         const std::shared_ptr<EnvironmentPool>& environments, int agent,
                          int iterations, std::unique_ptr<RandomSearchAgent>& out) {
   const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
@@ -127,12 +128,14 @@ AgentState load_or_start(const Task& task, const Trainable& initial, const Train
         detail::parse_checkpoint(*checkpoint, file.string(), task,
                                  searched_structure(task, initial, env), agent, iterations);
     try {
-      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner);
+      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner,
+                                                environments);
     } catch (const Error& e) {
       throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
     }
   } else {
-    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, runner);
+    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, runner,
+                                              environments);
   }
   return out->state();
 }
@@ -289,16 +292,19 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   std::unique_ptr<detail::Lockstep> lockstep;
   if (const int threads = available_threads();
       detail::uses_lockstep(task, initial, o, agents, threads, best_isa()))
-    lockstep = std::make_unique<detail::Lockstep>(agents, threads, best_isa());
-  const RolloutRunner runner = o.runner     ? o.runner
+    lockstep =
+        std::make_unique<detail::Lockstep>(agents, threads, best_isa(), task.objective.rollouts);
+  // Agents whose lanes share batches share their environments too: a lane then keeps its
+  // environment from one agent's episode to another's.
+  const auto environments = lockstep ? std::make_shared<EnvironmentPool>(env) : nullptr;
+  const RolloutRunner runner = o.runner   ? o.runner
                                : lockstep ? lockstep->runner()
                                           : default_runner(agents);
-  const AgentScheduler schedule =
-      o.schedule_agents ? o.schedule_agents
-      : lockstep        ? lockstep->scheduler()
-                        : [](int n, const std::function<void(int)>& body) {
-                            tbb::parallel_for(0, n, body);
-                          };
+  const AgentScheduler schedule = o.schedule_agents ? o.schedule_agents
+                                  : lockstep        ? lockstep->scheduler()
+                                             : [](int n, const std::function<void(int)>& body) {
+                                                 tbb::parallel_for(0, n, body);
+                                               };
   schedule(agents, [&](int a) {
     result.agents[a].agent = a;
     if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
@@ -306,7 +312,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
       return;
     }
     std::unique_ptr<RandomSearchAgent> agent;
-    load_or_start(budgeted, initial, o, env, runner, a, iterations, agent);
+    load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
     if (lockstep) agent->use_clock([&lockstep, a] { return lockstep->seconds(a); });
     const auto report = [&] {
       if (!progress) return;

@@ -52,8 +52,8 @@ TEST(Lockstep, AgentsInLockstepGiveTheResultsOfAgentsAlone) {
   // where their returns fall below the current estimate.
   const std::vector<std::pair<Task, Circuit>> cases{
       {test::pendulum_task(), load_circuit("tw")},
-      {load_task("parking", std::vector<std::string>{"search.restart_patience=40",
-                                                     "search.eval_interval=20"}),
+      {load_task("parking",
+                 std::vector<std::string>{"search.restart_patience=40", "search.eval_interval=20"}),
        load_circuit("parking")}};
   for (const auto& [task, circuit] : cases) {
     SCOPED_TRACE(task.name);

@@ -415,7 +415,9 @@ TEST(Engine, LanesOfDifferentCircuitsMustShareTheStructure) {
   const ncp::CompiledCircuit compiled(base, kTwSensory);
   ncp::BatchSolver batch(compiled, 16, ncp::best_isa(), ncp::LaneCircuits::per_lane);
   const ncp::CompiledCircuit other(random_circuit(5, 11, 4, 28), kTwSensory);
-  EXPECT_NE(ncp::test::error_of([&] { batch.set_circuit(0, other); }).find("cannot run in one of its lanes"),
+  EXPECT_NE(ncp::test::error_of([&] {
+              batch.set_circuit(0, other);
+            }).find("cannot run in one of its lanes"),
             std::string::npos);
   const ncp::CompiledCircuit fewer_inputs(base, {0, 1, 6});
   EXPECT_NE(

@@ -108,8 +108,8 @@ TEST(EpisodesTogether, OneEpisodeEachStopsWhereEachFalls) {
     const auto together = episodes_together(e.requests, isa, 1);
     int stopped = 0;
     for (std::size_t p = 0; p < e.requests.size(); ++p) {
-      expect_same(together[p], e.alone(p, isa), std::string(to_string(isa)) + ", policy " +
-                                                    std::to_string(p));
+      expect_same(together[p], e.alone(p, isa),
+                  std::string(to_string(isa)) + ", policy " + std::to_string(p));
       stopped += together[p][0].abandoned ? 1 : 0;
     }
     EXPECT_EQ(stopped, 6) << to_string(isa);  // those whose bound is half their return
