@@ -1,10 +1,6 @@
 // Objective estimates of a population of parameter vectors (ncp/population.hpp).
 #include "ncp/population.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-
 #include <cmath>
 #include <memory>
 
@@ -95,24 +91,22 @@ std::vector<double> evaluate_population(const Task& task, const Circuit& circuit
   const auto pool = std::make_shared<EnvironmentPool>(
       options.environment ? options.environment : environment_factory(task.environment));
   const auto common = episode_seeds(options.seed, episodes);
-  const Isa isa = best_isa();
-  const auto estimate = [&](std::size_t r) {
+  std::vector<std::unique_ptr<Evaluator>> evaluators;
+  std::vector<std::vector<std::uint64_t>> seeds;
+  std::vector<EpisodeRequest> requests;
+  for (std::size_t r = 0; r < thetas.rows; ++r) {
     Circuit candidate = base;
     candidate.set_parameters(thetas.row(r));
-    const Evaluator evaluator(task, candidate, pool);
-    const auto seeds =
-        options.common_seeds ? common : episode_seeds(population_seed(options.seed, r), episodes);
-    // One batch per candidate, as the trainer's parallel agents run theirs: the threads are
-    // already busy with other candidates, and a split would leave SIMD lanes empty.
-    const auto results = evaluator.episodes(seeds, isa, 1);
-    objectives[r] = mean_of_worst(training_returns(results), task.objective.filter);
-  };
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, thetas.rows, 1),
-      [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t r = range.begin(); r != range.end(); ++r) estimate(r);
-      },
-      tbb::simple_partitioner());
+    evaluators.push_back(std::make_unique<Evaluator>(task, candidate, pool));
+    seeds.push_back(
+        options.common_seeds ? common : episode_seeds(population_seed(options.seed, r), episodes));
+  }
+  for (std::size_t r = 0; r < thetas.rows; ++r) requests.push_back({evaluators[r].get(), seeds[r]});
+  // The candidates' episodes share SIMD blocks (each lane its candidate's circuit), so that a
+  // population of one-episode estimates (parking) fills them.
+  const auto results = episodes_together(requests, best_isa());
+  for (std::size_t r = 0; r < thetas.rows; ++r)
+    objectives[r] = mean_of_worst(training_returns(results[r]), task.objective.filter);
   return objectives;
 }
 
