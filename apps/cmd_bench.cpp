@@ -127,8 +127,35 @@ Timer reference_timer(const Circuit& circuit, const std::vector<int>& clamped,
   };
 }
 
+Timer batched_timer(std::shared_ptr<BatchSolver> batch, int lanes, const BenchOptions& o);
+
+// `circuit` with every parameter drawn within its bounds (seed `seed`): another agent's.
+Circuit redrawn(const Circuit& circuit, std::uint64_t seed) {
+  Random random(seed);
+  std::vector<double> theta;
+  for (const auto& p : circuit.parameter_layout())
+    theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
+  Circuit c = circuit;
+  c.set_parameters(theta);
+  return c;
+}
+
+// Batched with a circuit per lane (LaneCircuits::per_lane), each lane another agent's circuit.
+Timer per_lane_timer(const Circuit& circuit, const std::vector<int>& clamped,
+                     const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
+  auto batch = std::make_shared<BatchSolver>(compiled, lanes, isa, LaneCircuits::per_lane);
+  for (int lane = 0; lane < lanes; ++lane)
+    batch->set_circuit(lane, CompiledCircuit(redrawn(circuit, static_cast<std::uint64_t>(lane)),
+                                             clamped, compiled.options()));
+  return batched_timer(batch, lanes, o);
+}
+
 Timer batched_timer(const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
-  auto batch = std::make_shared<BatchSolver>(compiled, lanes, isa);
+  return batched_timer(std::make_shared<BatchSolver>(compiled, lanes, isa), lanes, o);
+}
+
+Timer batched_timer(std::shared_ptr<BatchSolver> batch, int lanes, const BenchOptions& o) {
+  const CompiledCircuit& compiled = batch->circuit();
   auto table = std::make_shared<InputTable>(compiled.clamped().size(), lanes);
   const int steps = std::max(1, o.steps / std::max(1, lanes / 4));
   return [batch, table, lanes, steps] {
@@ -281,6 +308,10 @@ nlohmann::json kernel_timings(const Circuit& circuit, const std::vector<int>& cl
                             batched_timer(compiled, isa, lanes, o), single_timer(compiled, isa, o),
                             batched_timer(compiled_other, isa, lanes, o)};
   for (Isa each : isas) timers.push_back(batched_timer(compiled, each, lanes, o));
+  // Four agents' estimates in shared blocks, as ncp train --lane-sharing on steps them.
+  const bool per_lane = task.solver.precision == Precision::float32;
+  const int shared_lanes = 4 * lanes;
+  if (per_lane) timers.push_back(per_lane_timer(circuit, clamped, compiled, isa, shared_lanes, o));
   const auto t = interleave(o.repeats, timers);
   nlohmann::json j;
   j["reference"] = {{"ns_per_step", t.median_ns(0)}};
@@ -294,6 +325,11 @@ nlohmann::json kernel_timings(const Circuit& circuit, const std::vector<int>& cl
   for (std::size_t i = 0; i < isas.size(); ++i)
     j["batched_by_isa"][std::string(to_string(isas[i]))] = {{"ns_per_step", t.median_ns(4 + i)},
                                                             {"speedup", t.median_ratio(0, 4 + i)}};
+  const std::size_t last = timers.size() - 1;
+  j["batched_per_lane"] = per_lane ? nlohmann::json{{"lanes", shared_lanes},
+                                                    {"ns_per_step", t.median_ns(last)},
+                                                    {"speedup", t.median_ratio(0, last)}}
+                                   : nlohmann::json();
   const auto single = single_stats(compiled, isa, o);
   j["single"] = {{"ns_per_step", t.median_ns(2)},
                  {"p50_ns", single.p50_ns},
@@ -354,6 +390,12 @@ void print_bench(const nlohmann::json& j, const Task& task, Isa isa, int lanes, 
     fmt::print("    {:<8}                      {:9.1f} ns per step   {:6.1f}x\n", to_string(each),
                k["ns_per_step"].get<double>(), k["speedup"].get<double>());
   }
+  if (const auto& shared = j["batched_per_lane"]; !shared.is_null())
+    fmt::print(
+        "    a circuit per lane, {:3d} lanes {:9.1f} ns per step   {:6.1f}x  (4 agents' "
+        "estimates in shared blocks)\n",
+        shared["lanes"].get<int>(), shared["ns_per_step"].get<double>(),
+        shared["speedup"].get<double>());
   const auto& other = j["batched_other_precision"];
   fmt::print("    {:<16}              {:9.1f} ns per step   {:6.1f}x\n",
              fmt::format("{}, {}", other["precision"].get<std::string>(), to_string(isa)),

@@ -17,6 +17,9 @@ TEST(EngineCli, BenchRunsAndReportsJson) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j.at("reference").at("ns_per_step").get<double>(), 0.0);
   EXPECT_GT(j.at("batched").at("ns_per_step").get<double>(), 0.0);
+  // float32 by default: four agents' estimates with a circuit per lane.
+  EXPECT_EQ(j.at("batched_per_lane").at("lanes").get<int>(), 80);
+  EXPECT_GT(j.at("batched_per_lane").at("ns_per_step").get<double>(), 0.0);
   EXPECT_GT(j.at("single").at("p99_ns").get<double>(), 0.0);
   EXPECT_GT(j.at("estimates").at("steps_per_second").get<double>(), 0.0);
   EXPECT_GT(j.at("estimates").at("agents_thread_scaling").get<double>(), 0.0);
