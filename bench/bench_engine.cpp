@@ -55,30 +55,6 @@ void reference_solver(benchmark::State& state) {
 }
 BENCHMARK(reference_solver)->ComputeStatistics("min", min_of);
 
-// Items = environment steps of one rollout (lanes x batch steps).
-void batched(benchmark::State& state) {
-  const auto isa = static_cast<ncp::Isa>(state.range(0));
-  const int lanes = static_cast<int>(state.range(1));
-  const auto isas = ncp::supported_isas();
-  if (std::find(isas.begin(), isas.end(), isa) == isas.end()) {
-    state.SkipWithError("the CPU lacks this instruction set");
-    return;
-  }
-  const ncp::CompiledCircuit compiled(tw(), kTwSensory);
-  ncp::BatchSolver batch(compiled, lanes, isa);
-  const auto in = input_walk(4 * kInputSteps);
-  std::size_t t = 0;
-  for (auto _ : state) {
-    const auto values = std::span(in).subspan(4 * (t++ % kInputSteps), 4);
-    for (int lane = 0; lane < lanes; ++lane) batch.set_inputs(lane, values);
-    batch.advance(lanes);
-    benchmark::DoNotOptimize(batch.potential(0, 9));
-  }
-  state.SetItemsProcessed(state.iterations() * lanes);
-  state.SetLabel(std::string(ncp::to_string(isa)));
-}
-BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}})->ComputeStatistics("min", min_of);
-
 // The TW circuit with parameters drawn within their bounds (seed `seed`): another agent's.
 ncp::Circuit redrawn_tw(std::uint64_t seed) {
   ncp::Random random(seed);
@@ -90,8 +66,9 @@ ncp::Circuit redrawn_tw(std::uint64_t seed) {
   return c;
 }
 
-// As batched, float32, each lane with its own circuit (LaneCircuits::per_lane).
-void batched_per_lane(benchmark::State& state) {
+// Items = environment steps of one rollout (lanes x batch steps). With per_lane, float32,
+// each lane has its own circuit (another agent's).
+void run_batched(benchmark::State& state, ncp::LaneCircuits lane_circuits) {
   const auto isa = static_cast<ncp::Isa>(state.range(0));
   const int lanes = static_cast<int>(state.range(1));
   const auto isas = ncp::supported_isas();
@@ -100,10 +77,11 @@ void batched_per_lane(benchmark::State& state) {
     return;
   }
   const ncp::CompiledCircuit compiled(tw(), kTwSensory);
-  ncp::BatchSolver batch(compiled, lanes, isa, ncp::LaneCircuits::per_lane);
-  for (int lane = 0; lane < lanes; ++lane)
-    batch.set_circuit(
-        lane, ncp::CompiledCircuit(redrawn_tw(static_cast<std::uint64_t>(lane)), kTwSensory));
+  ncp::BatchSolver batch(compiled, lanes, isa, lane_circuits);
+  if (lane_circuits == ncp::LaneCircuits::per_lane)
+    for (int lane = 0; lane < lanes; ++lane)
+      batch.set_circuit(
+          lane, ncp::CompiledCircuit(redrawn_tw(static_cast<std::uint64_t>(lane)), kTwSensory));
   const auto in = input_walk(4 * kInputSteps);
   std::size_t t = 0;
   for (auto _ : state) {
@@ -114,6 +92,15 @@ void batched_per_lane(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * lanes);
   state.SetLabel(std::string(ncp::to_string(isa)));
+}
+
+void batched(benchmark::State& state) {
+  run_batched(state, ncp::LaneCircuits::shared);
+}
+BENCHMARK(batched)->ArgsProduct({{0, 1, 2}, {1, 8, 20, 24, 64}})->ComputeStatistics("min", min_of);
+
+void batched_per_lane(benchmark::State& state) {
+  run_batched(state, ncp::LaneCircuits::per_lane);
 }
 BENCHMARK(batched_per_lane)
     ->ArgsProduct({{0, 1, 2}, {20, 32, 40, 80, 120}})
