@@ -81,7 +81,7 @@ set(ncp_sources
   # search: the random-search agents, checkpoints, train()
   search/agent.cpp
   search/checkpoint.cpp
-  search/lockstep.cpp
+  search/shared_batches.cpp
   search/run_identity.cpp
   search/train.cpp
 )

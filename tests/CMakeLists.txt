@@ -77,7 +77,7 @@ set(ncp_training_test_sources
   training/test_quickstart.cpp
   training/test_train.cpp
   training/test_train_interrupt.cpp
-  training/test_train_lockstep.cpp
+  training/test_train_lane_sharing.cpp
   training/test_train_networks.cpp
   training/test_train_resume.cpp
   training/test_train_tasks.cpp)

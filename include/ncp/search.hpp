@@ -187,7 +187,7 @@ class RandomSearchAgent {
 
   void iterate();  // one iteration of the task's search method
   // The clock of the agent's elapsed_seconds: seconds spent on this agent so far (default:
-  // the steady clock; agents stepped in lockstep are charged their share of shared batches).
+  // the steady clock; agents whose rollouts share batches are charged their lanes' part).
   void use_clock(std::function<double()> seconds) { clock_ = std::move(seconds); }
   const AgentState& state() const { return state_; }
   Trainable policy() const;                               // with the current theta

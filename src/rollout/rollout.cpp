@@ -435,7 +435,6 @@ class BatchWorker {
   void start(int lane, BatchShare& share, std::size_t i) {
     Lane& l = lanes_[lane];
     if (l.env && l.pool != share.pool) l.pool->release(std::move(l.env));
-
     if (!l.env) {  // kept for the lane's next episode
       l.env = share.pool->acquire();
       l.pool = share.pool;
@@ -484,9 +483,9 @@ class BatchWorker {
   int active_ = 0;
 };
 
-// body(i) for every i in [0, count), in parallel unless `threads` is 1. Isolated: while waiting for
-// the others this thread must not pick up unrelated tasks (another agent's whole run, when
-// called from the trainer's parallel loop).
+// body(i) for every i in [0, count), in parallel unless `threads` is 1. Isolated: while
+// waiting for the others this thread must not pick up unrelated tasks (another agent's whole
+// run, when called from the trainer's parallel loop).
 template <class Body>
 void in_parallel(std::size_t count, Body&& body, int threads = 2) {
   if (count == 1 || threads == 1) {

@@ -14,8 +14,8 @@ namespace ncp::detail {
 // flat object of dotted keys (so that a difference can be named key by key).
 nlohmann::json resolved_task(const Task& task);
 
-nlohmann::json run_identity(const Task& task, const Trainable& initial,
-                            const TrainOptions& options, int agents, int iterations);
+nlohmann::json run_identity(const Task& task, const Trainable& initial, const TrainOptions& options,
+                            int agents, int iterations);
 
 // A recorded identity with the settings that runs made before they existed did not name,
 // at the values those runs used.

@@ -11,8 +11,8 @@
 #include "ncp/rollout.hpp"
 #include "ncp/search.hpp"
 #include "search/checkpoint.hpp"
-#include "search/lockstep.hpp"
 #include "search/run_identity.hpp"
+#include "search/shared_batches.hpp"
 
 namespace ncp {
 namespace {
@@ -289,22 +289,21 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
   const int checkpoint_every = std::max(1, task.search.eval_interval);
-  std::unique_ptr<detail::Lockstep> lockstep;
+  std::unique_ptr<detail::SharedBatches> shared;  // the agents' rollouts in shared batches
   if (const int threads = available_threads();
-      detail::uses_lockstep(task, initial, o, agents, threads, best_isa()))
-    lockstep =
-        std::make_unique<detail::Lockstep>(agents, threads, best_isa(), task.objective.rollouts);
+      detail::shares_batches(task, initial, o, agents, threads, best_isa()))
+    shared = std::make_unique<detail::SharedBatches>(agents, threads, best_isa(),
+                                                     task.objective.rollouts);
   // Agents whose lanes share batches share their environments too: a lane then keeps its
   // environment from one agent's episode to another's.
-  const auto environments = lockstep ? std::make_shared<EnvironmentPool>(env) : nullptr;
-  const RolloutRunner runner = o.runner   ? o.runner
-                               : lockstep ? lockstep->runner()
-                                          : default_runner(agents);
-  const AgentScheduler schedule = o.schedule_agents ? o.schedule_agents
-                                  : lockstep        ? lockstep->scheduler()
-                                             : [](int n, const std::function<void(int)>& body) {
-                                                 tbb::parallel_for(0, n, body);
-                                               };
+  const auto environments = shared ? std::make_shared<EnvironmentPool>(env) : nullptr;
+  const RolloutRunner runner = o.runner ? o.runner
+                               : shared ? shared->runner()
+                                        : default_runner(agents);
+  const AgentScheduler schedule =
+      o.schedule_agents ? o.schedule_agents
+      : shared          ? shared->scheduler()
+               : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
   schedule(agents, [&](int a) {
     result.agents[a].agent = a;
     if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
@@ -313,7 +312,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
     }
     std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
-    if (lockstep) agent->use_clock([&lockstep, a] { return lockstep->seconds(a); });
+    if (shared) agent->use_clock([&shared, a] { return shared->seconds(a); });
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();

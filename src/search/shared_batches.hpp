@@ -16,11 +16,11 @@ namespace ncp::detail {
 // do not depend on this, only how many SIMD lanes are busy does. The agents' computing
 // between their requests is cheap next to the episodes, so threads that mostly wait cost
 // nothing.
-class Lockstep {
+class SharedBatches {
  public:
   // `rollouts`: of an objective estimate, so that the workers' lanes can be fewer than all
   // agents' at once (a backlog keeps their blocks full).
-  Lockstep(int agents, int threads, Isa isa, int rollouts);
+  SharedBatches(int agents, int threads, Isa isa, int rollouts);
   RolloutRunner runner();
   AgentScheduler scheduler();
   // The seconds spent on `agent` so far: its own computing, and of each batch the part its
@@ -40,7 +40,7 @@ class Lockstep {
 // Whether train() steps its agents this way (TrainOptions::lane_sharing): possible for
 // circuits in float32 (the per-lane kernels), more agents than threads (otherwise each has a
 // thread to itself) and no runner or scheduler of a caller's (a distributed run).
-bool uses_lockstep(const Task& task, const Trainable& initial, const TrainOptions& options,
-                   int agents, int threads, Isa isa);
+bool shares_batches(const Task& task, const Trainable& initial, const TrainOptions& options,
+                    int agents, int threads, Isa isa);
 
 }  // namespace ncp::detail

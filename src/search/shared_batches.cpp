@@ -1,4 +1,4 @@
-#include "search/lockstep.hpp"
+#include "search/shared_batches.hpp"
 
 #include <exception>
 #include <thread>
@@ -7,13 +7,13 @@ namespace ncp::detail {
 
 namespace {
 // More agents than this run as before, a pool of threads taking them one after the other.
-constexpr int kMaxLockstepAgents = 256;
+constexpr int kMaxSharingAgents = 256;
 }  // namespace
 
-bool uses_lockstep(const Task& task, const Trainable& initial, const TrainOptions& options,
-                   int agents, int threads, Isa isa) {
+bool shares_batches(const Task& task, const Trainable& initial, const TrainOptions& options,
+                    int agents, int threads, Isa isa) {
   const bool possible = !initial.is_network() && task.solver.precision == Precision::float32 &&
-                        agents > threads && agents <= kMaxLockstepAgents && !options.runner &&
+                        agents > threads && agents <= kMaxSharingAgents && !options.runner &&
                         !options.schedule_agents;
   switch (options.lane_sharing) {
     case LaneSharing::never:
@@ -37,12 +37,12 @@ int server_lanes(int agents, int threads, Isa isa, int rollouts) {
 }
 }  // namespace
 
-Lockstep::Lockstep(int agents, int threads, Isa isa, int rollouts)
+SharedBatches::SharedBatches(int agents, int threads, Isa isa, int rollouts)
     : server_(threads, isa, server_lanes(agents, threads, isa, rollouts)),
       seconds_(static_cast<std::size_t>(agents), 0.0),
       computing_since_(static_cast<std::size_t>(agents), Clock::now()) {}
 
-RolloutRunner Lockstep::runner() {
+RolloutRunner SharedBatches::runner() {
   return [this](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int agent,
                 const RejectionBound& bound) {
     count_own_time(agent);
@@ -54,7 +54,7 @@ RolloutRunner Lockstep::runner() {
   };
 }
 
-AgentScheduler Lockstep::scheduler() {
+AgentScheduler SharedBatches::scheduler() {
   return [this](int agents, const std::function<void(int)>& body) {
     std::vector<std::exception_ptr> failures(static_cast<std::size_t>(agents));
     const auto agent = [&](int a) {
@@ -76,14 +76,14 @@ AgentScheduler Lockstep::scheduler() {
   };
 }
 
-void Lockstep::count_own_time(int agent) {
+void SharedBatches::count_own_time(int agent) {
   auto& since = computing_since_[static_cast<std::size_t>(agent)];
   const auto now = Clock::now();
   seconds_[static_cast<std::size_t>(agent)] += std::chrono::duration<double>(now - since).count();
   since = now;
 }
 
-double Lockstep::seconds(int agent) {
+double SharedBatches::seconds(int agent) {
   count_own_time(agent);
   return seconds_[static_cast<std::size_t>(agent)];
 }

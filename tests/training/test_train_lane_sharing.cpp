@@ -47,7 +47,7 @@ void expect_same(const TrainResult& a, const TrainResult& b) {
   }
 }
 
-TEST(Lockstep, AgentsInLockstepGiveTheResultsOfAgentsAlone) {
+TEST(LaneSharing, AgentsSharingBatchesGiveTheResultsOfAgentsAlone) {
   // A pendulum with restarts and early rejection, and parking, whose single episodes stop
   // where their returns fall below the current estimate.
   const std::vector<std::pair<Task, Circuit>> cases{
@@ -66,7 +66,7 @@ TEST(Lockstep, AgentsInLockstepGiveTheResultsOfAgentsAlone) {
   }
 }
 
-TEST(Lockstep, AnErrorInASharedBatchEndsTheRunWithIt) {
+TEST(LaneSharing, AnErrorInASharedBatchEndsTheRunWithIt) {
   // The pendulum's rewards are positive: declaring them non-positive is caught in the episodes
   // of the first estimates, which all agents run together.
   const Task task = test::pendulum_task({"objective.nonpositive_rewards=true"});
