@@ -30,14 +30,26 @@ namespace {
 // What an environment gives and the policy answers, checked once per step (a few values, never
 // per neuron): a nan or inf observation, reward or action is an error naming the step, not a
 // finite-looking return.
-void require_finite(std::span<const double> values, std::string_view what, const Environment& env,
-                    std::uint64_t seed, int step) {
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (!std::isfinite(values[i])) [[unlikely]]
-      throw Error(
-          fmt::format("{}: step {} of the episode with seed {}: {}[{}] is {}, not a finite "
-                      "number",
-                      env.name(), step, seed, what, i, values[i]));
+// The message is built out of line: the check runs for every lane and step, so it should be
+// a few compares that the compiler can inline.
+[[noreturn, gnu::cold, gnu::noinline]] void throw_not_finite(std::span<const double> values,
+                                                             std::string_view what,
+                                                             const Environment& env,
+                                                             std::uint64_t seed, int step) {
+  std::size_t i = 0;
+  while (i + 1 < values.size() && std::isfinite(values[i])) ++i;
+  throw Error(
+      fmt::format("{}: step {} of the episode with seed {}: {}[{}] is {}, not a finite "
+                  "number",
+                  env.name(), step, seed, what, i, values[i]));
+}
+
+inline void require_finite(std::span<const double> values, std::string_view what,
+                           const Environment& env, std::uint64_t seed, int step) {
+  bool finite = true;
+  for (const double v : values) finite = finite && std::isfinite(v);
+  if (!finite) [[unlikely]]
+    throw_not_finite(values, what, env, seed, step);
 }
 
 void require_finite_reward(double reward, const Environment& env, std::uint64_t seed, int step) {
