@@ -352,7 +352,8 @@ class BatchWorker {
       batch_.set_inputs(lane, clamp_);
     }
     batch_.advance(active_);
-    std::vector<BatchShare*> news;  // of which an episode ended or fell at this step
+    std::vector<BatchShare*>& news = news_;  // of which an episode ended or fell at this step
+    news.clear();
     for (int lane = 0; lane < active_;) {
       Lane& l = lanes_[lane];
       BatchShare& share = *l.share;
@@ -492,14 +493,15 @@ class BatchWorker {
   std::vector<Lane> lanes_;
   std::vector<const CompiledCircuit*> circuit_of_;  // whose numbers each lane holds (per-lane)
   std::vector<double> clamp_, potentials_;
+  std::vector<BatchShare*> news_;  // step()'s, kept to spare an allocation per step
   int active_ = 0;
 };
 
-// body(i) for every i in [0, count), in parallel unless `threads` is 1. Isolated: while
-// waiting for the others this thread must not pick up unrelated tasks (another agent's whole
+// body(i) for every i in [0, count), in parallel unless `threads` is 1 (0: no limit). Isolated:
+// while waiting for the others this thread must not pick up unrelated tasks (another agent's whole
 // run, when called from the trainer's parallel loop).
 template <class Body>
-void in_parallel(std::size_t count, Body&& body, int threads = 2) {
+void in_parallel(std::size_t count, Body&& body, int threads = 0) {
   if (count == 1 || threads == 1) {
     for (std::size_t i = 0; i < count; ++i) body(i);
     return;
