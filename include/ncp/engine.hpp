@@ -94,7 +94,12 @@ class BatchSolver {
   // Every neuron to -70 mV (held neurons to their value), as ncp::Solver::reset.
   void reset(int lane);
   // The potentials of the clamped neurons, in the order of CompiledCircuit::clamped().
-  void set_inputs(int lane, std::span<const double> clamp_values);
+  void set_inputs(int lane, std::span<const double> clamp_values) {
+    if (clamp_values.size() != clamped_->size()) [[unlikely]]
+      throw_input_count(clamp_values.size());
+    for (std::size_t c = 0; c < clamp_values.size(); ++c)
+      state_[index(lane, (*clamped_)[c])] = clamp_values[c];
+  }
   // One environment step (all unfolds) of lanes [0, active).
   void advance(int active);
   // Copies lane `from`'s state (and with per-lane circuits its circuit) into lane `to`.
@@ -117,8 +122,10 @@ class BatchSolver {
   }
 
   void advance_blocks(int blocks);
+  [[noreturn]] void throw_input_count(std::size_t values) const;
 
   CompiledCircuit circuit_;
+  const std::vector<int>* clamped_;  // circuit_'s (its shared internals: stable)
   Isa isa_;
   LaneCircuits lane_circuits_;
   int lanes_, neurons_, shift_;  // block width = 1 << shift_

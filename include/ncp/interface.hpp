@@ -1,8 +1,11 @@
 #pragma once
 // Sensory and motor mappings between an environment's vectors and circuit neurons
 // (model.md, paper Eq. 2-5).
+#include <algorithm>
+#include <cmath>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ncp/circuit.hpp"
@@ -67,6 +70,9 @@ class Interface {
                              double negative_potential, const MappingOptions& options);
 
  private:
+  double projected_input(const SensoryChannel& c, std::span<const double> observation) const;
+  void decode_projected(std::span<const double> potentials, std::span<double> action) const;
+
   std::vector<SensoryChannel> sensory_;
   std::vector<MotorChannel> motor_;
   MappingOptions options_;
@@ -76,5 +82,52 @@ class Interface {
   std::vector<int> clamped_;
   std::vector<int> motor_neurons_;
 };
+
+// The mappings run for every lane at every environment step: defined here so that they inline
+// into the rollout loops.
+inline std::pair<double, double> Interface::sensory_potentials(const SensoryChannel& c, double x,
+                                                               bool saturate) {
+  if (c.transform == InputTransform::arcsin) x = std::asin(std::clamp(x, -1.0, 1.0));
+  const auto drive = [saturate](double fraction) {
+    if (saturate) fraction = std::min(fraction, 1.0);
+    return kRestPotential + 50.0 * fraction;
+  };
+  if (c.negative < 0) return {drive(x / c.upper), kRestPotential};
+  if (x >= 0) return {drive(x / c.upper), kRestPotential};
+  return {kRestPotential, drive(x / c.lower)};
+}
+
+inline double Interface::sensory_input(const SensoryChannel& c,
+                                       std::span<const double> observation) const {
+  return c.projected ? projected_input(c, observation) : observation[c.observation];
+}
+
+inline void Interface::encode(std::span<const double> observation, std::span<double> clamp) const {
+  std::size_t k = 0;
+  for (const auto& c : sensory_) {
+    const auto [p, n] = sensory_potentials(c, sensory_input(c, observation), options_.saturate);
+    clamp[k++] = p;
+    if (c.negative >= 0) clamp[k++] = n;
+  }
+}
+
+inline double Interface::motor_output(const MotorChannel& c, double vp, double vn,
+                                      const MappingOptions& o) {
+  const auto activation = [&o](double v) {
+    return std::clamp((v - o.motor_v_lo) / (o.motor_v_hi - o.motor_v_lo), 0.0, 1.0);
+  };
+  double y = c.upper * activation(vp);
+  if (c.negative >= 0) y += c.lower * activation(vn);
+  return y;
+}
+
+inline void Interface::decode(std::span<const double> potentials, std::span<double> action) const {
+  if (!projection_.output.empty()) return decode_projected(potentials, action);
+  std::fill(action.begin(), action.end(), 0.0);
+  for (const auto& c : motor_) {
+    const double vn = c.negative >= 0 ? potentials[c.negative] : kRestPotential;
+    action[c.action] += motor_output(c, potentials[c.positive], vn, options_);
+  }
+}
 
 }  // namespace ncp

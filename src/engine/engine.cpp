@@ -287,10 +287,13 @@ void reset_potentials(const engine::CompiledData& d, double* potentials, std::si
     potentials[static_cast<std::size_t>(d.held[h]) * stride] = d.held_value[h];
 }
 
+[[noreturn]] void throw_input_count(std::size_t clamped, std::size_t values) {
+  throw Error(
+      fmt::format("the circuit has {} clamped neurons, got {} input values", clamped, values));
+}
+
 void check_inputs(const engine::CompiledData& d, std::span<const double> values) {
-  if (values.size() != d.clamped.size())
-    throw Error(fmt::format("the circuit has {} clamped neurons, got {} input values",
-                            d.clamped.size(), values.size()));
+  if (values.size() != d.clamped.size()) throw_input_count(d.clamped.size(), values.size());
 }
 
 }  // namespace
@@ -300,6 +303,7 @@ void check_inputs(const engine::CompiledData& d, std::span<const double> values)
 
 BatchSolver::BatchSolver(CompiledCircuit circuit, int lanes, Isa isa, LaneCircuits lane_circuits)
     : circuit_(std::move(circuit)),
+      clamped_(&circuit_.clamped()),
       isa_(isa),
       lane_circuits_(lane_circuits),
       lanes_(lanes),
@@ -382,11 +386,8 @@ void BatchSolver::reset(int lane) {
                    static_cast<std::size_t>(1) << shift_);
 }
 
-void BatchSolver::set_inputs(int lane, std::span<const double> clamp_values) {
-  const auto& d = engine::compiled_data(circuit_);
-  check_inputs(d, clamp_values);
-  for (std::size_t c = 0; c < clamp_values.size(); ++c)
-    state_[index(lane, d.clamped[c])] = clamp_values[c];
+void BatchSolver::throw_input_count(std::size_t values) const {
+  ncp::throw_input_count(clamped_->size(), values);
 }
 
 void BatchSolver::advance(int active) {

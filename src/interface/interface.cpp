@@ -62,57 +62,22 @@ Interface::Interface(std::vector<SensoryChannel> sensory, std::vector<MotorChann
   }
 }
 
-std::pair<double, double> Interface::sensory_potentials(const SensoryChannel& c, double x,
-                                                        bool saturate) {
-  if (c.transform == InputTransform::arcsin) x = std::asin(std::clamp(x, -1.0, 1.0));
-  const auto drive = [saturate](double fraction) {
-    if (saturate) fraction = std::min(fraction, 1.0);
-    return kRestPotential + 50.0 * fraction;
-  };
-  if (c.negative < 0) return {drive(x / c.upper), kRestPotential};
-  if (x >= 0) return {drive(x / c.upper), kRestPotential};
-  return {kRestPotential, drive(x / c.lower)};
-}
-
-double Interface::sensory_input(const SensoryChannel& c,
-                                std::span<const double> observation) const {
-  if (!c.projected) return observation[c.observation];
+double Interface::projected_input(const SensoryChannel& c,
+                                  std::span<const double> observation) const {
   double x = 0;
   for (int i = 0; i < observation_size_; ++i)
     x += observation[i] * projection_.input.at(i, c.observation);
   return x;
 }
 
-void Interface::encode(std::span<const double> observation, std::span<double> clamp) const {
-  std::size_t k = 0;
-  for (const auto& c : sensory_) {
-    const auto [p, n] = sensory_potentials(c, sensory_input(c, observation), options_.saturate);
-    clamp[k++] = p;
-    if (c.negative >= 0) clamp[k++] = n;
-  }
-}
-
-double Interface::motor_output(const MotorChannel& c, double vp, double vn,
-                               const MappingOptions& o) {
-  const auto activation = [&o](double v) {
-    return std::clamp((v - o.motor_v_lo) / (o.motor_v_hi - o.motor_v_lo), 0.0, 1.0);
-  };
-  double y = c.upper * activation(vp);
-  if (c.negative >= 0) y += c.lower * activation(vn);
-  return y;
-}
-
-void Interface::decode(std::span<const double> potentials, std::span<double> action) const {
+// Linear, so each output's row can be added as it comes: action = outputs @ out.
+void Interface::decode_projected(std::span<const double> potentials,
+                                 std::span<double> action) const {
   std::fill(action.begin(), action.end(), 0.0);
   const Matrix& out = projection_.output;
   for (const auto& c : motor_) {
     const double vn = c.negative >= 0 ? potentials[c.negative] : kRestPotential;
     const double y = motor_output(c, potentials[c.positive], vn, options_);
-    if (out.empty()) {
-      action[c.action] += y;
-      continue;
-    }
-    // Linear, so each output's row can be added as it comes: action = outputs @ out.
     for (int a = 0; a < action_size_; ++a) action[a] += y * out.at(c.action, a);
   }
 }

@@ -52,11 +52,25 @@ inline void require_finite(std::span<const double> values, std::string_view what
     throw_not_finite(values, what, env, seed, step);
 }
 
-void require_finite_reward(double reward, const Environment& env, std::uint64_t seed, int step) {
+[[noreturn]] void throw_reward_not_finite(double reward, const Environment& env, std::uint64_t seed,
+                                          int step) {
+  throw Error(
+      fmt::format("{}: step {} of the episode with seed {}: the reward is {}, not a finite number",
+                  env.name(), step, seed, reward));
+}
+
+inline void require_finite_reward(double reward, const Environment& env, std::uint64_t seed,
+                                  int step) {
   if (!std::isfinite(reward)) [[unlikely]]
-    throw Error(fmt::format(
-        "{}: step {} of the episode with seed {}: the reward is {}, not a finite number",
-        env.name(), step, seed, reward));
+    throw_reward_not_finite(reward, env, seed, step);
+}
+
+[[noreturn]] void throw_positive_reward(const Task& task, double reward, const Environment& env,
+                                        std::uint64_t seed, int step) {
+  throw Error(fmt::format(
+      "task {}: objective.nonpositive_rewards is true, but step {} of the episode with seed {} "
+      "({}) gave the training reward {}",
+      task.name, step, seed, env.name(), reward));
 }
 
 double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> obs) {
@@ -84,11 +98,8 @@ class EpisodeRules {
     require_finite_reward(outcome.reward, env, seed, step);
     const double training_reward =
         outcome.reward + shaping_bonus(task_.shaping, outcome.reward, observation);
-    if (task_.objective.nonpositive_rewards && training_reward > 0)
-      throw Error(fmt::format(
-          "task {}: objective.nonpositive_rewards is true, but step {} of the episode with seed "
-          "{} ({}) gave the training reward {}",
-          task_.name, step, seed, env.name(), training_reward));
+    if (task_.objective.nonpositive_rewards && training_reward > 0) [[unlikely]]
+      throw_positive_reward(task_, training_reward, env, seed, step);
     result.steps = step;
     result.environment_return += outcome.reward;
     result.training_return += training_reward;
@@ -352,6 +363,8 @@ class BatchWorker {
       batch_.set_inputs(lane, clamp_);
     }
     batch_.advance(active_);
+    // Every lane's action first: the decodings of different lanes (divisions) then overlap.
+    for (int lane = 0; lane < active_; ++lane) decode_action(lane);
     std::vector<BatchShare*>& news = news_;  // of which an episode ended or fell at this step
     news.clear();
     for (int lane = 0; lane < active_;) {
@@ -470,13 +483,18 @@ class BatchWorker {
     ++share.running;
   }
 
-  // Reads the lane's action and steps its environment; true when its episode has ended.
+  void decode_action(int lane) {
+    Lane& l = lanes_[lane];
+    const Interface& interface = *l.share->interface;
+    for (const int neuron : interface.motor_neurons())  // all that decode() reads
+      potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
+    interface.decode(potentials_, l.action);
+  }
+
+  // Steps the lane's environment with its decoded action; true when its episode has ended.
   bool finish_step(int lane) {
     Lane& l = lanes_[lane];
     const BatchShare& s = *l.share;
-    for (const int neuron : s.interface->motor_neurons())  // all that decode() reads
-      potentials_[static_cast<std::size_t>(neuron)] = batch_.potential(lane, neuron);
-    s.interface->decode(potentials_, l.action);
     if (l.warming_up) {  // the discarded policy step on the first observation
       l.warming_up = false;
       return false;
