@@ -316,9 +316,10 @@ void add_train_command(CLI::App& app, Action& action) {
                       "mlp (linear), lstm:H (docs/training.md, \"Baseline networks\")");
   command
       ->add_option("--lane-sharing", options->lane_sharing,
-                   "Whether the agents' rollouts share SIMD blocks: auto (the default: when an "
-                   "estimate's rollouts fill at most half a block, as parking's one), on, off; "
-                   "the results are the same (docs/performance.md)")
+                   "Whether the agents' rollouts share SIMD blocks: auto (the default: as the "
+                   "task's search.lane_sharing says, else when an estimate's rollouts fill at "
+                   "most half a block, as parking's one), on, off; the results are the same "
+                   "(docs/performance.md)")
       ->check(CLI::IsMember({"auto", "on", "off"}));
   command->footer(
 #if defined(NCP_WITH_MPI)

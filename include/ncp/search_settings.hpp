@@ -67,6 +67,10 @@ struct SearchSettings {
   // for "restarts", off for "paper" (Algorithm 1 draws fresh seeds for every estimate).
   std::optional<bool> common_seeds;
   bool uses_common_seeds() const { return common_seeds.value_or(method == SearchMethod::restarts); }
+  // Whether `ncp train --lane-sharing auto` lets the agents' rollouts share SIMD blocks (the
+  // results are the same; a choice of speed, measured per task). Unset: when an estimate's
+  // rollouts fill at most half a block.
+  std::optional<bool> lane_sharing;
   // restarts: an evaluation that reaches the success threshold is checked on this many more
   // fresh episodes, and the agent's result is the theta with the best such check (the
   // evaluation alone saturates: every theta that holds the pendulum for 50 episodes scores

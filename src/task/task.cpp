@@ -93,6 +93,7 @@ void read_search(TableReader& r, Task& task) {
   s.reevaluate = r.get_or("reevaluate", s.reevaluate);
   if (r.has("early_rejection")) s.early_rejection = r.get<bool>("early_rejection");
   if (r.has("common_seeds")) s.common_seeds = r.get<bool>("common_seeds");
+  if (r.has("lane_sharing")) s.lane_sharing = r.get<bool>("lane_sharing");
   if (r.has("confirm_episodes"))
     s.confirm_episodes = r.get_at_least("confirm_episodes", std::nullopt, 0, kMaxEpisodes);
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);

@@ -11,6 +11,7 @@
 #include "ncp/error.hpp"
 #include "ncp/search.hpp"
 #include "ncp/task.hpp"
+#include "search/shared_batches.hpp"
 #include "short_runs.hpp"
 #include "test_support.hpp"
 
@@ -73,6 +74,27 @@ TEST(LaneSharing, AnErrorInASharedBatchEndsTheRunWithIt) {
   const auto message = test::error_of([&] { run(task, load_circuit("tw"), 4, 10, 2, true); });
   EXPECT_NE(message.find("objective.nonpositive_rewards is true, but step"), std::string::npos)
       << message;
+}
+
+// `auto` follows the task's search.lane_sharing where it has one, else shares when an
+// estimate fills at most half a block (parking's one rollout, not the pendulum's 20 in AVX2's 8
+// lanes).
+TEST(LaneSharing, AutomaticFollowsTheTaskFile) {
+  TrainOptions o;  // lane_sharing = automatic
+  const auto shares = [&o](const char* name, std::vector<std::string> overrides = {}) {
+    const Task task = load_task(name, overrides);
+    return detail::shares_batches(task, Trainable(load_task_circuit(task)), o, 12, 2, Isa::avx2);
+  };
+  EXPECT_TRUE(shares("parking"));
+  EXPECT_FALSE(shares("invpend-roboschool"));
+  EXPECT_TRUE(shares("mountaincar-gym"));  // its task file says so
+  EXPECT_FALSE(shares("mountaincar-gym", {"search.lane_sharing=false"}));
+  EXPECT_FALSE(shares("parking", {"search.lane_sharing=false"}));
+  EXPECT_TRUE(shares("invpend-roboschool", {"search.lane_sharing=true"}));
+  EXPECT_FALSE(shares("mountaincar-gym", {"model.precision=float64"}));  // float32 only
+  o.lane_sharing = LaneSharing::never;
+  EXPECT_FALSE(shares("mountaincar-gym"));
+  EXPECT_THROW(load_task("parking", std::vector<std::string>{"search.lane_sharing=3"}), Error);
 }
 
 }  // namespace
