@@ -22,6 +22,7 @@
 #include "commands.hpp"
 #include "ncp/engine.hpp"
 #include "ncp/error.hpp"
+#include "ncp/generate.hpp"
 #include "ncp/random.hpp"
 #include "ncp/rollout.hpp"
 
@@ -129,24 +130,14 @@ Timer reference_timer(const Circuit& circuit, const std::vector<int>& clamped,
 
 Timer batched_timer(std::shared_ptr<BatchSolver> batch, int lanes, const BenchOptions& o);
 
-// `circuit` with every parameter drawn within its bounds (seed `seed`): another agent's.
-Circuit redrawn(const Circuit& circuit, std::uint64_t seed) {
-  Random random(seed);
-  std::vector<double> theta;
-  for (const auto& p : circuit.parameter_layout())
-    theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
-  Circuit c = circuit;
-  c.set_parameters(theta);
-  return c;
-}
-
 // Batched with a circuit per lane (LaneCircuits::per_lane), each lane another agent's circuit.
 Timer per_lane_timer(const Circuit& circuit, const std::vector<int>& clamped,
                      const CompiledCircuit& compiled, Isa isa, int lanes, const BenchOptions& o) {
   auto batch = std::make_shared<BatchSolver>(compiled, lanes, isa, LaneCircuits::per_lane);
   for (int lane = 0; lane < lanes; ++lane)
-    batch->set_circuit(lane, CompiledCircuit(redrawn(circuit, static_cast<std::uint64_t>(lane)),
-                                             clamped, compiled.options()));
+    batch->set_circuit(
+        lane, CompiledCircuit(with_parameters_drawn(circuit, static_cast<std::uint64_t>(lane)),
+                              clamped, compiled.options()));
   return batched_timer(batch, lanes, o);
 }
 

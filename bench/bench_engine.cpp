@@ -11,6 +11,7 @@
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/engine.hpp"
+#include "ncp/generate.hpp"
 #include "ncp/random.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/solver.hpp"
@@ -57,13 +58,7 @@ BENCHMARK(reference_solver)->ComputeStatistics("min", min_of);
 
 // The TW circuit with parameters drawn within their bounds (seed `seed`): another agent's.
 ncp::Circuit redrawn_tw(std::uint64_t seed) {
-  ncp::Random random(seed);
-  std::vector<double> theta;
-  for (const auto& p : tw().parameter_layout())
-    theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
-  ncp::Circuit c = tw();
-  c.set_parameters(theta);
-  return c;
+  return ncp::with_parameters_drawn(tw(), seed);
 }
 
 // Items = environment steps of one rollout (lanes x batch steps). With per_lane, float32,

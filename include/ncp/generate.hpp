@@ -96,4 +96,9 @@ Circuit generate_auto_ncp(const AutoNcpOptions& options, std::uint64_t seed);
 Circuit generate_random_circuit(const RandomCircuitOptions& options, std::uint64_t seed);
 Circuit generate_full_circuit(const FullCircuitOptions& options, std::uint64_t seed);
 
+// `circuit` (its wiring, polarities and clamps) with every trainable parameter drawn uniformly
+// within its bounds: another agent's circuit of the same structure, e.g. to fill the lanes of
+// a per-lane batch in benchmarks and tests.
+Circuit with_parameters_drawn(const Circuit& circuit, std::uint64_t seed);
+
 }  // namespace ncp

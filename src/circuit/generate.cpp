@@ -296,4 +296,14 @@ Circuit generate_full_circuit(const FullCircuitOptions& o, std::uint64_t seed) {
   return circuit;
 }
 
+Circuit with_parameters_drawn(const Circuit& circuit, std::uint64_t seed) {
+  Random random(seed);
+  std::vector<double> theta;
+  for (const auto& p : circuit.parameter_layout())
+    theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
+  Circuit drawn = circuit;
+  drawn.set_parameters(theta);
+  return drawn;
+}
+
 }  // namespace ncp

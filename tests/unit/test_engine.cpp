@@ -12,6 +12,7 @@
 #include "ncp/circuit_io.hpp"
 #include "ncp/engine.hpp"
 #include "ncp/error.hpp"
+#include "ncp/generate.hpp"
 #include "ncp/random.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/solver.hpp"
@@ -344,24 +345,19 @@ TEST(Engine, PartialBatchesAndMovedLanes) {
 // `zero_inhibitory` the first inhibitory synapse's weight exactly 0 (its own batch runs it on
 // the excitatory path, we = 0; a per-lane batch decides by kind).
 Circuit redrawn(const Circuit& circuit, std::uint64_t seed, bool zero_inhibitory = false) {
-  ncp::Random random(seed);
-  const auto layout = circuit.parameter_layout();
-  std::vector<double> theta;
-  for (const auto& p : layout) theta.push_back(random.uniform(p.bounds.lower, p.bounds.upper));
-  Circuit c = circuit;
-  c.set_parameters(theta);
-  if (zero_inhibitory) {
-    for (std::size_t i = 0; i < layout.size(); ++i) {
-      const auto& p = layout[i];
-      if (p.kind != ncp::ParameterKind::weight) continue;
-      if (circuit.synapses()[static_cast<std::size_t>(p.synapse)].kind !=
-          ncp::SynapseKind::inhibitory)
-        continue;
+  Circuit c = ncp::with_parameters_drawn(circuit, seed);
+  if (!zero_inhibitory) return c;
+  const auto layout = c.parameter_layout();
+  auto theta = c.parameters();
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const auto& p = layout[i];
+    if (p.kind == ncp::ParameterKind::weight &&
+        c.synapses()[static_cast<std::size_t>(p.synapse)].kind == ncp::SynapseKind::inhibitory) {
       theta[i] = 0;
       break;
     }
-    c.set_parameters(theta);
   }
+  c.set_parameters(theta);
   return c;
 }
 

@@ -361,4 +361,26 @@ TEST(GenerateAutoNcp, AGeneratedCircuitTrains) {
 }
 
 }  // namespace
+TEST(WithParametersDrawn, KeepsTheStructureAndDrawsEveryParameterWithinItsBounds) {
+  const Circuit tw = load_circuit("tw");
+  const Circuit a = with_parameters_drawn(tw, 1);
+  const Circuit b = with_parameters_drawn(tw, 2);
+  EXPECT_EQ(a.parameters(), with_parameters_drawn(tw, 1).parameters());  // the seed names it
+  const auto layout = tw.parameter_layout();
+  ASSERT_EQ(a.parameters().size(), layout.size());
+  int moved = 0;
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    EXPECT_TRUE(layout[i].bounds.contains(a.parameters()[i])) << i;
+    moved += a.parameters()[i] != b.parameters()[i] && a.parameters()[i] != tw.parameters()[i];
+  }
+  EXPECT_EQ(moved, static_cast<int>(layout.size()));
+  EXPECT_EQ(a.neurons().size(), tw.neurons().size());
+  ASSERT_EQ(a.synapses().size(), tw.synapses().size());
+  for (std::size_t s = 0; s < tw.synapses().size(); ++s) {
+    EXPECT_EQ(a.synapses()[s].kind, tw.synapses()[s].kind);
+    EXPECT_EQ(a.synapses()[s].source, tw.synapses()[s].source);
+    EXPECT_EQ(a.synapses()[s].target, tw.synapses()[s].target);
+  }
+}
+
 }  // namespace ncp
