@@ -1,0 +1,62 @@
+#!/usr/bin/env python3
+"""Restart portfolios simulated from runs trained without restarts (docs/training.md).
+
+Each RUN_DIR is an `ncp train` output whose agents ran without restarts, e.g.
+  build/ncp train parking-4dof --agents 24 --seed 1 --threads 2 \\
+      --set search.restart_patience=30000 --out /tmp/p4-s1
+Every agent is one sample of a fresh run. A portfolio (K, T) starts K fresh runs of T
+iterations each, then continues the one with the best evaluation for the rest of the budget;
+it solves when one of its runs reached the threshold in its share of the budget.
+
+usage: bench/portfolio_from_curves.py THRESHOLD BUDGET RUN_DIR...
+"""
+import csv
+import glob
+import random
+import sys
+
+
+def load_runs(dirs, threshold):
+    runs = []
+    for d in dirs:
+        for path in sorted(glob.glob(f"{d}/agent-*/curve.csv")):
+            rows = list(csv.DictReader(open(path)))
+            first = next((int(r["iteration"]) for r in rows
+                          if float(r["evaluation"]) >= threshold), None)
+            best, so_far = {}, float("-inf")
+            for r in rows:
+                so_far = max(so_far, float(r["evaluation"]))
+                best[int(r["iteration"])] = so_far
+            runs.append((first, best))
+    return runs
+
+
+def solved_share(runs, k, t, budget, trials=20000):
+    rng = random.Random(1)
+    solved = 0
+    for _ in range(trials):
+        portfolio = rng.sample(runs, k)
+        if any(first is not None and first <= t for first, _ in portfolio):
+            solved += 1
+            continue
+        first, _ = max(portfolio, key=lambda run: run[1].get(t, float("-inf")))
+        solved += first is not None and first <= t + (budget - k * t)
+    return solved / trials
+
+
+def main():
+    if len(sys.argv) < 4:
+        sys.exit(__doc__)
+    threshold, budget = float(sys.argv[1]), int(sys.argv[2])
+    runs = load_runs(sys.argv[3:], threshold)
+    if len(runs) < 8:
+        sys.exit(f"need at least 8 agents' curves, found {len(runs)}")
+    print(f"{len(runs)} runs, {sum(f is not None for f, _ in runs)} solved alone")
+    for k in (2, 3, 4, 6, 8):
+        for t in (500, 1000, 1500, 2000, 2500):
+            if k * t < budget:
+                print(f"K {k}  T {t:5d}  solved {solved_share(runs, k, t, budget):.3f}")
+
+
+if __name__ == "__main__":
+    main()
