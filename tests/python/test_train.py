@@ -155,18 +155,24 @@ def test_bad_options_raise_ncp_errors():
         ncp.train("mountaincar-gym", c, iterations=1, overrides=SMALL)
 
 
+def interrupted_after(seconds, run):
+    """Runs run() while a SIGINT arrives after `seconds`; it must raise KeyboardInterrupt."""
+    timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run()
+    finally:
+        timer.cancel()
+
+
 def test_ctrl_c_stops_agents_that_share_batches(tmp_path):
     # Parking's estimates are one rollout: with more agents than threads their rollouts share
     # SIMD batches and every agent runs on a thread of its own (agent 0 on this one, so that
     # Ctrl-C is still seen).
     out = tmp_path / "run"
-    timer = threading.Timer(1.5, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            ncp.train("parking", agents=4, iterations=100000, threads=2, seed=3, out=out)
-    finally:
-        timer.cancel()
+    interrupted_after(1.5, lambda: ncp.train("parking", agents=4, iterations=100000, threads=2,
+                                             seed=3, out=out))
     for agent in range(4):
         checkpoint = json.loads((out / f"agent-{agent:02}" / "checkpoint.json").read_text())
         assert 0 < checkpoint["iteration"] < 100000
@@ -174,14 +180,8 @@ def test_ctrl_c_stops_agents_that_share_batches(tmp_path):
 
 def test_ctrl_c_stops_training_with_a_consistent_checkpoint(tmp_path):
     out = tmp_path / "run"
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            ncp.train("mountaincar-gym", agents=2, iterations=100000, seed=2, out=out,
-                      overrides=SMALL)
-    finally:
-        timer.cancel()
+    interrupted_after(0.3, lambda: ncp.train("mountaincar-gym", agents=2, iterations=100000,
+                                             seed=2, out=out, overrides=SMALL))
     checkpoint = json.loads((out / "agent-00" / "checkpoint.json").read_text())
     assert 0 < checkpoint["iteration"] < 100000
     resumed = ncp.train("mountaincar-gym", agents=2, iterations=100000, seed=2, out=out,
