@@ -52,8 +52,9 @@ inline void require_finite(std::span<const double> values, std::string_view what
     throw_not_finite(values, what, env, seed, step);
 }
 
-[[noreturn]] void throw_reward_not_finite(double reward, const Environment& env, std::uint64_t seed,
-                                          int step) {
+[[noreturn, gnu::cold, gnu::noinline]] void throw_reward_not_finite(double reward,
+                                                                    const Environment& env,
+                                                                    std::uint64_t seed, int step) {
   throw Error(
       fmt::format("{}: step {} of the episode with seed {}: the reward is {}, not a finite number",
                   env.name(), step, seed, reward));
@@ -65,8 +66,9 @@ inline void require_finite_reward(double reward, const Environment& env, std::ui
     throw_reward_not_finite(reward, env, seed, step);
 }
 
-[[noreturn]] void throw_positive_reward(const Task& task, double reward, const Environment& env,
-                                        std::uint64_t seed, int step) {
+[[noreturn, gnu::cold, gnu::noinline]] void throw_positive_reward(const Task& task, double reward,
+                                                                  const Environment& env,
+                                                                  std::uint64_t seed, int step) {
   throw Error(fmt::format(
       "task {}: objective.nonpositive_rewards is true, but step {} of the episode with seed {} "
       "({}) gave the training reward {}",
