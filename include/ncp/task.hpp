@@ -37,12 +37,21 @@ struct ProjectionSpec {
   bool used() const { return inputs > 0 || outputs > 0; }
 };
 
+// A training-only term added to every step's reward (the environment's return stays apart).
 struct ShapingSpec {
-  enum class Kind { none, centering_bonus };
+  enum class Kind {
+    none,
+    centering_bonus,  // + scale * (1 - |obs[observation]|) on rewarded steps
+    work_bonus,       // + scale * action[action] * obs[observation]: the power of a force
+  };
   Kind kind = Kind::none;
-  int observation = 0;  // centring bonus: scale * (1 - |obs[observation]|) on rewarded steps
+  int observation = 0;
+  int action = 0;  // work bonus only
   double scale = 0.2;
 };
+
+// The name of a shaping kind in task files ("none", "centering_bonus", "work_bonus").
+std::string_view shaping_kind_name(ShapingSpec::Kind kind);
 
 struct ObjectiveSpec {
   int rollouts = 20;  // N

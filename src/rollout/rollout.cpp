@@ -75,9 +75,30 @@ inline void require_finite_reward(double reward, const Environment& env, std::ui
       task.name, step, seed, env.name(), reward));
 }
 
-double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> obs) {
-  if (shaping.kind != ShapingSpec::Kind::centering_bonus || !(reward > 0)) return 0;
-  return shaping.scale * (1.0 - std::abs(obs[shaping.observation]));
+double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> action,
+                     std::span<const double> obs) {
+  switch (shaping.kind) {
+    case ShapingSpec::Kind::none:
+      return 0;
+    case ShapingSpec::Kind::centering_bonus:
+      return reward > 0 ? shaping.scale * (1.0 - std::abs(obs[shaping.observation])) : 0;
+    case ShapingSpec::Kind::work_bonus:
+      return shaping.scale * action[shaping.action] * obs[shaping.observation];
+  }
+  return 0;
+}
+
+// The shaping's indices exist in the environment's vectors.
+void check_shaping(const Task& task, VectorSizes sizes) {
+  const ShapingSpec& s = task.shaping;
+  if (s.kind == ShapingSpec::Kind::none) return;
+  if (s.observation >= sizes.observation)
+    throw Error(fmt::format(
+        "task {}: shaping.observation is {}, but there are only {} observation{}", task.name,
+        s.observation, sizes.observation, sizes.observation == 1 ? "" : "s"));
+  if (s.kind == ShapingSpec::Kind::work_bonus && s.action >= sizes.action)
+    throw Error(fmt::format("task {}: shaping.action is {}, but there are only {} action{}",
+                            task.name, s.action, sizes.action, sizes.action == 1 ? "" : "s"));
 }
 
 // The rules of an episode, whichever loop steps it (the single episode or a lane of the
@@ -92,14 +113,15 @@ class EpisodeRules {
                     const EpisodeResult& result) const {
     require_finite(action, "action", env, seed, result.steps + 1);
   }
-  // Books the step that gave `outcome` and `observation`; returns the shaped reward.
-  double book(const StepResult& outcome, std::span<const double> observation,
-              const Environment& env, std::uint64_t seed, EpisodeResult& result) const {
+  // Books the step that `action` gave `outcome` and `observation`; returns the shaped reward.
+  double book(std::span<const double> action, const StepResult& outcome,
+              std::span<const double> observation, const Environment& env, std::uint64_t seed,
+              EpisodeResult& result) const {
     const int step = result.steps + 1;
     require_finite(observation, "observation", env, seed, step);
     require_finite_reward(outcome.reward, env, seed, step);
     const double training_reward =
-        outcome.reward + shaping_bonus(task_.shaping, outcome.reward, observation);
+        outcome.reward + shaping_bonus(task_.shaping, outcome.reward, action, observation);
     if (task_.objective.nonpositive_rewards && training_reward > 0) [[unlikely]]
       throw_positive_reward(task_, training_reward, env, seed, step);
     result.steps = step;
@@ -206,6 +228,7 @@ Evaluator::Evaluator(const Task& task, const Trainable& policy, EnvironmentFacto
 Evaluator::Evaluator(const Task& task, const Trainable& policy,
                      std::shared_ptr<EnvironmentPool> pool)
     : task_(task), pool_(std::move(pool)), sizes_(pool_->borrow()->sizes()) {
+  check_shaping(task, sizes_);
   if (policy.is_network()) {
     network_ = std::make_shared<const NetworkPolicy>(task, policy.network(), sizes_);
     return;
@@ -245,7 +268,7 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
     rules.check_action(action, *env, seed, result);
     if (observer) previous = observation;
     const auto outcome = env->step(action, observation);
-    const double training_reward = rules.book(outcome, observation, *env, seed, result);
+    const double training_reward = rules.book(action, outcome, observation, *env, seed, result);
     track_fall(result, bound);
     if (observer)
       observer(
@@ -504,7 +527,7 @@ class BatchWorker {
     const EpisodeRules rules(*s.task);
     rules.check_action(l.action, *l.env, l.seed, l.result);
     const auto outcome = l.env->step(l.action, l.observation);
-    rules.book(outcome, l.observation, *l.env, l.seed, l.result);
+    rules.book(l.action, outcome, l.observation, *l.env, l.seed, l.result);
     track_fall(l.result, s.bound);
     return rules.ended(outcome, l.result);
   }

@@ -86,9 +86,9 @@ json resolved_task(const Task& t) {
          {"model.sensory_saturation", t.mapping.saturate},
          {"model.motor_v_lo", t.mapping.motor_v_lo},
          {"model.motor_v_hi", t.mapping.motor_v_hi},
-         {"shaping.kind",
-          t.shaping.kind == ShapingSpec::Kind::centering_bonus ? "centering_bonus" : "none"},
+         {"shaping.kind", shaping_kind_name(t.shaping.kind)},
          {"shaping.observation", t.shaping.observation},
+         {"shaping.action", t.shaping.action},
          {"shaping.scale", t.shaping.scale},
          {"objective.rollouts", t.objective.rollouts},
          {"objective.filter", t.objective.filter},
@@ -148,6 +148,8 @@ json with_settings_of_older_runs(json recorded) {
   // Runs from before the confirmation of evaluations (2026-12-21) picked their result by the
   // evaluation alone.
   if (!settings.contains("search.confirm_episodes")) settings["search.confirm_episodes"] = 0;
+  // Runs from before the work bonus (2026-12-22) had no shaping action.
+  if (!settings.contains("shaping.action")) settings["shaping.action"] = 0;
   return recorded;
 }
 

@@ -212,11 +212,14 @@ void read_shaping(TableReader& s, Task& task) {
   const auto kind = s.get<std::string>("kind");
   if (kind == "centering_bonus")
     task.shaping.kind = ShapingSpec::Kind::centering_bonus;
+  else if (kind == "work_bonus")
+    task.shaping.kind = ShapingSpec::Kind::work_bonus;
   else if (kind != "none")
-    s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\" or \"centering_bonus\", "
-                                    "got \"{}\"",
+    s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\", \"centering_bonus\" or "
+                                    "\"work_bonus\", got \"{}\"",
                                     kind));
   task.shaping.observation = s.get_at_least("observation", 0, 0, kMaxIndex);
+  task.shaping.action = s.get_at_least("action", 0, 0, kMaxIndex);
   task.shaping.scale =
       s.get_number("scale", task.shaping.scale, -kMaxShapingScale, kMaxShapingScale);
 }
@@ -356,6 +359,18 @@ const TrapSpec* find_trap(const SuccessSpec& success, double final_mean) {
   for (const auto& trap : success.traps)
     if (std::abs(final_mean - trap.mean) <= trap.tolerance) return &trap;
   return nullptr;
+}
+
+std::string_view shaping_kind_name(ShapingSpec::Kind kind) {
+  switch (kind) {
+    case ShapingSpec::Kind::none:
+      return "none";
+    case ShapingSpec::Kind::centering_bonus:
+      return "centering_bonus";
+    case ShapingSpec::Kind::work_bonus:
+      return "work_bonus";
+  }
+  return "?";
 }
 
 std::string_view to_string(SearchMethod method) {

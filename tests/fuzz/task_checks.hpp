@@ -35,7 +35,7 @@ inline void check_task(const Task& t) {
     check(m.action >= 0 && !m.positive.empty(), "motor action and neuron");
   }
   check_finite(t.shaping.scale, "shaping.scale");
-  check(t.shaping.observation >= 0, "shaping.observation");
+  check(t.shaping.observation >= 0 && t.shaping.action >= 0, "shaping indices");
   check(t.objective.filter >= 1 && t.objective.filter <= t.objective.rollouts, "objective");
   const auto& s = t.search;
   check(s.iterations >= 0 && s.agents >= 1 && s.stall_limit >= 1 && s.eval_interval >= 1 &&

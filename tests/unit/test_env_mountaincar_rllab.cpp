@@ -4,9 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <string>
 #include <vector>
 
 #include "env/rllab_box2d.hpp"
+#include "ncp/circuit_io.hpp"
+#include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
 
@@ -167,6 +171,53 @@ TEST(EnvMountainCarRllab, TaskRunsTheHorizon) {
   const auto r = evaluator.episode(1);
   EXPECT_LE(r.steps, 500);
   EXPECT_LT(r.environment_return, 0.0);
+}
+
+TEST(EnvMountainCarRllab, WorkBonusAddsThePowerOfThePushToEachStep) {
+  const double scale = 0.25;
+  const std::vector<std::string> shaping{"shaping.kind=work_bonus", "shaping.observation=1",
+                                         "shaping.scale=0.25"};
+  const auto task = ncp::load_task("mountaincar-rllab", shaping);
+  const ncp::Evaluator evaluator(task, ncp::load_circuit_for_task(task, "trained"));
+  // Each step's bonus is scale * push * the velocity that step ends with, which is the
+  // velocity the next step's action is computed from.
+  std::vector<double> bonus, push, velocity;
+  const auto r = evaluator.reference_episode(3, [&](const ncp::StepRecord& s) {
+    bonus.push_back(s.training_reward - s.reward);
+    push.push_back(s.action[0]);
+    velocity.push_back(s.observation[1]);
+  });
+  ASSERT_GT(r.steps, 10);
+  double work = 0;
+  for (std::size_t i = 0; i + 1 < bonus.size(); ++i) {
+    EXPECT_NEAR(bonus[i], scale * push[i] * velocity[i + 1], 1e-12) << "step " << i + 1;
+    work += push[i] * velocity[i + 1];
+  }
+  EXPECT_GT(work, 1.0);  // the trained circuit pumps: it pushes along the velocity
+  EXPECT_NEAR(r.training_return - r.environment_return,
+              std::accumulate(bonus.begin(), bonus.end(), 0.0), 1e-9);
+  // The batched engine books the same bonus.
+  const auto batched = evaluator.episodes(std::vector<std::uint64_t>{3});
+  EXPECT_NEAR(batched[0].training_return - batched[0].environment_return,
+              r.training_return - r.environment_return, 1e-3);
+}
+
+TEST(EnvMountainCarRllab, ShapingIndicesBeyondTheEnvironmentAreErrors) {
+  const auto message = [](const std::vector<std::string>& set) {
+    const auto task = ncp::load_task("mountaincar-rllab", set);
+    try {
+      ncp::Evaluator evaluator(task, ncp::load_task_circuit(task));
+    } catch (const ncp::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message({"shaping.kind=work_bonus", "shaping.observation=2"}),
+            "task mountaincar-rllab: shaping.observation is 2, but there are only 2 observations");
+  EXPECT_EQ(message({"shaping.kind=work_bonus", "shaping.observation=1", "shaping.action=1"}),
+            "task mountaincar-rllab: shaping.action is 1, but there are only 1 action");
+  EXPECT_EQ(message({"shaping.kind=centering_bonus", "shaping.observation=3"}),
+            "task mountaincar-rllab: shaping.observation is 3, but there are only 2 observations");
 }
 
 }  // namespace
