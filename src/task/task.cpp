@@ -132,6 +132,9 @@ void read_search(TableReader& r, Task& task) {
                                r.path(kind)));
     });
   }
+  // Off for a start circuit that is already shaped (the noise would undo it): every count 0.
+  if (!r.get_or("symmetry_breaking", true))
+    for (auto& sb : s.symmetry_breaking) sb.count = 0;
 }
 
 // `observation = i` / `action = i`, or `projected = i` (an input or output of the projection).

@@ -85,6 +85,45 @@ TEST(Task, SearchMethodIsReadAndChecked) {
   EXPECT_THAT(error_of([&] { load_task("mountaincar-gym", over); }), HasSubstr("[search.w]"));
 }
 
+TEST(Task, SymmetryBreakingCanBeSwitchedOffForAShapedStart) {
+  const SearchSettings defaults;
+  const Task on = load_task("mountaincar-rllab");
+  for (int k = 0; k < kScheduledKinds; ++k)
+    EXPECT_EQ(on.search.symmetry_breaking[k].count, defaults.symmetry_breaking[k].count) << k;
+  EXPECT_GT(defaults.symmetry_breaking[0].count, 0);
+  const std::vector<std::string> off{"search.symmetry_breaking=false", "search.w.symmetry_count=7"};
+  const Task t = load_task("mountaincar-rllab", off);
+  for (int k = 0; k < kScheduledKinds; ++k) {
+    EXPECT_EQ(t.search.symmetry_breaking[k].count, 0) << k;
+    EXPECT_EQ(t.search.symmetry_breaking[k].std, defaults.symmetry_breaking[k].std) << k;
+  }
+  const std::vector<std::string> bad{"search.symmetry_breaking=0"};
+  EXPECT_THAT(error_of([&] { load_task("mountaincar-rllab", bad); }),
+              HasSubstr("search.symmetry_breaking"));
+}
+
+// The rllab mountain car's first stage: the task itself with the work bonus on the velocity and
+// a criterion on the training return (a circuit that pumps), and the trap its second stage
+// names.
+TEST(Task, TheRllabMountainCarsPumpingStageIsTheTaskWithAWorkBonus) {
+  const Task pump = load_task("mountaincar-rllab-pump");
+  const Task task = load_task("mountaincar-rllab");
+  EXPECT_EQ(pump.environment, task.environment);
+  EXPECT_EQ(pump.horizon, task.horizon);
+  ASSERT_EQ(pump.sensory.size(), task.sensory.size());
+  for (std::size_t i = 0; i < task.sensory.size(); ++i)
+    EXPECT_EQ(pump.sensory[i].upper, task.sensory[i].upper) << i;
+  EXPECT_EQ(pump.shaping.kind, ShapingSpec::Kind::work_bonus);
+  EXPECT_EQ(pump.shaping.observation, 1);
+  EXPECT_EQ(pump.shaping.action, 0);
+  EXPECT_EQ(pump.shaping.scale, 10.0);
+  EXPECT_FALSE(pump.success.on_environment_return);
+  EXPECT_EQ(pump.success.threshold, 0.0);
+  EXPECT_EQ(task.shaping.kind, ShapingSpec::Kind::none);
+  EXPECT_NE(find_trap(task.success, -409.5), nullptr);
+  EXPECT_EQ(find_trap(task.success, -300.0), nullptr);
+}
+
 // nan and inf are valid TOML numbers but no valid setting (issue: they reached best.ncp).
 TEST(Task, NonFiniteNumbersAreRefusedNamingTheKey) {
   for (const std::string key : {"search.w.symmetry_std", "shaping.scale", "model.motor_v_lo",
