@@ -120,8 +120,10 @@ TEST(Task, TheRllabMountainCarsPumpingStageIsTheTaskWithAWorkBonus) {
   EXPECT_FALSE(pump.success.on_environment_return);
   EXPECT_EQ(pump.success.threshold, 0.0);
   EXPECT_EQ(task.shaping.kind, ShapingSpec::Kind::none);
-  EXPECT_NE(find_trap(task.success, -409.5), nullptr);
+  EXPECT_NE(find_trap(task.success, -409.5), nullptr);  // the valley
+  EXPECT_NE(find_trap(task.success, -175.4), nullptr);  // the one-sided pump
   EXPECT_EQ(find_trap(task.success, -300.0), nullptr);
+  EXPECT_EQ(find_trap(task.success, -45.4), nullptr);
 }
 
 // nan and inf are valid TOML numbers but no valid setting (issue: they reached best.ncp).
