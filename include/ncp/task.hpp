@@ -51,7 +51,7 @@ struct ShapingSpec {
 };
 
 // The name of a shaping kind in task files ("none", "centering_bonus", "work_bonus").
-std::string_view shaping_kind_name(ShapingSpec::Kind kind);
+std::string_view to_string(ShapingSpec::Kind kind);
 
 struct ObjectiveSpec {
   int rollouts = 20;  // N

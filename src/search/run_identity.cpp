@@ -86,7 +86,7 @@ json resolved_task(const Task& t) {
          {"model.sensory_saturation", t.mapping.saturate},
          {"model.motor_v_lo", t.mapping.motor_v_lo},
          {"model.motor_v_hi", t.mapping.motor_v_hi},
-         {"shaping.kind", shaping_kind_name(t.shaping.kind)},
+         {"shaping.kind", to_string(t.shaping.kind)},
          {"shaping.observation", t.shaping.observation},
          {"shaping.action", t.shaping.action},
          {"shaping.scale", t.shaping.scale},

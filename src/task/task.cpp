@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <toml++/toml.h>
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <unordered_map>
@@ -212,15 +213,16 @@ void read_trap(TableReader& r, Task& task) {
 }
 
 void read_shaping(TableReader& s, Task& task) {
-  const auto kind = s.get<std::string>("kind");
-  if (kind == "centering_bonus")
-    task.shaping.kind = ShapingSpec::Kind::centering_bonus;
-  else if (kind == "work_bonus")
-    task.shaping.kind = ShapingSpec::Kind::work_bonus;
-  else if (kind != "none")
+  using Kind = ShapingSpec::Kind;
+  const auto name = s.get<std::string>("kind");
+  constexpr Kind kinds[] = {Kind::none, Kind::centering_bonus, Kind::work_bonus};
+  const auto* kind = std::find_if(std::begin(kinds), std::end(kinds),
+                                  [&](Kind k) { return to_string(k) == name; });
+  if (kind == std::end(kinds))
     s.fail_on({"kind"}, fmt::format("'shaping.kind' must be \"none\", \"centering_bonus\" or "
                                     "\"work_bonus\", got \"{}\"",
-                                    kind));
+                                    name));
+  task.shaping.kind = *kind;
   task.shaping.observation = s.get_at_least("observation", 0, 0, kMaxIndex);
   task.shaping.action = s.get_at_least("action", 0, 0, kMaxIndex);
   task.shaping.scale =
@@ -364,7 +366,7 @@ const TrapSpec* find_trap(const SuccessSpec& success, double final_mean) {
   return nullptr;
 }
 
-std::string_view shaping_kind_name(ShapingSpec::Kind kind) {
+std::string_view to_string(ShapingSpec::Kind kind) {
   switch (kind) {
     case ShapingSpec::Kind::none:
       return "none";

@@ -176,7 +176,7 @@ TEST(EnvMountainCarRllab, TaskRunsTheHorizon) {
 TEST(EnvMountainCarRllab, WorkBonusAddsThePowerOfThePushToEachStep) {
   const double scale = 0.25;
   const std::vector<std::string> shaping{"shaping.kind=work_bonus", "shaping.observation=1",
-                                         "shaping.scale=0.25"};
+                                         "shaping.scale=" + std::to_string(scale)};
   const auto task = ncp::load_task("mountaincar-rllab", shaping);
   const ncp::Evaluator evaluator(task, ncp::load_circuit_for_task(task, "trained"));
   // Each step's bonus is scale * push * the velocity that step ends with, which is the
