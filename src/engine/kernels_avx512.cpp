@@ -117,9 +117,33 @@ void advance_avx512(const Program& program, double* state, double* scratch, int 
   advance<V512>(program, state, scratch, blocks);
 }
 
+// Calls kernel.operator()<K>() with K = count for the small counts, K = -1 otherwise: a
+// single-rollout kernel's loop over a neuron's varying-source synapses then unrolls, and keeps
+// its state in registers, for the circuits of the paper (TW: at most 4 such synapses).
+template <class Kernel>
+void with_small_count(int count, const Kernel& kernel) {
+  switch (count) {
+    case 1:
+      return kernel.template operator()<1>();
+    case 2:
+      return kernel.template operator()<2>();
+    case 3:
+      return kernel.template operator()<3>();
+    case 4:
+      return kernel.template operator()<4>();
+    case 5:
+      return kernel.template operator()<5>();
+    case 6:
+      return kernel.template operator()<6>();
+    default:
+      return kernel.template operator()<-1>();
+  }
+}
+
 // Lane j is integrated neuron j; its operations are those of step_blocks() for that neuron,
 // in the same order, so the result is bit-identical to the batched kernels.
-void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
+template <int kVarying>
+void advance_registers(const RegisterProgram& r, double* potentials) {
   __m512d low = _mm512_load_pd(potentials), high = _mm512_load_pd(potentials + 8);
   const V512 cm_dt = V512::load(r.self_weight), leak = V512::load(r.leak),
              den0 = V512::load(r.den0);
@@ -127,6 +151,7 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
   const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
   const auto add_slots = [&](NeuronSums<V512>& sums, int begin, int end) {
+#pragma GCC unroll 8
     for (int s = begin; s < end; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanes;
       const V512 q = synapse_denominator(
@@ -147,13 +172,18 @@ void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
       num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), num);
     }
     NeuronSums<V512> sums{V512::fma(num, fixed.common, fixed.num), fixed.den, fixed.common};
-    add_slots(sums, r.fixed_slots, r.chem_slots);
+    add_slots(sums, r.fixed_slots, kVarying < 0 ? r.chem_slots : r.fixed_slots + kVarying);
     const V512 next = sums.num / sums.den;
     low = _mm512_mask_permutexvar_pd(low, mask_low, back_low, next.x);
     high = _mm512_mask_permutexvar_pd(high, mask_high, back_high, next.x);
   }
   _mm512_store_pd(potentials, low);
   _mm512_store_pd(potentials + 8, high);
+}
+
+void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
+  with_small_count(r.chem_slots - r.fixed_slots,
+                   [&]<int kVarying>() { advance_registers<kVarying>(r, potentials); });
 }
 
 // Potentials (as floats) of neurons 0-15 in `low`, 16-31 in `high`; picks one per lane.
@@ -167,28 +197,58 @@ V512F to_floats(__m512d low, __m512d high) {
 
 // Lane j is integrated neuron j; its operations are those of step_blocks_f32() for that neuron,
 // in the same order (kernel_f32.hpp), so the result is bit-identical to the batched kernels.
-// The lanes' own potentials are kept in double in two registers (lanes 0-7, 8-15).
-void advance_registers_f32_avx512(const RegisterProgramF32& r, double* potentials) {
+// The lanes' own potentials are kept in double in two registers (lanes 0-7, 8-15); a circuit
+// of at most 8 integrated neurons (TW, the parking circuits) needs only the first, which takes
+// a lane extraction, a conversion and an insertion off each unfold's critical path.
+// kVarying, the varying-source slots, is a constant where it is small, so that the unfold's
+// synapse loop unrolls and keeps its state in registers (-1: read from the program).
+template <bool kUpperLanes, int kVarying>
+void advance_registers_f32(const RegisterProgramF32& r, double* potentials) {
   __m512 low = to_floats(_mm512_load_pd(potentials), _mm512_load_pd(potentials + 8)).x;
   __m512 high = to_floats(_mm512_load_pd(potentials + 16), _mm512_load_pd(potentials + 24)).x;
   const __m256i self_low = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.self_index));
   const __m256i self_high = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.self_index + 8));
   __m512d own_low = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, self_low, potentials, 8);
-  __m512d own_high = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, self_high, potentials, 8);
+  __m512d own_high = _mm512_setzero_pd();
+  if constexpr (kUpperLanes)
+    own_high = _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, self_high, potentials, 8);
   const V512F lin = V512F::load(r.self_weight), leak = V512F::load(r.leak),
               den0 = V512F::load(r.den0);
   const __m512i back_low = _mm512_loadu_si512(r.back_index);
   const __m512i back_high = _mm512_loadu_si512(r.back_index + 16);
   const auto mask_low = static_cast<__mmask16>(r.back_mask & 0xffffu);
   const auto mask_high = static_cast<__mmask16>(r.back_mask >> 16);
+  // A rescale due after a synapse is folded into the next one: with s a power of two,
+  // (den s) q + w (common s) = den (q s) + w (common s) exactly, so the sums are those of
+  // rescale() bit for bit and the den chain waits for no multiplication by s.
   const auto add_slots = [&](NeuronSums<V512F>& sums, int begin, int end) {
+    bool pending = false;
+    V512F scale = V512F::set(1.0f);
+#pragma GCC unroll 8
     for (int s = begin; s < end; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanesF32;
       V512F t[1] = {V512F::fma(V512F::load(r.chem_a + at), pick_f32(low, r.chem_index + at, high),
                                V512F::load(r.chem_b + at))};
       denominators_f32<V512F, 1>(t);
-      add_synapse(sums, t[0], V512F::load(r.chem_w + at), V512F::load(r.chem_we + at), false);
-      if ((s - begin) % kRescaleEveryF32 == kRescaleEveryF32 - 1) rescale(sums);
+      const V512F w = V512F::load(r.chem_w + at), we = V512F::load(r.chem_we + at);
+      if (pending) {  // add_synapse() after rescale(), as said above
+        const V512F q = t[0] * scale, common = sums.common * scale;
+        sums.den = V512F::fma(sums.den, q, w * common);
+        sums.num = V512F::fma(sums.num, q, we * common);
+        sums.common = sums.common * q;
+        pending = false;
+      } else {
+        add_synapse(sums, t[0], w, we, false);
+      }
+      if ((s - begin) % kRescaleEveryF32 == kRescaleEveryF32 - 1) {
+        scale = V512F::inverse_power_of_two(sums.common);
+        pending = true;
+      }
+    }
+    if (pending) {
+      sums.num = sums.num * scale;
+      sums.den = sums.den * scale;
+      sums.common = sums.common * scale;
     }
   };
   NeuronSums<V512F> fixed{V512F::set(0.0f), V512F::set(0.0f), V512F::set(1.0f)};
@@ -203,19 +263,34 @@ void advance_registers_f32_avx512(const RegisterProgramF32& r, double* potential
     }
     rest = V512F::fnma(lin, v, rest);
     NeuronSums<V512F> sums = fixed;
-    add_slots(sums, r.fixed_slots, r.chem_slots);
+    add_slots(sums, r.fixed_slots, kVarying < 0 ? r.chem_slots : r.fixed_slots + kVarying);
     const V512F numerator = V512F::fma(sums.common, rest, V512F::fnma(v, sums.den, sums.num));
     const V512F change = numerator / V512F::fma(den0, sums.common, sums.den);
     own_low = _mm512_add_pd(own_low, _mm512_cvtps_pd(_mm512_castps512_ps256(change.x)));
-    own_high = _mm512_add_pd(own_high, _mm512_cvtps_pd(_mm512_extractf32x8_ps(change.x, 1)));
-    const __m512 next = to_floats(own_low, own_high).x;
+    __m512 next;
+    if constexpr (kUpperLanes) {
+      own_high = _mm512_add_pd(own_high, _mm512_cvtps_pd(_mm512_extractf32x8_ps(change.x, 1)));
+      next = to_floats(own_low, own_high).x;
+    } else {
+      next = _mm512_castps256_ps512(cvtpd_ps(own_low));  // lanes 8-15 are never read
+    }
     low = _mm512_mask_permutexvar_ps(low, mask_low, back_low, next);
     high = _mm512_mask_permutexvar_ps(high, mask_high, back_high, next);
   }
   const auto lanes_low = static_cast<__mmask8>(r.lane_mask & 0xffu);
   const auto lanes_high = static_cast<__mmask8>((r.lane_mask >> 8) & 0xffu);
   _mm512_mask_i32scatter_pd(potentials, lanes_low, self_low, own_low, 8);
-  _mm512_mask_i32scatter_pd(potentials, lanes_high, self_high, own_high, 8);
+  if constexpr (kUpperLanes)
+    _mm512_mask_i32scatter_pd(potentials, lanes_high, self_high, own_high, 8);
+}
+
+void advance_registers_f32_avx512(const RegisterProgramF32& r, double* potentials) {
+  with_small_count(r.chem_slots - r.fixed_slots, [&]<int kVarying>() {
+    if (r.lane_mask > 0xffu)
+      advance_registers_f32<true, kVarying>(r, potentials);
+    else
+      advance_registers_f32<false, kVarying>(r, potentials);
+  });
 }
 
 }  // namespace ncp::engine

@@ -227,6 +227,46 @@ TEST(Engine, LargeCircuitsUseTheOneLaneKernelAndAgree) {
 
 // 24 neurons of which 10 are sensory leave 14 integrated: the float32 register kernel (at most 32
 // neurons, 16 integrated) holds them, the float64 one not.
+// A circuit of 4 sensory and `integrated` other neurons in which every non-sensory neuron has
+// `varying` chemical synapses from other non-sensory neurons and two from sensory ones.
+Circuit circuit_with_varying_synapses(int integrated, int varying, std::uint64_t seed) {
+  Circuit c = random_circuit(seed, 4 + integrated, 4, 0);
+  ncp::Random random(seed);
+  for (int target = 4; target < c.size(); ++target) {
+    for (int k = 0; k < varying + 2; ++k) {
+      ncp::Synapse s;
+      s.source = k < 2 ? k + target % 3 : 4 + (target - 4 + k - 1) % integrated;
+      s.target = target;
+      s.kind = random.below(2) == 0 ? ncp::SynapseKind::excitatory : ncp::SynapseKind::inhibitory;
+      s.weight = random.uniform(0.0, 2.0);
+      s.sigma = random.uniform(0.05, 0.5);
+      c.add_synapse(s);
+    }
+  }
+  return c;
+}
+
+// The single-rollout kernels are compiled for each small count of varying-source synapses
+// per neuron and for circuits of up to 8 or more integrated neurons: every one of those
+// variants gives the batched kernels' results bit for bit, in both precisions.
+TEST(Engine, SingleRolloutKernelsOfEveryShapeEqualTheBatchedOnes) {
+  for (const int integrated : {7, 12}) {
+    for (int varying = 1; varying <= std::min(8, integrated - 1); ++varying) {
+      const Circuit circuit =
+          circuit_with_varying_synapses(integrated, varying, static_cast<std::uint64_t>(varying));
+      for (const ncp::Precision precision : kPrecisions) {
+        for (const ncp::Isa isa : ncp::supported_isas()) {
+          SCOPED_TRACE(fmt::format("{} integrated, {} varying, {}, {}", integrated, varying,
+                                   ncp::to_string(precision), ncp::to_string(isa)));
+          const auto a = compare(circuit, {0, 1, 2, 3}, with_precision(precision), isa, 2, 300);
+          EXPECT_LE(a.max_difference, 1e-3);
+          EXPECT_TRUE(a.batched_equals_single);
+        }
+      }
+    }
+  }
+}
+
 TEST(Engine, MidSizeCircuitsUseTheFloat32RegisterKernelAndAgree) {
   const Circuit circuit = random_circuit(41, 24, 10, 90);
   std::vector<int> sensory(10);
