@@ -101,14 +101,16 @@ BENCHMARK(batched_per_lane)
     ->ArgsProduct({{0, 1, 2}, {20, 32, 40, 80, 120}})
     ->ComputeStatistics("min", min_of);
 
-void single(benchmark::State& state) {
+void run_single(benchmark::State& state, ncp::Precision precision) {
   const auto isa = static_cast<ncp::Isa>(state.range(0));
   const auto isas = ncp::supported_isas();
   if (std::find(isas.begin(), isas.end(), isa) == isas.end()) {
     state.SkipWithError("the CPU lacks this instruction set");
     return;
   }
-  ncp::RealtimeSolver solver(ncp::CompiledCircuit(tw(), kTwSensory), isa);
+  ncp::SolverOptions options;
+  options.precision = precision;
+  ncp::RealtimeSolver solver(ncp::CompiledCircuit(tw(), kTwSensory, options), isa);
   const auto in = input_walk(4 * kInputSteps);
   std::size_t t = 0;
   for (auto _ : state) {
@@ -119,7 +121,15 @@ void single(benchmark::State& state) {
   state.SetLabel(std::string(ncp::to_string(isa)) +
                  (solver.uses_register_kernel() ? " registers" : " one lane"));
 }
+void single(benchmark::State& state) {
+  run_single(state, ncp::Precision::float32);
+}
 BENCHMARK(single)->DenseRange(0, 2)->ComputeStatistics("min", min_of);
+
+void single_float64(benchmark::State& state) {
+  run_single(state, ncp::Precision::float64);
+}
+BENCHMARK(single_float64)->DenseRange(0, 2)->ComputeStatistics("min", min_of);
 
 // One objective estimate (N = 20 rollouts of mountaincar-gym, environment included) on one
 // thread. Items = environment steps.
