@@ -225,8 +225,6 @@ TEST(Engine, LargeCircuitsUseTheOneLaneKernelAndAgree) {
   }
 }
 
-// 24 neurons of which 10 are sensory leave 14 integrated: the float32 register kernel (at most 32
-// neurons, 16 integrated) holds them, the float64 one not.
 // A circuit of 4 sensory and `integrated` other neurons in which every non-sensory neuron has
 // `varying` chemical synapses from other non-sensory neurons and two from sensory ones.
 Circuit circuit_with_varying_synapses(int integrated, int varying, std::uint64_t seed) {
@@ -247,8 +245,8 @@ Circuit circuit_with_varying_synapses(int integrated, int varying, std::uint64_t
 }
 
 // The single-rollout kernels are compiled for each small count of varying-source synapses
-// per neuron and for circuits of up to 8 or more integrated neurons: every one of those
-// variants gives the batched kernels' results bit for bit, in both precisions.
+// per neuron, and for circuits of at most 8 integrated neurons apart from larger ones: every
+// one of those variants gives the batched kernels' results bit for bit, in both precisions.
 TEST(Engine, SingleRolloutKernelsOfEveryShapeEqualTheBatchedOnes) {
   for (const int integrated : {7, 12}) {
     for (int varying = 1; varying <= std::min(8, integrated - 1); ++varying) {
@@ -267,6 +265,8 @@ TEST(Engine, SingleRolloutKernelsOfEveryShapeEqualTheBatchedOnes) {
   }
 }
 
+// 24 neurons of which 10 are sensory leave 14 integrated: the float32 register kernel (at most 32
+// neurons, 16 integrated) holds them, the float64 one not.
 TEST(Engine, MidSizeCircuitsUseTheFloat32RegisterKernelAndAgree) {
   const Circuit circuit = random_circuit(41, 24, 10, 90);
   std::vector<int> sensory(10);
