@@ -117,9 +117,11 @@ void advance_avx512(const Program& program, double* state, double* scratch, int 
   advance<V512>(program, state, scratch, blocks);
 }
 
-// Calls kernel.operator()<K>() with K = count for the small counts, K = -1 otherwise: a
-// single-rollout kernel's loop over a neuron's varying-source synapses then unrolls, and keeps
-// its state in registers, for the circuits of the paper (TW: at most 4 such synapses).
+// Calls kernel.operator()<K>() with K = count for the small counts, K = -1 otherwise: the
+// float32 single-rollout kernel's loop over a neuron's varying-source synapses then unrolls,
+// and keeps its rescale state in registers, for the circuits of the paper (TW: at most 4 such
+// synapses). The float64 kernel, which rescales after every 8th, compiles well without it
+// (measured: templated the same way it ran no faster).
 template <class Kernel>
 void with_small_count(int count, const Kernel& kernel) {
   switch (count) {
@@ -142,8 +144,7 @@ void with_small_count(int count, const Kernel& kernel) {
 
 // Lane j is integrated neuron j; its operations are those of step_blocks() for that neuron,
 // in the same order, so the result is bit-identical to the batched kernels.
-template <int kVarying>
-void advance_registers(const RegisterProgram& r, double* potentials) {
+void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
   __m512d low = _mm512_load_pd(potentials), high = _mm512_load_pd(potentials + 8);
   const V512 cm_dt = V512::load(r.self_weight), leak = V512::load(r.leak),
              den0 = V512::load(r.den0);
@@ -151,7 +152,6 @@ void advance_registers(const RegisterProgram& r, double* potentials) {
   const auto mask_low = static_cast<__mmask8>(r.back_mask & 0xffu);
   const auto mask_high = static_cast<__mmask8>(r.back_mask >> 8);
   const auto add_slots = [&](NeuronSums<V512>& sums, int begin, int end) {
-#pragma GCC unroll 8
     for (int s = begin; s < end; ++s) {
       const long at = static_cast<long>(s) * kRegisterLanes;
       const V512 q = synapse_denominator(
@@ -172,18 +172,13 @@ void advance_registers(const RegisterProgram& r, double* potentials) {
       num = V512::fma(V512::load(r.gap_w + at), pick(low, r.gap_index + at, high), num);
     }
     NeuronSums<V512> sums{V512::fma(num, fixed.common, fixed.num), fixed.den, fixed.common};
-    add_slots(sums, r.fixed_slots, kVarying < 0 ? r.chem_slots : r.fixed_slots + kVarying);
+    add_slots(sums, r.fixed_slots, r.chem_slots);
     const V512 next = sums.num / sums.den;
     low = _mm512_mask_permutexvar_pd(low, mask_low, back_low, next.x);
     high = _mm512_mask_permutexvar_pd(high, mask_high, back_high, next.x);
   }
   _mm512_store_pd(potentials, low);
   _mm512_store_pd(potentials + 8, high);
-}
-
-void advance_registers_avx512(const RegisterProgram& r, double* potentials) {
-  with_small_count(r.chem_slots - r.fixed_slots,
-                   [&]<int kVarying>() { advance_registers<kVarying>(r, potentials); });
 }
 
 // Potentials (as floats) of neurons 0-15 in `low`, 16-31 in `high`; picks one per lane.
