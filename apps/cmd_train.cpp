@@ -27,6 +27,7 @@ struct TrainCliOptions {
   int iterations = -1;
   ThreadOption threads;
   std::uint64_t seed = 1;
+  bool seed_given = false;
   std::string out;
   bool resume = false;
   std::string method;  // empty: the task's (search.method; default "restarts")
@@ -52,6 +53,43 @@ Trainable initial_policy(const TrainCliOptions& o, const Task& task) {
   return make_network(task, spec, make_environment(task.environment)->sizes());
 }
 
+// What to train, with what seed and size: from the command line, or, for `--resume` without
+// TASK, from the run's own record with the command line's options on top.
+struct TrainingJob {
+  Task task;
+  Trainable policy;
+  std::uint64_t seed = 1;
+  int agents = 0, iterations = 0;
+};
+
+TrainingJob job_from_command(const TrainCliOptions& o) {
+  TrainingJob job{o.task.load_task(), {}, o.seed, o.agents, o.iterations};
+  job.policy = initial_policy(o, job.task);
+  if (job.agents <= 0) job.agents = job.task.search.agents;
+  if (job.iterations < 0) job.iterations = job.task.search.iterations;
+  return job;
+}
+
+TrainingJob job_from_record(const TrainCliOptions& o) {
+  if (!o.task.circuit.empty() || !o.policy.empty())
+    throw Error(fmt::format(
+        "--resume without TASK continues the run in {} with its own circuit: drop {}, or give "
+        "the run's whole command",
+        o.out, o.task.circuit.empty() ? "--policy" : "--circuit"));
+  auto recorded = read_recorded_run(o.out);
+  auto overrides = recorded.overrides;
+  overrides.insert(overrides.end(), o.task.overrides.begin(), o.task.overrides.end());
+  TrainingJob job{load_task(recorded.task_source, overrides), recorded.initial,
+                  o.seed_given ? o.seed : recorded.seed, o.agents > 0 ? o.agents : recorded.agents,
+                  o.iterations >= 0 ? o.iterations : recorded.iterations};
+  std::string settings;
+  for (const auto& s : recorded.overrides) settings += " --set " + s;
+  fmt::print("resuming {}: task {} with the run's {}, seed {}, {} agents, {} iterations{}{}\n",
+             o.out, recorded.task_source, recorded.initial.is_network() ? "network" : "circuit",
+             job.seed, job.agents, job.iterations, settings.empty() ? "" : ", settings", settings);
+  return job;
+}
+
 // Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
 class ProgressDisplay {
  public:
@@ -60,7 +98,7 @@ class ProgressDisplay {
     for (auto& row : rows_) row.iterations = iterations;
     worker_ = std::thread([this] { loop(); });
   }
-  ~ProgressDisplay() { finish(); }
+  ~ProgressDisplay() { finish(false); }  // on an error: no table after its message
 
   void update(const Progress& p) {
     auto& row = rows_[p.agent];
@@ -71,7 +109,7 @@ class ProgressDisplay {
     row.evaluation = p.last_evaluation;
   }
 
-  void finish() {
+  void finish(bool draw_last = true) {
     {
       std::lock_guard lock(mutex_);
       if (done_) return;
@@ -79,7 +117,7 @@ class ProgressDisplay {
     }
     wake_.notify_all();
     worker_.join();
-    draw();
+    if (draw_last) draw();
   }
 
  private:
@@ -159,6 +197,12 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
                a.agent, a.final_mean, a.final_std, a.average_over_training,
                a.success ? "solved" : "not solved", restarts);
     if (a.trap) fmt::print("            stuck in {}\n", *a.trap);
+    if (r.extended_from >= 0 && a.restart_withheld_iteration >= 0 &&
+        a.restart_withheld_iteration < r.extended_from && a.iterations > r.extended_from)
+      fmt::print(
+          "            kept its run going at iteration {} instead of restarting, as the budget "
+          "of {} iterations was ending: a run started with {} would have restarted there\n",
+          a.restart_withheld_iteration, r.extended_from, a.iterations);
   }
   fmt::print("success rate {:.0f}% (threshold {})\n", 100 * r.success_rate, task.success.threshold);
   if (r.final_return && r.average_over_training)
@@ -207,8 +251,8 @@ struct Session {
 int train_command(TrainCliOptions& o, const Session* session) {
   const auto limit = o.threads.apply();
   if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
-  const Task task = o.task.load_task();
-  const Trainable policy = initial_policy(o, task);
+  const TrainingJob job = o.task.task.empty() ? job_from_record(o) : job_from_command(o);
+  const Task& task = job.task;
   if (o.out.empty()) {
     // Ranks could disagree on a time-stamped name.
     if (session) throw Error("--out DIR is required when training under mpirun");
@@ -216,15 +260,15 @@ int train_command(TrainCliOptions& o, const Session* session) {
     fmt::print("writing the run to {}\n", o.out);
   }
   TrainOptions options;
-  options.agents = o.agents;
-  options.iterations = o.iterations;
-  options.seed = o.seed;
+  options.agents = job.agents;
+  options.iterations = job.iterations;
+  options.seed = job.seed;
   options.out_dir = o.out;
   options.resume = o.resume;
   options.lane_sharing = o.lane_sharing == "on"    ? LaneSharing::always
                          : o.lane_sharing == "off" ? LaneSharing::never
                                                    : LaneSharing::automatic;
-  const int agents = o.agents > 0 ? o.agents : task.search.agents;
+  const int agents = job.agents;
 #if defined(NCP_WITH_MPI)
   // Under MPI a stop must not be seen by one process sooner than by another (their agents
   // would wait on each other), so signals end the job at once; the checkpoints stay intact.
@@ -236,18 +280,16 @@ int train_command(TrainCliOptions& o, const Session* session) {
   }
   const bool leader = !session || session->rank() == 0;  // the one process that reports
   std::optional<ProgressDisplay> display;
-  if (leader)
-    display.emplace(agents, o.iterations >= 0 ? o.iterations : task.search.iterations,
-                    ::isatty(STDOUT_FILENO) != 0);
-  const auto result = train(task, policy, options, [&display](const Progress& p) {
+  if (leader) display.emplace(agents, job.iterations, ::isatty(STDOUT_FILENO) != 0);
+  const auto result = train(task, job.policy, options, [&display](const Progress& p) {
     if (display) display->update(p);
   });
   if (!leader) return 0;
   display->finish();
   if (result.interrupted) {
     fmt::print(stderr,
-               "ncp: interrupted; the checkpoint in {} is consistent: continue with "
-               "the same command and --resume\n",
+               "ncp: interrupted; the checkpoint in {0} is consistent: continue with "
+               "ncp train --out {0} --resume\n",
                o.out);
     return 130;
   }
@@ -289,7 +331,7 @@ int train_command(TrainCliOptions o) {
 void add_train_command(CLI::App& app, Action& action) {
   auto options = std::make_shared<TrainCliOptions>();
   auto* command = app.add_subcommand("train", "Train an ensemble of circuits by random search");
-  options->task.add_to(*command);
+  options->task.add_to(*command, false);
   command
       ->add_option("--agents", options->agents,
                    "Independently seeded agents (default: the task's, 12)")
@@ -299,11 +341,13 @@ void add_train_command(CLI::App& app, Action& action) {
                    "Iterations per agent (default: the task's)")
       ->check(CLI::Range(0, 100000000));
   options->threads.add_to(*command);
-  command->add_option("--seed", options->seed, "Seed of the run");
+  auto* seed = command->add_option("--seed", options->seed, "Seed of the run (default 1)");
   command->add_option("--out", options->out,
                       "Directory for circuits, curves, checkpoints, summary (default: "
                       "runs/TASK-DATE-TIME)");
-  command->add_flag("--resume", options->resume, "Continue the run in --out");
+  command->add_flag("--resume", options->resume,
+                    "Continue the run in --out (without TASK: as it was started; with a larger "
+                    "--iterations or --agents: extend it)");
   command
       ->add_option("--method", options->method,
                    "Search method: restarts (the default: neutral moves, restarts of stalled "
@@ -330,9 +374,13 @@ void add_train_command(CLI::App& app, Action& action) {
       "configure with -DNCP_WITH_MPI=ON (docs/distributed.md)."
 #endif
   );
-  command->callback([options, &action] {
+  command->callback([options, seed, &action] {
     if (options->resume && options->out.empty())
       throw CLI::ValidationError("--resume", "needs --out DIR");
+    if (!options->resume && options->task.task.empty())
+      throw CLI::ValidationError("task",
+                                 "TASK is required (or --out DIR --resume to continue a run)");
+    options->seed_given = seed->count() > 0;
     action = [options] { return train_command(*options); };
   });
 }

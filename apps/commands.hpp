@@ -22,7 +22,8 @@ struct TaskOptions {
   std::string task;
   std::string circuit;  // empty: the task's own
   std::vector<std::string> overrides;
-  void add_to(CLI::App& command);
+  // `task_required` false: TASK may be left out (ncp train --resume takes the run's).
+  void add_to(CLI::App& command, bool task_required = true);
   Task load_task() const;
   // Throws ncp::Error when --circuit names a network file: the command needs a circuit.
   Circuit load_circuit(const Task& task) const;

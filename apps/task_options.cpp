@@ -10,9 +10,9 @@
 
 namespace ncp::cli {
 
-void TaskOptions::add_to(CLI::App& command) {
+void TaskOptions::add_to(CLI::App& command, bool task_required) {
   command.add_option("task", task, "Built-in task name (see `ncp tasks`) or a task TOML file")
-      ->required();
+      ->required(task_required);
   command.add_option(
       "--circuit", circuit,
       "Circuit file (.ncp or original .bnn), built-in name, or 'trained' (ncp's own "

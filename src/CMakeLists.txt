@@ -82,6 +82,7 @@ set(ncp_sources
   search/agent.cpp
   search/checkpoint.cpp
   search/shared_batches.cpp
+  search/recorded_run.cpp
   search/run_identity.cpp
   search/train.cpp
 )

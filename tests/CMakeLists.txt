@@ -76,6 +76,7 @@ set(ncp_training_test_sources
   training/test_distributed.cpp
   training/test_quickstart.cpp
   training/test_train.cpp
+  training/test_train_extend.cpp
   training/test_train_interrupt.cpp
   training/test_train_lane_sharing.cpp
   training/test_train_networks.cpp

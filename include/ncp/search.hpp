@@ -62,6 +62,23 @@ struct TrainOptions {
   LaneSharing lane_sharing = LaneSharing::automatic;
 };
 
+// A training run as its directory records it (run.json): what `ncp train --out DIR --resume`
+// continues without the run's command. `overrides` are the `--set` assignments that turn the
+// task file's task into the run's (so `task` is the run's, setting by setting).
+struct RecordedRun {
+  std::string task_source;  // the built-in task's name, or the task file's path
+  std::vector<std::string> overrides;
+  Task task;
+  Trainable initial;
+  std::uint64_t seed = 1;
+  int agents = 0;
+  int iterations = 0;
+};
+
+// Throws ncp::Error naming the file when `dir` holds no readable run, its task cannot be
+// found, or a recorded setting cannot be restored by an override.
+RecordedRun read_recorded_run(const std::filesystem::path& dir);
+
 // One row of an agent's learning curve.
 struct CurvePoint {
   int iteration = 0;
@@ -98,7 +115,7 @@ struct AgentState {
   std::int64_t environment_steps = 0;
   double elapsed_seconds = 0;
   std::vector<CurvePoint> curve;
-  bool finished = false;
+  bool finished = false;  // the budget spent (train()); false again once the run goes on
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
   // best evaluation of the current run, the start of its progress window with the run's best
   // evaluation then (-inf: at the run's first evaluation), and the restarts so far.
@@ -114,6 +131,10 @@ struct AgentState {
   // The first evaluation that reached the success threshold (-1: none yet).
   int first_success_iteration = -1;
   std::int64_t first_success_steps = -1;
+  // The first evaluation at which a restart was due but withheld because the budget was about
+  // to end (-1: none): there a run given more iterations from the start would have restarted,
+  // so a run extended past it (ncp train --resume --iterations) differs from such a run.
+  int restart_withheld_iteration = -1;
 };
 
 struct AgentResult {
@@ -134,6 +155,7 @@ struct AgentResult {
   std::uint64_t estimates = 0, rejected_early = 0;  // objective estimates, those stopped early
   int first_success_iteration = -1;                 // first evaluation at the threshold; -1: never
   std::int64_t first_success_steps = -1;
+  int restart_withheld_iteration = -1;  // AgentState's
   // What the known local optimum it ended in is (the task's [[success.trap]]), if any.
   std::optional<std::string> trap;
 };
@@ -151,6 +173,8 @@ struct TrainResult {
   std::optional<MeanStd> average_objective_over_training;
   int best_agent = 0;
   bool interrupted = false;  // stopped by TrainOptions::stop before the end
+  // The iterations of the run this one extended (a resume with more iterations), or -1.
+  int extended_from = -1;
   // The share of all agents' objective estimates that ran to the end (1 without early
   // rejection): what the averages over training are over.
   double complete_estimates() const;
@@ -193,14 +217,19 @@ class RandomSearchAgent {
   Trainable policy() const;                               // with the current theta
   Circuit circuit() const { return policy().circuit(); }  // throws for a network
   // The agent's answer: the current theta (method "paper") or the best evaluated one
-  // ("restarts"). Makes it the current theta, so that circuit() and evaluate() use it.
-  void settle_on_result();
+  // ("restarts"). The search's own state is untouched, so that a finished run can go on.
+  Trainable result() const;
+  // Marks the state finished (its budget spent) until the next iterate().
+  void finish() { state_.finished = true; }
+  // The mean return of the current theta (result(): of the agent's answer) over `episodes`.
   double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
+  double evaluate_result(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
   // The seed whose episode_seeds() evaluate(.., salt) uses now: `ncp run --seed` with it
   // repeats that evaluation exactly.
   std::uint64_t evaluation_seed(std::uint64_t salt) const;
 
  private:
+  double evaluate(const Trainable& policy, int episodes, std::uint64_t salt, double* std_out) const;
   // f(theta); a candidate (`incumbent` set) may be rejected early: then -infinity.
   double estimate(std::span<const double> theta, std::optional<double> incumbent = {});
   void start_run();  // symmetry breaking and the first estimate

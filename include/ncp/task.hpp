@@ -95,7 +95,8 @@ struct Task {
   ObjectiveSpec objective;
   SearchSettings search;
   SuccessSpec success;
-  std::string source;  // where it was read from, for messages
+  std::string source;                  // where it was read from, for messages
+  std::vector<std::string> overrides;  // the "key=value" assignments applied to it, in order
 };
 
 // A task file path or a built-in task name. `overrides` are "dotted.key=value" strings

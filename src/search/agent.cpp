@@ -208,7 +208,16 @@ std::uint64_t RandomSearchAgent::evaluation_seed(std::uint64_t salt) const {
 }
 
 double RandomSearchAgent::evaluate(int episodes, std::uint64_t salt, double* std_out) const {
-  const Evaluator evaluator(task_, policy(), pool_);
+  return evaluate(policy(), episodes, salt, std_out);
+}
+
+double RandomSearchAgent::evaluate_result(int episodes, std::uint64_t salt, double* std_out) const {
+  return evaluate(result(), episodes, salt, std_out);
+}
+
+double RandomSearchAgent::evaluate(const Trainable& policy, int episodes, std::uint64_t salt,
+                                   double* std_out) const {
+  const Evaluator evaluator(task_, policy, pool_);
   const auto seeds = episode_seeds(evaluation_seed(salt), episodes);
   const auto results = run(evaluator, seeds);
   const auto stats = summarize(task_.success.on_environment_return ? environment_returns(results)
@@ -350,13 +359,17 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
     start_run();
     return;
   }
+  if (gain < needed && state_.restart_withheld_iteration < 0)
+    state_.restart_withheld_iteration = state_.iteration;
   state_.window_iteration = state_.iteration;
   state_.window_evaluation = state_.run_best_evaluation;
 }
 
-void RandomSearchAgent::settle_on_result() {
-  if (task_.search.method == SearchMethod::restarts && !state_.elite_theta.empty())
-    state_.theta = state_.elite_theta;
+Trainable RandomSearchAgent::result() const {
+  if (task_.search.method != SearchMethod::restarts || state_.elite_theta.empty()) return policy();
+  Trainable p = base_;
+  p.set_parameters(state_.elite_theta);
+  return p;
 }
 
 double RandomSearchAgent::now() const {
@@ -367,6 +380,7 @@ double RandomSearchAgent::now() const {
 void RandomSearchAgent::iterate() {
   const double start = now();
   random_.restore(state_.random);
+  state_.finished = false;
   perturbation_step();
   ++state_.iteration;
   state_.elapsed_seconds += now() - start;

@@ -52,6 +52,7 @@ json to_json(const AgentState& s) {
       {"seed_set_age", s.seed_set_age},
       {"first_success_iteration", s.first_success_iteration},
       {"first_success_steps", s.first_success_steps},
+      {"restart_withheld_iteration", s.restart_withheld_iteration},
       {"curve", curve}};
 }
 
@@ -215,6 +216,9 @@ AgentState agent_from_json(const json& j, const Task& task, const Trainable& ini
   s.first_success_iteration = integer_field(j, "first_success_iteration", -1, s.iteration);
   s.first_success_steps =
       integer(field(j, "first_success_steps"), "first_success_steps", -1, s.environment_steps);
+  // Absent from checkpoints written before 2026-12-23.
+  if (j.contains("restart_withheld_iteration"))
+    s.restart_withheld_iteration = integer_field(j, "restart_withheld_iteration", -1, s.iteration);
   const auto& curve = array(field(j, "curve"), "curve");
   for (std::size_t i = 0; i < curve.size(); ++i) {
     const auto& p = curve[i];

@@ -73,6 +73,13 @@ void add_mapping(json& j, const Task& t) {
 
 }  // namespace
 
+json network_settings(const Task& task) {
+  return {{"search.network_noise_start", task.search.network_noise_start},
+          {"search.network_noise_floor", task.search.network_noise_floor},
+          {"search.network_noise_cap", task.search.network_noise_cap},
+          {"search.network_initial_std", task.search.network_initial_std}};
+}
+
 json resolved_task(const Task& t) {
   json j{{"name", t.name},
          {"environment", t.environment},
@@ -105,11 +112,7 @@ json resolved_task(const Task& t) {
 // A network's search settings and the network itself; a circuit run's identity stays as it was
 // before networks existed.
 void add_network(json& j, const Task& task, const Network& network) {
-  auto& settings = j["settings"];
-  settings["search.network_noise_start"] = task.search.network_noise_start;
-  settings["search.network_noise_floor"] = task.search.network_noise_floor;
-  settings["search.network_noise_cap"] = task.search.network_noise_cap;
-  settings["search.network_initial_std"] = task.search.network_initial_std;
+  j["settings"].update(network_settings(task));
   j["policy"] = to_string(network.spec());
   j["initial_network"] = network_text(network);
 }

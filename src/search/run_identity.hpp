@@ -14,6 +14,9 @@ namespace ncp::detail {
 // flat object of dotted keys (so that a difference can be named key by key).
 nlohmann::json resolved_task(const Task& task);
 
+// The settings of a network's search, which a network run's identity adds to resolved_task's.
+nlohmann::json network_settings(const Task& task);
+
 nlohmann::json run_identity(const Task& task, const Trainable& initial, const TrainOptions& options,
                             int agents, int iterations);
 

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -36,39 +37,116 @@ fs::path agent_dir(const fs::path& out, int agent) {
   return out / fmt::format("agent-{:02}", agent);
 }
 
-void prepare_directory(const fs::path& out, const json& identity, bool resume) {
+// A run may be resumed with more agents or iterations than it had (more agents: new agents
+// start; more iterations: every agent goes on from its checkpoint), never with fewer.
+void check_growth(const fs::path& out, const json& previous, const json& identity,
+                  const std::string& key, std::vector<std::string>& keys) {
+  const auto it = std::find(keys.begin(), keys.end(), key);
+  if (it == keys.end() || !previous.value(key, json()).is_number_integer()) return;
+  const auto before = previous[key].get<std::int64_t>();
+  const auto now = identity[key].get<std::int64_t>();
+  if (now < before)
+    throw Error(fmt::format(
+        "resume: {} has {} {}; {} would cut it short (a run can be extended, not shortened)",
+        out.string(), before, key, now));
+  keys.erase(it);
+}
+
+// Whether a recorded run's finished agents can go on: runs started before 2026-12-23 replaced
+// a finished "restarts" agent's search state with its result.
+void check_extendable(const fs::path& out, const json& previous) {
+  if (previous.value("extendable", false) || previous.value("method", "") == "paper") return;
+  throw Error(fmt::format(
+      "resume: {} was started by an ncp from before 2026-12-23, whose finished agents kept "
+      "their results in place of their search states, so its iterations cannot be extended; "
+      "train anew from its best circuit instead (--circuit {})",
+      out.string(), (out / "best.ncp").string()));
+}
+
+// Keeps the finished shorter run's summary and best policy under names that give its size.
+void keep_earlier_results(const fs::path& out, const json& previous) {
+  const auto tag = fmt::format("-{}-agents-{}-iterations", previous.value("agents", 0),
+                               previous.value("iterations", 0));
   std::error_code ec;
-  const auto run_file = out / "run.json";
-  if (fs::exists(run_file, ec)) {
-    if (!resume)
-      throw Error(fmt::format("{} holds another run: resume it, or train into another directory",
-                              out.string()));
-    json previous;
-    try {
-      previous = detail::with_settings_of_older_runs(json::parse(read_text_file(run_file)));
-    } catch (const json::exception& e) {
-      throw Error(fmt::format("{}: not a valid run file: {}", run_file.string(), e.what()));
-    }
-    const auto keys = detail::differing_keys(previous, identity);
-    if (!keys.empty()) {
-      const auto value_of = [](const json& j, const std::string& key) {
-        if (key == "initial_circuit" || key == "initial_network") return std::string("...");
-        const auto& settings = j.value("settings", json::object());
-        return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
-      };
-      std::string list;
-      for (const auto& key : keys)
-        list += fmt::format("{}{} ({} then, {} now)", list.empty() ? "" : ", ", key,
-                            value_of(previous, key), value_of(identity, key));
+  for (const std::string name : {"summary.json", "best.ncp", "best.json"}) {
+    const fs::path file = out / name;
+    if (!fs::exists(file, ec)) continue;
+    const auto kept = out / (file.stem().string() + tag + file.extension().string());
+    fs::rename(file, kept, ec);
+    if (ec)
       throw Error(
-          fmt::format("resume: {} was started with different settings: {}", out.string(), list));
-    }
-    return;
+          fmt::format("{}: cannot rename to {}: {}", file.string(), kept.string(), ec.message()));
+  }
+}
+
+// The identity, and what is recorded beside it (not compared on resume): the task's overrides,
+// for a resume without the command (read_recorded_run), whether the run's finished agents can
+// go on, and the sizes it had before it grew.
+json record_run(const fs::path& out, json identity, const Task& task, const json& history,
+                bool extendable) {
+  identity["overrides"] = task.overrides;
+  identity["extendable"] = extendable;
+  if (!history.empty()) identity["extensions"] = history;
+  write_text_file_atomically(out / "run.json", identity.dump(2) + "\n");
+  return identity;
+}
+
+// Returns the run file's record (as rewritten when the run grows).
+json resume_directory(const fs::path& out, const json& identity, const Task& task) {
+  const auto run_file = out / "run.json";
+  json previous;
+  try {
+    previous = detail::with_settings_of_older_runs(json::parse(read_text_file(run_file)));
+  } catch (const json::exception& e) {
+    throw Error(fmt::format("{}: not a valid run file: {}", run_file.string(), e.what()));
+  }
+  auto keys = detail::differing_keys(previous, identity);
+  const std::size_t before_growth = keys.size();
+  for (const std::string key : {"agents", "iterations"})
+    check_growth(out, previous, identity, key, keys);
+  if (!keys.empty()) {
+    const auto value_of = [](const json& j, const std::string& key) {
+      if (key == "initial_circuit" || key == "initial_network") return std::string("...");
+      const auto& settings = j.value("settings", json::object());
+      return (j.contains(key) ? j[key] : settings.value(key, json())).dump();
+    };
+    std::string list;
+    for (const auto& key : keys)
+      list += fmt::format("{}{} ({} then, {} now)", list.empty() ? "" : ", ", key,
+                          value_of(previous, key), value_of(identity, key));
+    throw Error(
+        fmt::format("resume: {} was started with different settings: {}", out.string(), list));
+  }
+  if (keys.size() == before_growth) return previous;  // the same run
+  if (identity["iterations"] != previous["iterations"]) check_extendable(out, previous);
+  keep_earlier_results(out, previous);
+  auto history = previous.value("extensions", json::array());
+  history.push_back({{"agents", previous["agents"]}, {"iterations", previous["iterations"]}});
+  return record_run(out, identity, task, history, previous.value("extendable", false));
+}
+
+// The run file's record of the run in `out`: a new one, or the one resumed.
+json prepare_directory(const fs::path& out, const json& identity, const Task& task, bool resume) {
+  std::error_code ec;
+  if (fs::exists(out / "run.json", ec)) {
+    if (!resume)
+      throw Error(fmt::format(
+          "{0} holds another run: continue it with ncp train --out {0} --resume, or train into "
+          "another directory",
+          out.string()));
+    return resume_directory(out, identity, task);
   }
   if (resume) throw Error(fmt::format("resume: {} holds no run to resume", out.string()));
   fs::create_directories(out, ec);
   if (ec) throw Error(fmt::format("{}: cannot create directory: {}", out.string(), ec.message()));
-  write_text_file_atomically(run_file, identity.dump(2) + "\n");
+  return record_run(out, identity, task, json::array(), true);
+}
+
+// The iterations of the run that the recorded one extended last, or -1.
+int extended_from(const json& run) {
+  const auto history = run.value("extensions", json::array());
+  if (!history.is_array() || history.empty() || !history.back().is_object()) return -1;
+  return history.back().value("iterations", -1);
 }
 
 // Where an agent's policy goes: circuit.ncp, or network.json for a network.
@@ -195,6 +273,7 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"rejected_early", r.rejected_early},
          {"first_success_iteration", index_or_null(r.first_success_iteration)},
          {"first_success_environment_steps", index_or_null(r.first_success_steps)},
+         {"restart_withheld_iteration", index_or_null(r.restart_withheld_iteration)},
          {r.policy.is_network() ? "network" : "circuit", policy_file(r.policy, r.agent)}});
   const auto successful = std::count_if(result.agents.begin(), result.agents.end(),
                                         [](const AgentResult& r) { return r.success; });
@@ -225,8 +304,8 @@ double last_evaluation(const AgentState& s) {
 
 // What the agent's search did, into its result.
 void record_training(const RandomSearchAgent& agent, AgentResult& r) {
-  r.policy = agent.policy();
   const auto& s = agent.state();
+  r.policy = s.finished ? agent.result() : agent.policy();
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.training_seconds = s.elapsed_seconds;
@@ -236,6 +315,7 @@ void record_training(const RandomSearchAgent& agent, AgentResult& r) {
   r.rejected_early = s.rejected_early;
   r.first_success_iteration = s.first_success_iteration;
   r.first_success_steps = s.first_success_steps;
+  r.restart_withheld_iteration = s.restart_withheld_iteration;
   const auto estimates = static_cast<double>(std::max<std::uint64_t>(1, s.estimates));
   r.average_over_training = s.return_sum / estimates;
   r.average_objective_over_training = s.estimate_sum / estimates;
@@ -243,7 +323,7 @@ void record_training(const RandomSearchAgent& agent, AgentResult& r) {
 
 // The success criterion's fresh episodes of a finished agent, and the trap it fell in.
 void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentResult& r) {
-  r.final_mean = agent.evaluate(task.success.episodes, 1, &r.final_std);
+  r.final_mean = agent.evaluate_result(task.success.episodes, 1, &r.final_std);
   r.final_seed = agent.evaluation_seed(1);
   r.success = r.final_mean >= task.success.threshold;
   if (const auto* trap = r.success ? nullptr : find_trap(task.success, r.final_mean))
@@ -278,14 +358,14 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
                      probe->sizes());
   }
   const bool keep = !o.out_dir.empty() && o.write_outputs;
+  TrainResult result;
   if (keep)
-    prepare_directory(o.out_dir, detail::run_identity(task, initial, o, agents, iterations),
-                      o.resume);
+    result.extended_from = extended_from(prepare_directory(
+        o.out_dir, detail::run_identity(task, initial, o, agents, iterations), task, o.resume));
 
   // The agents' budget is the run's (restarts leave no run without time to show progress).
   Task budgeted = task;
   budgeted.search.iterations = iterations;
-  TrainResult result;
   result.agents.resize(agents);
   std::atomic<bool> interrupted{false};
   const int checkpoint_every = std::max(1, task.search.eval_interval);
@@ -329,7 +409,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
         save_agent(o.out_dir, agent->state(), agent->policy());
       report();
     }
-    if (agent->state().iteration >= iterations) agent->settle_on_result();
+    if (agent->state().iteration >= iterations) agent->finish();
     auto& r = result.agents[a];
     record_training(*agent, r);
     if (keep) save_agent(o.out_dir, agent->state(), r.policy);

@@ -301,6 +301,7 @@ Task parse_task(std::string_view text, std::string_view source,
   for (const auto& o : overrides) apply_override(root, o, sources);
   Task task;
   task.source = std::string(source);
+  task.overrides.assign(overrides.begin(), overrides.end());
   const Origin origin{task.source, &sources};
   read_table(root, origin, "", [&](TableReader& r) { read_task(r, task); });
   if (!source.starts_with("tasks/")) {

@@ -74,6 +74,47 @@ TEST(CliTrain, WritesOutputsAndRejectsBadInput) {
   EXPECT_THAT(unwritable.err, HasSubstr("cannot create directory"));
 }
 
+// `ncp train --out DIR --resume` needs no command: the run's record has it, and a larger
+// --iterations extends the run to what a run of that budget gives.
+TEST(CliTrain, ResumesARunFromItsRecordAndExtendsIt) {
+  test::TempDir dir;
+  const std::string settings =
+      "train mountaincar-gym --circuit trained --seed 3 --agents 2 --set horizon=100 "
+      "--set objective.rollouts=4 --set objective.filter=2 --set search.eval_interval=5 "
+      "--set search.eval_episodes=3 --set success.episodes=5 ";
+  const auto first = test::run_cli(settings + "--iterations 10 --out " + (dir / "a").string());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto extended =
+      test::run_cli("train --out " + (dir / "a").string() + " --resume --iterations 20");
+  ASSERT_EQ(extended.exit_code, 0) << extended.err;
+  EXPECT_THAT(extended.out,
+              HasSubstr("task mountaincar-gym with the run's circuit, seed 3, 2 agents, 20 "
+                        "iterations, settings --set horizon=100 --set objective.rollouts=4"));
+  const auto whole = test::run_cli(settings + "--iterations 20 --out " + (dir / "b").string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto summary = [&](const char* run) {
+    return nlohmann::json::parse(std::ifstream(dir / run / "summary.json"));
+  };
+  EXPECT_EQ(summary("a"), summary("b"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "a" / "summary-2-agents-10-iterations.json"));
+  // What the record cannot take, and what is missing.
+  const auto circuit =
+      test::run_cli("train --out " + (dir / "a").string() + " --resume --circuit tw");
+  EXPECT_NE(circuit.exit_code, 0);
+  EXPECT_THAT(circuit.err, HasSubstr("continues the run in " + (dir / "a").string() +
+                                     " with its own circuit: drop --circuit"));
+  const auto changed =
+      test::run_cli("train --out " + (dir / "a").string() + " --resume --set search.stall_limit=3");
+  EXPECT_NE(changed.exit_code, 0);
+  EXPECT_THAT(changed.err, HasSubstr("search.stall_limit (50 then, 3 now)"));
+  const auto none = test::run_cli("train --out " + (dir / "c").string() + " --resume");
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_THAT(none.err, HasSubstr("holds no run to resume"));
+  const auto no_task = test::run_cli("train --iterations 3");
+  EXPECT_NE(no_task.exit_code, 0);
+  EXPECT_THAT(no_task.err, HasSubstr("TASK is required (or --out DIR --resume"));
+}
+
 // A baseline network (issue #18): trained, saved as a network file that `ncp run` and
 // `ncp trace` read, and refused where a circuit is needed.
 TEST(CliTrain, TrainsANetworkPolicyThatRunAndTraceRead) {
@@ -107,11 +148,16 @@ TEST(CliTrain, TrainsANetworkPolicyThatRunAndTraceRead) {
   ASSERT_EQ(trace.exit_code, 0) << trace.err;
   EXPECT_THAT(trace.out, HasSubstr("step,obs0,obs1,action0,reward,training_reward,unit0,unit1,"
                                    "unit2,unit3\n"));
-  // Resuming continues the network run (its identity holds the network and its settings).
-  const auto resumed = test::run_cli("train" + settings + "--policy mlp:4 --agents 2 " +
-                                     "--iterations 15 --out " + run_dir.string() + " --resume");
-  EXPECT_NE(resumed.exit_code, 0);  // another iteration count: refused, naming it
-  EXPECT_THAT(resumed.err, HasSubstr("iterations"));
+  // Resuming continues the network run (its identity holds the network and its settings), from
+  // its own record too, and more iterations extend it.
+  const auto resumed =
+      test::run_cli("train --out " + run_dir.string() + " --resume --iterations 15");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_THAT(resumed.out, HasSubstr("with the run's network, seed 1, 2 agents, 15 iterations"));
+  const auto shorter = test::run_cli("train" + settings + "--policy mlp:4 --agents 2 " +
+                                     "--iterations 10 --out " + run_dir.string() + " --resume");
+  EXPECT_NE(shorter.exit_code, 0);  // fewer iterations: refused, naming them
+  EXPECT_THAT(shorter.err, HasSubstr("has 15 iterations; 10 would cut it short"));
   const auto analyze = test::run_cli("analyze" + settings + "--circuit " + file);
   EXPECT_NE(analyze.exit_code, 0);
   EXPECT_THAT(analyze.err, HasSubstr(file + ": a network policy, not a circuit"));
