@@ -55,6 +55,12 @@ struct SearchSettings {
   // until then) with the symmetry breaking added on top as a kick, instead of from the task's
   // untrained circuit: an iterated local search that keeps what the stalled runs found.
   bool restart_from_elite = false;
+  // restarts, circuits: once the current theta's objective estimate is at least
+  // refine_objective, every kind's perturbation std is scaled by refine_std_scale (finer steps
+  // near the threshold, where parking-4dof's runs crawl along a narrow ridge). 1: off.
+  double refine_objective = std::numeric_limits<double>::infinity();
+  double refine_std_scale = 1;
+  bool refines() const { return method == SearchMethod::restarts && refine_std_scale != 1; }
   // Stop a candidate's episodes once those ended prove that it will be rejected (its estimate
   // is then not known: the running means over training skip it). Circuits and every
   // evaluation are exactly those of a run without it; fewer environment steps are run. Unset:

@@ -253,11 +253,14 @@ std::vector<double> RandomSearchAgent::candidate() {
     add_noise(candidate, state_.noise);
     return candidate;
   }
+  const auto& search = task_.search;
+  const double scale =
+      search.refines() && state_.objective >= search.refine_objective ? search.refine_std_scale : 1;
   for (int k = 0; k < kScheduledKinds; ++k) {
-    const auto& schedule = task_.search.schedule[k];
+    const auto& schedule = search.schedule[k];
     const int count =
         static_cast<int>(random_.below(static_cast<std::uint64_t>(state_.counts[k]) + 1));
-    const double std = random_.uniform(schedule.std_low, schedule.std_high);
+    const double std = random_.uniform(schedule.std_low, schedule.std_high) * scale;
     perturb(candidate, k, count, std);
   }
   perturb_projection(candidate, task_.search.projection_std);

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "ncp/circuit_io.hpp"
 #include "ncp/error.hpp"
@@ -54,10 +55,17 @@ std::string assignment(const std::string& key, const json& value) {
   return key + "=" + value.dump();
 }
 
+// Settings that an identity names only when they are on, and what turns each off.
+constexpr std::pair<const char*, const char*> kOffWhenUnnamed[] = {
+    {"search.restart_from_elite", "search.restart_from_elite=false"},
+    {"search.refine_std_scale", "search.refine_std_scale=1"}};
+
 // The assignments that give `loaded` the recorded settings. A channel's bounds are recorded as
 // lower and upper; symmetric ones are set as `bound`, the key the task files use for them.
 std::vector<std::string> differences(const json& loaded, const json& recorded) {
   std::vector<std::string> set;
+  for (const auto& [key, off] : kOffWhenUnnamed)
+    if (loaded.contains(key) && !recorded.contains(key)) set.emplace_back(off);
   for (const auto& [key, value] : recorded.items()) {
     if (loaded.value(key, json()) == value) continue;
     const auto dot = key.rfind('.');
@@ -78,10 +86,14 @@ std::vector<std::string> differences(const json& loaded, const json& recorded) {
 // The settings that differ between the run's record and the task it would now resume with.
 std::string mismatches(const json& recorded, const json& restored) {
   std::string list;
+  const auto add = [&](const std::string& key) {
+    list += fmt::format("{}{} = {} (the task gives {})", list.empty() ? "" : ", ", key,
+                        recorded.value(key, json()).dump(), restored.value(key, json()).dump());
+  };
   for (const auto& [key, value] : recorded.items())
-    if (restored.value(key, json()) != value)
-      list += fmt::format("{}{} = {} (the task gives {})", list.empty() ? "" : ", ", key,
-                          value.dump(), restored.value(key, json()).dump());
+    if (restored.value(key, json()) != value) add(key);
+  for (const auto& [key, value] : restored.items())
+    if (!recorded.contains(key)) add(key);
   return list;
 }
 

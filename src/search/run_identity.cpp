@@ -17,6 +17,10 @@ void add_search(json& j, const SearchSettings& s) {
   j["search.restart_min_gain"] = s.restart_min_gain;
   // Only when set: the identities of runs from before the setting stay as they were.
   if (s.restart_from_elite) j["search.restart_from_elite"] = true;
+  if (s.refines()) {
+    j["search.refine_objective"] = s.refine_objective;
+    j["search.refine_std_scale"] = s.refine_std_scale;
+  }
   j["search.early_rejection"] = s.rejects_early();
   j["search.common_seeds"] = s.uses_common_seeds();
   j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;

@@ -35,6 +35,18 @@ std::pair<double, double> read_bounds(TableReader& r, bool one_sided) {
   return {lower, upper};
 }
 
+// search.refine_std_scale in (0, 1], and with a scale below 1 the level it starts at.
+void read_refinement(TableReader& r, SearchSettings& s) {
+  s.refine_std_scale = r.get_number("refine_std_scale", s.refine_std_scale, 0, 1, true);
+  if (r.has("refine_objective"))
+    s.refine_objective = r.get_number("refine_objective", std::nullopt, -kMaxReturn, kMaxReturn);
+  else if (s.refine_std_scale != 1)
+    r.fail_on({"refine_std_scale"},
+              fmt::format("'{}' needs '{}' (the objective estimate from which on the stds are "
+                          "scaled)",
+                          r.path("refine_std_scale"), r.path("refine_objective")));
+}
+
 void read_model(TableReader& r, Task& task) {
   task.solver.dt = r.get_number("dt", task.solver.dt, 0, kMaxDt, true);
   task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1, kMaxUnfolds);
@@ -100,6 +112,7 @@ void read_search(TableReader& r, Task& task) {
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
   s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
   s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
+  read_refinement(r, s);
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
   s.agents = r.get_at_least("agents", s.agents, 1, kMaxAgents);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);

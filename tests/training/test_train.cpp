@@ -10,6 +10,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ncp/circuit_io.hpp"
@@ -35,6 +36,53 @@ TEST(Train, ImprovesTheObjectiveOnAShortRun) {
   const double start = agent.state().objective;
   for (int i = 0; i < o.iterations; ++i) agent.iterate();
   EXPECT_GT(agent.state().objective, start);
+}
+
+// The parameters of an agent's first candidate that differs from its start, and the start.
+std::pair<std::vector<double>, std::vector<double>> first_step(const Task& task) {
+  std::vector<std::vector<double>> estimated;  // every estimate's and evaluation's parameters
+  const RolloutRunner record = [&](const Evaluator& evaluator, std::span<const std::uint64_t> s,
+                                   int, const RejectionBound&) {
+    estimated.push_back(evaluator.circuit().parameters());
+    return evaluator.episodes(s);
+  };
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 3, 0, record);
+  const auto start = agent.state().theta;
+  for (int i = 0; i < 5; ++i) agent.iterate();
+  for (const auto& theta : estimated)
+    if (theta != start) return {start, theta};
+  ADD_FAILURE() << "no candidate moved";
+  return {start, start};
+}
+
+// search.refine_*: once theta's estimate reaches refine_objective, every perturbation's std is
+// scaled by refine_std_scale: the same draws, a step a quarter as long.
+TEST(Train, RefinementScalesEveryStepOnceTheObjectiveReachesItsLevel) {
+  const auto [start, plain] = first_step(restarting_task());
+  const auto [fine_start, fine] = first_step(
+      restarting_task({"search.refine_objective=-1e12", "search.refine_std_scale=0.25"}));
+  ASSERT_EQ(fine_start, start);
+  const auto bounds = Trainable(load_circuit("tw")).parameter_bounds();
+  int scaled = 0;
+  for (std::size_t i = 0; i < start.size(); ++i) {
+    if (plain[i] == start[i]) {
+      EXPECT_EQ(fine[i], start[i]) << i;
+    } else if (plain[i] != bounds[i].lower && plain[i] != bounds[i].upper &&
+               fine[i] != bounds[i].lower && fine[i] != bounds[i].upper) {
+      EXPECT_NEAR(fine[i] - start[i], 0.25 * (plain[i] - start[i]), 1e-12) << i;
+      ++scaled;
+    }
+  }
+  EXPECT_GT(scaled, 0);
+  // Below its level, and under method "paper", nothing changes.
+  EXPECT_EQ(
+      first_step(restarting_task({"search.refine_objective=1e12", "search.refine_std_scale=0.25"}))
+          .second,
+      plain);
+  EXPECT_EQ(
+      first_step(small_task({"search.refine_objective=-1e12", "search.refine_std_scale=0.25"}))
+          .second,
+      first_step(small_task()).second);
 }
 
 // Table 2's "average return over training" is, in the original, the running mean over every

@@ -188,6 +188,23 @@ TEST(RecordedRun, RestoresARunThatRecordedOnlyItsSettings) {
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 3, dir.path(), true)));
 }
 
+// A setting an identity names only when it is on (parking-4dof's finer steps, since
+// 2026-12-23): a run recorded without it resumes with it off.
+TEST(RecordedRun, ASettingTheRunDidNotNameIsOff) {
+  const std::vector<std::string> set{"search.refine_std_scale=1", "horizon=20"};
+  const Task task = load_task("parking-4dof", set);
+  test::TempDir dir;
+  train(task, load_task_circuit(task), options(1, 2, dir.path()));
+  auto run = read_json(dir / "run.json");
+  ASSERT_FALSE(run["settings"].contains("search.refine_std_scale"));
+  run.erase("overrides");  // as a run from before the overrides were recorded
+  std::ofstream(dir / "run.json") << run.dump(2);
+  const RecordedRun r = read_recorded_run(dir.path());
+  EXPECT_FALSE(r.task.search.refines());
+  EXPECT_TRUE(load_task("parking-4dof").search.refines());
+  EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
+}
+
 TEST(RecordedRun, NamesTheFileWhenTheRunCannotBeRead) {
   test::TempDir dir;
   EXPECT_THAT(test::error_of([&] { read_recorded_run(dir.path()); }),
