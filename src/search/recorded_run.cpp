@@ -1,6 +1,7 @@
 // A run directory's own record of its command (run.json), for `ncp train --out DIR --resume`.
 #include <fmt/format.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <utility>
 
@@ -26,7 +27,8 @@ const json& field(const json& run, const char* key, const fs::path& file) {
 template <typename T>
 T number(const json& run, const char* key, const fs::path& file) {
   const auto& value = field(run, key, file);
-  if (!value.is_number_integer() || value.get<std::int64_t>() < 0)
+  if (!value.is_number_integer() || value.get<std::int64_t>() < 0 ||
+      value.get<std::uint64_t>() > std::numeric_limits<T>::max())
     throw Error(fmt::format("{}: \"{}\" must be a nonnegative integer, got {}", file.string(), key,
                             value.dump()));
   return value.get<T>();
