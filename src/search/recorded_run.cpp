@@ -47,7 +47,7 @@ std::string task_to_load(const json& run, const fs::path& file) {
   if (!fs::is_regular_file(path, ec))
     throw Error(fmt::format(
         "{}: the run's task file {} is not found from here: resume from the directory the run "
-        "was started in, or give the task (ncp train TASK --out DIR --resume ...)",
+        "was started in, or give the task",
         file.string(), path));
   return path;
 }
@@ -125,7 +125,7 @@ std::vector<std::string> overrides_for(const std::string& source, const json& ru
   if (!problem.empty())
     throw Error(
         fmt::format("{}: the run's settings cannot be restored from {}: {}; give the "
-                    "run's task and options (ncp train TASK --out DIR --resume ...)",
+                    "run's task and settings",
                     file.string(), source, problem));
   return overrides;
 }

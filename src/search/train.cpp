@@ -59,7 +59,7 @@ void check_extendable(const fs::path& out, const json& previous) {
   throw Error(fmt::format(
       "resume: {} was started by an ncp from before 2026-12-23, whose finished agents kept "
       "their results in place of their search states, so its iterations cannot be extended; "
-      "train anew from its best circuit instead (--circuit {})",
+      "train anew from its best circuit instead ({})",
       out.string(), (out / "best.ncp").string()));
 }
 
@@ -130,10 +130,8 @@ json prepare_directory(const fs::path& out, const json& identity, const Task& ta
   std::error_code ec;
   if (fs::exists(out / "run.json", ec)) {
     if (!resume)
-      throw Error(fmt::format(
-          "{0} holds another run: continue it with ncp train --out {0} --resume, or train into "
-          "another directory",
-          out.string()));
+      throw Error(fmt::format("{} holds another run: resume it, or train into another directory",
+                              out.string()));
     return resume_directory(out, identity, task);
   }
   if (resume) throw Error(fmt::format("resume: {} holds no run to resume", out.string()));
