@@ -115,7 +115,7 @@ struct AgentState {
   std::int64_t environment_steps = 0;
   double elapsed_seconds = 0;
   std::vector<CurvePoint> curve;
-  bool finished = false;  // the budget spent (train()); false again once the run goes on
+  bool finished = false;
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
   // best evaluation of the current run, the start of its progress window with the run's best
   // evaluation then (-inf: at the run's first evaluation), and the restarts so far.
@@ -219,8 +219,6 @@ class RandomSearchAgent {
   // The agent's answer: the current theta (method "paper") or the best evaluated one
   // ("restarts"). The search's own state is untouched, so that a finished run can go on.
   Trainable result() const;
-  // Marks the state finished (its budget spent) until the next iterate().
-  void finish() { state_.finished = true; }
   // The mean return of the current theta (result(): of the agent's answer) over `episodes`.
   double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
   double evaluate_result(int episodes, std::uint64_t salt, double* std_out = nullptr) const;

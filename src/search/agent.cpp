@@ -383,7 +383,6 @@ double RandomSearchAgent::now() const {
 void RandomSearchAgent::iterate() {
   const double start = now();
   random_.restore(state_.random);
-  state_.finished = false;
   perturbation_step();
   ++state_.iteration;
   state_.elapsed_seconds += now() - start;

@@ -300,10 +300,11 @@ double last_evaluation(const AgentState& s) {
   return std::nan("");
 }
 
-// What the agent's search did, into its result.
-void record_training(const RandomSearchAgent& agent, AgentResult& r) {
+// What the agent's search did, into its result: its answer once its budget is spent, else
+// where its search stands.
+void record_training(const RandomSearchAgent& agent, int iterations, AgentResult& r) {
   const auto& s = agent.state();
-  r.policy = s.finished ? agent.result() : agent.policy();
+  r.policy = s.iteration >= iterations ? agent.result() : agent.policy();
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.training_seconds = s.elapsed_seconds;
@@ -407,9 +408,8 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
         save_agent(o.out_dir, agent->state(), agent->policy());
       report();
     }
-    if (agent->state().iteration >= iterations) agent->finish();
     auto& r = result.agents[a];
-    record_training(*agent, r);
+    record_training(*agent, iterations, r);
     if (keep) save_agent(o.out_dir, agent->state(), r.policy);
     if (r.iterations >= iterations) record_final_evaluation(task, *agent, r);
   });
