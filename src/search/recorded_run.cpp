@@ -57,16 +57,11 @@ std::string assignment(const std::string& key, const json& value) {
   return key + "=" + value.dump();
 }
 
-// Settings that an identity names only when they are on, and what turns each off.
-constexpr std::pair<const char*, const char*> kOffWhenUnnamed[] = {
-    {"search.restart_from_elite", "search.restart_from_elite=false"},
-    {"search.refine_std_scale", "search.refine_std_scale=1"}};
-
 // The assignments that give `loaded` the recorded settings. A channel's bounds are recorded as
 // lower and upper; symmetric ones are set as `bound`, the key the task files use for them.
 std::vector<std::string> differences(const json& loaded, const json& recorded) {
   std::vector<std::string> set;
-  for (const auto& [key, off] : kOffWhenUnnamed)
+  for (const auto& [key, off] : detail::kNamedOnlyWhenOn)
     if (loaded.contains(key) && !recorded.contains(key)) set.emplace_back(off);
   for (const auto& [key, value] : recorded.items()) {
     if (loaded.value(key, json()) == value) continue;

@@ -15,7 +15,8 @@ void add_search(json& j, const SearchSettings& s) {
   j["search.eval_episodes"] = s.eval_episodes;
   j["search.restart_patience"] = s.restart_patience;
   j["search.restart_min_gain"] = s.restart_min_gain;
-  // Only when set: the identities of runs from before the setting stay as they were.
+  // Only when set (kNamedOnlyWhenOn): the identities of runs from before the setting stay as
+  // they were.
   if (s.restart_from_elite) j["search.restart_from_elite"] = true;
   if (s.refines()) {
     j["search.refine_objective"] = s.refine_objective;

@@ -2,6 +2,7 @@
 // What identifies a training run: resuming with anything else would not give its result.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ncp/circuit.hpp"
@@ -13,6 +14,12 @@ namespace ncp::detail {
 // Every setting of the task that training depends on, after `--set` and the method, as one
 // flat object of dotted keys (so that a difference can be named key by key).
 nlohmann::json resolved_task(const Task& task);
+
+// Settings that an identity names only when they are on, each with the assignment that turns
+// it off (a run recorded without one ran with it off).
+inline constexpr std::pair<const char*, const char*> kNamedOnlyWhenOn[] = {
+    {"search.restart_from_elite", "search.restart_from_elite=false"},
+    {"search.refine_std_scale", "search.refine_std_scale=1"}};
 
 // The settings of a network's search, which a network run's identity adds to resolved_task's.
 nlohmann::json network_settings(const Task& task);
