@@ -94,10 +94,12 @@ TrainResult train_binding(const Task& task, const PolicyArgument& circuit, int a
   return result;
 }
 
-py::object policy_object(const AgentResult& r) {
-  if (r.policy.is_network()) return py::cast(r.policy.network());
-  return py::cast(r.policy.circuit());
+py::object policy_object_of(const Trainable& policy) {
+  if (policy.is_network()) return py::cast(policy.network());
+  return py::cast(policy.circuit());
 }
+
+py::object policy_object(const AgentResult& r) { return policy_object_of(r.policy); }
 
 void bind_results(py::module_& m) {
   py::class_<Progress>(m, "Progress", "One progress report of one agent")
@@ -172,10 +174,24 @@ void bind_results(py::module_& m) {
       });
 }
 
+// What `ncp train --out DIR --resume` without TASK reads from DIR/run.json.
+py::dict recorded_run(const std::filesystem::path& dir) {
+  const auto r = read_recorded_run(dir);
+  py::dict run;
+  run["task"] = r.task_source;
+  run["overrides"] = r.overrides;
+  run["policy"] = policy_object_of(r.initial);
+  run["seed"] = r.seed;
+  run["agents"] = r.agents;
+  run["iterations"] = r.iterations;
+  return run;
+}
+
 }  // namespace
 
 void bind_train(py::module_& m) {
   bind_results(m);
+  m.def("_recorded_run", &recorded_run, py::arg("out"));
   m.def("_train", &train_binding, py::arg("task"), py::arg("circuit"), py::arg("agents"),
         py::arg("iterations"), py::arg("threads"), py::arg("seed"), py::arg("out"),
         py::arg("resume"), py::arg("env"), py::arg("progress"));

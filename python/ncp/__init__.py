@@ -124,17 +124,22 @@ def trace(task, circuit=None, *, seed=1, env=None, overrides=None):
     return _ncp._trace(task, _circuit(circuit, task), seed, _env_factory(env))
 
 
-def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out=None,
+def train(task=None, circuit=None, *, agents=0, iterations=-1, threads=0, seed=None, out=None,
           resume=False, overrides=None, env=None, progress=None, method=None, policy=None):
     """Trains an ensemble of circuits by random search, as ``ncp train``.
 
     The options are the CLI's: ``agents`` and ``iterations`` (0 / -1: the task's), ``threads``
-    (0: all cores), ``seed``, ``out`` (a directory for checkpoints, curves, circuits and
-    summary.json; None keeps nothing on disk), ``resume`` (continue the run in ``out``),
+    (0: all cores), ``seed`` (None: 1), ``out`` (a directory for checkpoints, curves, circuits
+    and summary.json; None keeps nothing on disk), ``resume`` (continue the run in ``out``),
     ``overrides`` (``--set``), ``method`` (``--method``: "restarts", the default, or "paper";
     None: the task's). ``env`` trains on an environment written in Python (its class
     or a factory function); with it, ``threads=0`` means one thread, as the GIL serialises
     Python environments anyway.
+
+    ``train(out=DIR, resume=True)`` without a task continues the run in DIR from its own record
+    (run.json: task, circuit or network, seed, agents, iterations, settings), as ``ncp train
+    --out DIR --resume``; larger ``agents`` or ``iterations`` extend it, ``overrides`` and
+    ``seed`` must agree with the run, and a run on a Python environment needs ``env`` again.
 
     ``policy`` (``--policy``): None or "circuit" trains ``circuit``; "mlp:8", "mlp:32,32",
     "mlp" or "lstm:8" trains a new baseline :class:`Network` of that shape instead (``circuit``
@@ -146,6 +151,9 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
     Ctrl-C or an exception in it (raised once the checkpoints are written). Returns a
     :class:`TrainResult`; ``interrupted`` is True when stopped early.
     """
+    if task is None:
+        return _train_from_record(out, resume, circuit, policy, agents, iterations, threads, seed,
+                                  overrides, env, progress, method)
     if method is not None:
         if isinstance(task, Task):
             raise Error("train: method applies while loading a task: pass its name or path, or "
@@ -160,8 +168,28 @@ def train(task, circuit=None, *, agents=0, iterations=-1, threads=0, seed=1, out
         initial = _ncp._make_network(task, policy, _env_factory(env))
     return _ncp._train(task, initial, agents, iterations,
                        _threads(threads, env),
-                       seed, None if out is None else str(out), resume, _env_factory(env),
-                       progress)
+                       1 if seed is None else seed, None if out is None else str(out), resume,
+                       _env_factory(env), progress)
+
+
+def _train_from_record(out, resume, circuit, policy, agents, iterations, threads, seed, overrides,
+                       env, progress, method):
+    if out is None or not resume:
+        raise Error("train: a task is needed, except to continue a run from its record: "
+                    "train(out=DIR, resume=True)")
+    if circuit is not None or policy is not None:
+        raise Error(f"train: resume without a task continues the run in {out} with its own "
+                    f"{'circuit' if circuit is not None else 'policy'}: drop it, or give the "
+                    "run's task as well")
+    run = _ncp._recorded_run(str(out))
+    extra = _override_strings(overrides)
+    if method is not None:
+        extra.append(f"search.method={method}")
+    task = _task(run["task"], run["overrides"] + extra)
+    return _ncp._train(task, run["policy"], agents if agents > 0 else run["agents"],
+                       iterations if iterations >= 0 else run["iterations"],
+                       _threads(threads, env), run["seed"] if seed is None else seed, str(out),
+                       True, _env_factory(env), progress)
 
 
 def population_circuit(task, circuit=None, *, overrides=None):

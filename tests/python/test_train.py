@@ -41,6 +41,30 @@ def test_train_writes_the_run_directory_and_resumes(tmp_path):
         ncp.train("mountaincar-gym", resume=True)
 
 
+def test_resume_without_a_task_continues_the_run_from_its_record_and_extends_it(tmp_path):
+    out = tmp_path / "run"
+    ncp.train("mountaincar-gym", agents=2, iterations=20, seed=4, out=out, overrides=SMALL,
+              method="paper")
+    # Everything from run.json: task, circuit, seed, agents, settings; more iterations extend.
+    extended = ncp.train(out=out, resume=True, iterations=40)
+    straight = ncp.train("mountaincar-gym", agents=2, iterations=40, seed=4, overrides=SMALL,
+                         method="paper")
+    assert [a.iterations for a in extended.agents] == [40, 40]
+    for a, b in zip(extended.agents, straight.agents):
+        np.testing.assert_array_equal(a.circuit.parameters, b.circuit.parameters)
+        assert a.final_mean == b.final_mean
+    assert (out / "summary-2-agents-20-iterations.json").is_file()
+    # The run's own settings and seed are checked, not replaced.
+    with pytest.raises(ncp.Error, match="seed"):
+        ncp.train(out=out, resume=True, seed=5)
+    with pytest.raises(ncp.Error, match="own circuit"):
+        ncp.train(circuit="tw", out=out, resume=True)
+    with pytest.raises(ncp.Error, match="a task is needed"):
+        ncp.train(out=out)
+    with pytest.raises(ncp.Error, match="run.json"):
+        ncp.train(out=tmp_path / "nothing", resume=True)
+
+
 def test_method_chooses_the_search_and_the_summary_says_which(tmp_path):
     for method in ("paper", "restarts"):
         out = tmp_path / method
