@@ -99,7 +99,9 @@ py::object policy_object_of(const Trainable& policy) {
   return py::cast(policy.circuit());
 }
 
-py::object policy_object(const AgentResult& r) { return policy_object_of(r.policy); }
+py::object policy_object(const AgentResult& r) {
+  return policy_object_of(r.policy);
+}
 
 void bind_results(py::module_& m) {
   py::class_<Progress>(m, "Progress", "One progress report of one agent")
