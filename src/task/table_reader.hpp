@@ -104,6 +104,13 @@ class TableReader {
     if (!node->is_table()) fail(*node, fmt::format("'{}' must be a table", path(key)));
     return *node->as_table();
   }
+  // `key = []`: an optional array of tables given empty (a task removing its base's entries).
+  bool empty_array(std::string_view key) {
+    const auto* node = table_.get(key);
+    if (!node || !node->is_array() || !node->as_array()->empty()) return false;
+    used_.insert(std::string(key));
+    return true;
+  }
   const toml::array& array_of_tables(std::string_view key) {
     const auto* node = table_.get(key);
     if (!node) fail(table_, fmt::format("missing [[{}]] entries", path(key)));
@@ -121,18 +128,25 @@ class TableReader {
       if (const auto it = sources->find(&node); it != sources->end())
         throw Error(fmt::format("{}: {}", it->second, message));
     }
+    // A node from a base task names the base's file (task.cpp, `base`).
+    const auto& file = node.source().path ? *node.source().path : origin_.file;
     const auto line = node.source().begin.line;
-    if (line > 0) throw Error(fmt::format("{}:{}: {}", origin_.file, line, message));
-    throw Error(fmt::format("{}: {}", origin_.file, message));
+    if (line > 0) throw Error(fmt::format("{}:{}: {}", file, line, message));
+    throw Error(fmt::format("{}: {}", file, message));
   }
   // An error about several keys together: names the `--set` that gave one of them, else the
-  // line of the first one there is, else the table.
+  // line of the first one the task's own file gave (not a base), else of the first one there
+  // is, else the table.
   [[noreturn]] void fail_on(std::initializer_list<std::string_view> keys,
                             const std::string& message) const {
     if (const auto* sources = origin_.overrides)
       for (const auto key : keys)
         if (const auto* node = table_.get(key); node && sources->contains(node))
           fail(*node, message);
+    for (const auto key : keys)
+      if (const auto* node = table_.get(key);
+          node && node->source().path && *node->source().path == origin_.file)
+        fail(*node, message);
     for (const auto key : keys)
       if (const auto* node = table_.get(key)) fail(*node, message);
     fail(table_, message);

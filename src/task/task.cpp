@@ -262,7 +262,8 @@ void read_success(TableReader& s, Task& task) {
     s.fail_on({"return"}, fmt::format("'success.return' must be \"training\" or "
                                       "\"environment\", got \"{}\"",
                                       which));
-  if (s.has("trap")) read_each(s, "trap", [&](TableReader& r) { read_trap(r, task); });
+  if (s.has("trap") && !s.empty_array("trap"))
+    read_each(s, "trap", [&](TableReader& r) { read_trap(r, task); });
 }
 
 void read_task(TableReader& r, Task& task) {
@@ -295,13 +296,9 @@ const detail::EmbeddedFile* builtin_task(std::string_view name) {
   return nullptr;
 }
 
-}  // namespace
-
-Task parse_task(std::string_view text, std::string_view source,
-                std::span<const std::string> overrides) {
-  toml::table root;
+toml::table parse_toml(std::string_view text, std::string_view source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     // toml++'s descriptions may span lines; ncp's messages are one line (Error escapes the rest).
     std::string description(e.description());
@@ -310,6 +307,70 @@ Task parse_task(std::string_view text, std::string_view source,
     throw Error(fmt::format("{}:{}:{}: {}", source, e.source().begin.line, e.source().begin.column,
                             detail::trim(description)));
   }
+}
+
+// `derived` over `base`: a table merges key by key, anything else (a value, an array, the
+// [[sensory]] entries) replaces the base's whole. Nodes are moved, so that each keeps the file
+// and line it came from for messages.
+void merge_into(toml::table& base, toml::table&& derived) {
+  for (auto&& [key, node] : derived) {
+    auto* below = base.get(key);
+    if (node.is_table() && below && below->is_table())
+      merge_into(*below->as_table(), std::move(*node.as_table()));
+    else
+      base.insert_or_assign(key, std::move(node));
+  }
+}
+
+constexpr int kMaxBaseDepth = 16;
+
+// The task document of `text` with its `base = "..."` chain resolved: a task file relative to
+// the file naming it, else a built-in task (a built-in task's base is a built-in task). The
+// sources of the built-in tasks read go to `builtins`.
+toml::table resolve_document(std::string_view text, std::string_view source, bool builtin,
+                             std::set<std::string>& builtins, int depth = 0) {
+  if (builtin) builtins.emplace(source);
+  toml::table root = parse_toml(text, source);
+  const auto* base_node = root.get("base");
+  if (!base_node) return root;
+  const auto fail = [&](const std::string& message) -> toml::table {
+    throw Error(fmt::format("{}:{}: {}", source, base_node->source().begin.line, message));
+  };
+  const auto base = base_node->value_exact<std::string>();
+  if (!base) return fail("'base' must be a string: a task file or a built-in task's name");
+  if (!root.contains("name")) return fail("a task with a 'base' gives its own 'name'");
+  if (depth >= kMaxBaseDepth)
+    return fail(
+        fmt::format("'base' chain longer than {} tasks (a task based on itself?)", kMaxBaseDepth));
+  toml::table merged;
+  const auto dir = std::filesystem::path(source).parent_path();
+  const auto candidate = dir / *base;
+  std::error_code ec;
+  if (!builtin && std::filesystem::is_regular_file(candidate, ec)) {
+    merged =
+        resolve_document(read_text_file(candidate), candidate.string(), false, builtins, depth + 1);
+  } else if (const auto* file = builtin_task(*base)) {
+    merged = resolve_document({file->data, file->size}, file->path, true, builtins, depth + 1);
+  } else {
+    return fail(fmt::format("base '{}': no such task file{} or built-in task (built-ins: {})",
+                            *base, dir.empty() ? "" : fmt::format(" in {}", dir.string()),
+                            fmt::join(builtin_task_names(), ", ")));
+  }
+  root.erase("base");
+  merge_into(merged, std::move(root));
+  return merged;
+}
+
+// The file a node of the document was read from (a base's, or the task's own), else `source`.
+std::string file_of(const toml::node* node, std::string_view source) {
+  if (node && node->source().path) return *node->source().path;
+  return std::string(source);
+}
+
+Task read_task_document(std::string_view text, std::string_view source, bool builtin,
+                        std::span<const std::string> overrides) {
+  std::set<std::string> builtins;
+  toml::table root = resolve_document(text, source, builtin, builtins);
   OverrideSources sources;
   for (const auto& o : overrides) apply_override(root, o, sources);
   Task task;
@@ -317,9 +378,10 @@ Task parse_task(std::string_view text, std::string_view source,
   task.overrides.assign(overrides.begin(), overrides.end());
   const Origin origin{task.source, &sources};
   read_table(root, origin, "", [&](TableReader& r) { read_task(r, task); });
-  if (!source.starts_with("tasks/")) {
-    // A circuit path in a task file is relative to that file.
-    const auto dir = std::filesystem::path(source).parent_path();
+  const auto circuit_file = file_of(root.get("circuit"), source);
+  if (!builtins.contains(circuit_file)) {
+    // A circuit path in a task file is relative to that file (a base's: to the base's).
+    const auto dir = std::filesystem::path(circuit_file).parent_path();
     const auto candidate = dir / task.circuit;
     std::error_code ec;
     if (!dir.empty() && std::filesystem::exists(candidate, ec)) task.circuit = candidate.string();
@@ -327,12 +389,19 @@ Task parse_task(std::string_view text, std::string_view source,
   return task;
 }
 
+}  // namespace
+
+Task parse_task(std::string_view text, std::string_view source,
+                std::span<const std::string> overrides) {
+  return read_task_document(text, source, false, overrides);
+}
+
 Task load_task(std::string_view path_or_name, std::span<const std::string> overrides) {
   std::error_code ec;
   if (std::filesystem::is_regular_file(std::filesystem::path(path_or_name), ec))
     return parse_task(read_text_file(std::filesystem::path(path_or_name)), path_or_name, overrides);
   if (const auto* file = builtin_task(path_or_name))
-    return parse_task({file->data, file->size}, file->path, overrides);
+    return read_task_document({file->data, file->size}, file->path, true, overrides);
   std::string known;
   for (const auto& n : builtin_task_names()) known += (known.empty() ? "" : ", ") + n;
   throw Error(

@@ -115,6 +115,41 @@ TEST(CliTrain, ResumesARunFromItsRecordAndExtendsIt) {
   EXPECT_THAT(no_task.err, HasSubstr("TASK is required (or --out DIR --resume"));
 }
 
+// A task file based on a built-in one trains and resumes from its record; a base changed since
+// the run is caught by the run's command and restored from the record (run.json holds every
+// resolved setting).
+TEST(CliTrain, ATaskBasedOnAnotherTrainsAndResumesFromItsRecord) {
+  test::TempDir dir;
+  const auto task = dir / "quick.toml";
+  const auto base = dir / "quick-base.toml";
+  test::write_file(base,
+                   "base = 'mountaincar-gym'\nname = 'quick-base'\nhorizon = 100\n"
+                   "[objective]\nrollouts = 4\nfilter = 2\n[search]\neval_interval = 5\n"
+                   "eval_episodes = 3\n[success]\nepisodes = 5\n");
+  test::write_file(task, "base = 'quick-base.toml'\nname = 'quick'\n[search]\nagents = 2\n");
+  const auto out = (dir / "run").string();
+  const auto first = test::run_cli("train " + task.string() + " --iterations 6 --out " + out);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["task"], "quick");
+  EXPECT_EQ(summary["agents"], 2);
+  const auto extended = test::run_cli("train --out " + out + " --resume --iterations 8");
+  ASSERT_EQ(extended.exit_code, 0) << extended.err;
+  EXPECT_THAT(extended.out, HasSubstr("task " + task.string() + " with the run's circuit"));
+  test::write_file(base, test::slurp(base) + "stall_limit = 3\n");  // under [success]: bad
+  const auto broken = test::run_cli("train --out " + out + " --resume");
+  EXPECT_NE(broken.exit_code, 0);
+  EXPECT_THAT(broken.err, HasSubstr(base.string() + ":12: unknown key 'success.stall_limit'"));
+  // A base changed since: the run's command is refused; its record restores the run's settings.
+  test::write_file(base, "base = 'mountaincar-gym'\nname = 'quick-base'\nhorizon = 90\n");
+  const auto changed = test::run_cli("train " + task.string() + " --out " + out + " --resume");
+  EXPECT_NE(changed.exit_code, 0);
+  EXPECT_THAT(changed.err, HasSubstr("horizon"));
+  const auto restored = test::run_cli("train --out " + out + " --resume");
+  ASSERT_EQ(restored.exit_code, 0) << restored.err;
+  EXPECT_THAT(restored.out, HasSubstr("--set horizon=100"));
+}
+
 // A baseline network (issue #18): trained, saved as a network file that `ncp run` and
 // `ncp trace` read, and refused where a circuit is needed.
 TEST(CliTrain, TrainsANetworkPolicyThatRunAndTraceRead) {

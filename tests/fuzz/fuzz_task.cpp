@@ -8,7 +8,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     task = parse_task(fuzz::as_text(data, size), "fuzz.toml");
   } catch (const Error& e) {
-    fuzz::check_rejection(e, {"fuzz.toml:", "fuzz.toml: "});
+    // A key a built-in base gave (`base = "parking"`, as tasks/parking-4dof.toml) names the
+    // base's file.
+    fuzz::check_rejection(e, {"fuzz.toml:", "fuzz.toml: ", "tasks/"});
     return 0;
   }
   fuzz::note("accepted");

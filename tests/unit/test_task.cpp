@@ -124,6 +124,94 @@ TEST(Task, TheRllabMountainCarsPumpingStageIsTheTaskWithAWorkBonus) {
   EXPECT_NE(find_trap(task.success, -175.4), nullptr);  // the one-sided pump
   EXPECT_EQ(find_trap(task.success, -300.0), nullptr);
   EXPECT_EQ(find_trap(task.success, -45.4), nullptr);
+  EXPECT_TRUE(pump.success.traps.empty());  // `trap = []`: the base's traps are not the pump's
+}
+
+// A task file's `base`: tables merge key by key, values and arrays ([[sensory]]) replace the
+// base's, `--set` reaches inherited keys, and a chain of bases resolves in order.
+TEST(Task, ABaseTaskIsMergedTableByTableWithArraysReplaced) {
+  const test::TempDir dir;
+  test::write_file(dir / "slow.toml",
+                   "base = 'mountaincar-gym'\nname = 'slow'\nhorizon = 50\n[search]\n"
+                   "iterations = 7\n[[sensory]]\nobservation = 1\npositive = 'ALM'\n"
+                   "negative = 'PVD'\nbound = 0.05\n");
+  test::write_file(dir / "slower.toml", "base = 'slow.toml'\nname = 'slower'\nhorizon = 40\n");
+  const Task gym = load_task("mountaincar-gym");
+  const Task slow = load_task((dir / "slow.toml").string());
+  EXPECT_EQ(slow.name, "slow");
+  EXPECT_EQ(slow.description, gym.description);
+  EXPECT_EQ(slow.horizon, 50);
+  EXPECT_EQ(slow.search.iterations, 7);
+  EXPECT_EQ(slow.search.agents, gym.search.agents);  // the rest of [search] is the base's
+  EXPECT_EQ(slow.search.schedule[0].start, gym.search.schedule[0].start);
+  ASSERT_EQ(gym.sensory.size(), 2u);
+  ASSERT_EQ(slow.sensory.size(), 1u);  // the array replaced, not merged
+  EXPECT_EQ(slow.sensory[0].upper, 0.05);
+  EXPECT_EQ(slow.success.traps.size(), gym.success.traps.size());
+  const Task slower =
+      load_task((dir / "slower.toml").string(), std::vector<std::string>{"search.iterations=9"});
+  EXPECT_EQ(slower.horizon, 40);
+  EXPECT_EQ(slower.search.iterations, 9);
+  EXPECT_EQ(slower.sensory.size(), 1u);
+}
+
+// parking-4dof is parking with its own circuit and motor neurons (`base = "parking"`).
+TEST(Task, ParkingWithFourMotorNeuronsIsParkingWithItsOwnCircuitAndMotors) {
+  const Task parking = load_task("parking");
+  const Task four = load_task("parking-4dof");
+  EXPECT_EQ(four.environment, parking.environment);
+  EXPECT_EQ(four.horizon, parking.horizon);
+  ASSERT_EQ(four.sensory.size(), parking.sensory.size());
+  for (std::size_t i = 0; i < parking.sensory.size(); ++i) {
+    EXPECT_EQ(four.sensory[i].observation, parking.sensory[i].observation) << i;
+    EXPECT_EQ(four.sensory[i].positive, parking.sensory[i].positive) << i;
+  }
+  EXPECT_EQ(four.circuit, "parking-4dof");
+  ASSERT_EQ(four.motor.size(), 2u);
+  EXPECT_EQ(four.motor[0].positive, "FWD");
+  EXPECT_EQ(four.motor[1].negative, "RGT");
+  EXPECT_FALSE(parking.search.reevaluate);
+  EXPECT_TRUE(four.search.reevaluate);  // as every recorded parking-4dof run
+  EXPECT_EQ(four.search.refine_std_scale, 0.25);
+  EXPECT_EQ(parking.search.refine_std_scale, 1.0);
+  EXPECT_EQ(four.success.threshold, parking.success.threshold);
+}
+
+// A base's circuit path is relative to the base's file; errors in a base's keys name the
+// base's file and line.
+TEST(Task, ABasesPathsAndErrorsAreItsOwnFiles) {
+  const test::TempDir dir;
+  std::filesystem::create_directories(dir / "sub");
+  test::write_file(dir / "sub" / "base.toml",
+                   "base = 'mountaincar-gym'\nname = 'base'\ncircuit = 'mine.ncp'\n");
+  test::write_file(dir / "sub" / "mine.ncp", "");
+  test::write_file(dir / "child.toml", "base = 'sub/base.toml'\nname = 'child'\n");
+  const Task child = load_task((dir / "child.toml").string());
+  EXPECT_EQ(std::filesystem::path(child.circuit), dir / "sub" / "mine.ncp");
+  test::write_file(dir / "sub" / "bad.toml", "bogus = 1\n" + builtin_task_text("mountaincar-gym"));
+  test::write_file(dir / "bad-child.toml", "base = 'sub/bad.toml'\nname = 'c'\n");
+  const auto bad = error_of([&] { load_task((dir / "bad-child.toml").string()); });
+  EXPECT_THAT(bad, HasSubstr((dir / "sub" / "bad.toml").string() + ":1: unknown key 'bogus'"));
+}
+
+TEST(Task, ABadBaseIsOneErrorNamingTheFileAndLine) {
+  const test::TempDir dir;
+  test::write_file(dir / "a.toml", "name = 'a'\nbase = 'b.toml'\n");
+  test::write_file(dir / "b.toml", "name = 'b'\nbase = 'a.toml'\n");
+  struct Case {
+    std::string text, expected;
+  } cases[] = {
+      {"name = 'x'\nbase = 'nope'\n", "t.toml:2: base 'nope': no such task file in " +
+                                          dir.path().string() + " or built-in task (built-ins: "},
+      {"base = 'parking'\n", "t.toml:1: a task with a 'base' gives its own 'name'"},
+      {"name = 'x'\nbase = 3\n", "t.toml:2: 'base' must be a string"},
+      {"name = 'x'\nbase = 'a.toml'\n", "'base' chain longer than 16 tasks"},
+      {"name = 'x'\nbase = 'parking'\nhorizon = 'long'\n", "t.toml:3: 'horizon' must be an"},
+  };
+  for (const auto& c : cases) {
+    const auto message = error_of([&] { parse_task(c.text, (dir / "t.toml").string()); });
+    EXPECT_THAT(message, HasSubstr(c.expected)) << "got: " << message;
+  }
 }
 
 // nan and inf are valid TOML numbers but no valid setting (issue: they reached best.ncp).
