@@ -30,7 +30,8 @@ struct TrainCliOptions {
   bool seed_given = false;
   std::string out;
   bool resume = false;
-  std::string method;  // empty: the task's (search.method; default "restarts")
+  std::string method;             // empty: the task's (search.method; default "restarts")
+  bool stop_when_solved = false;  // --stop-when-solved: search.stop_when_solved = true
   std::string policy;  // empty or "circuit": the circuit; else a network (parse_network_spec)
   std::string lane_sharing = "auto";
 };
@@ -107,6 +108,7 @@ class ProgressDisplay {
     row.iterations = p.iterations;
     row.objective = p.objective;
     row.evaluation = p.last_evaluation;
+    row.stopped = p.stopped_solved;
   }
 
   void finish(bool draw_last = true) {
@@ -123,6 +125,7 @@ class ProgressDisplay {
  private:
   struct Row {
     std::atomic<int> first{-1}, iteration{0}, iterations{0};
+    std::atomic<bool> stopped{false};  // solved before its budget (search.stop_when_solved)
     std::atomic<double> objective{std::nan("")}, evaluation{std::nan("")};
   };
 
@@ -139,8 +142,8 @@ class ProgressDisplay {
     long done = 0, total = 0, this_session = 0, remaining = 0;
     for (const auto& r : rows_) {
       done += r.iteration;
-      total += r.iterations;
-      remaining += r.iterations - r.iteration;
+      total += r.stopped ? r.iteration : r.iterations;
+      remaining += r.stopped ? 0 : r.iterations - r.iteration;
       if (r.first >= 0) this_session += r.iteration - r.first;
     }
     const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0;
@@ -161,9 +164,9 @@ class ProgressDisplay {
           continue;
         }
         text += fmt::format(
-            "{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}\n",
+            "{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}{}\n",
             terminal_ ? "\x1b[2K" : "", a, r.iteration.load(), r.iterations.load(),
-            r.objective.load(), r.evaluation.load());
+            r.objective.load(), r.evaluation.load(), r.stopped ? "  solved, stopped" : "");
       }
     }
     drawn_lines_ = 1 + static_cast<int>(rows_.size());
@@ -193,9 +196,11 @@ void print_summary(const Task& task, const TrainResult& r, const std::string& ou
     const std::string restarts =
         a.restarts > 0 ? fmt::format("  {} restart{}", a.restarts, a.restarts == 1 ? "" : "s")
                        : std::string();
-    fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}{}\n",
+    const std::string stopped =
+        a.stopped_solved ? fmt::format("  (stopped at iteration {})", a.iterations) : "";
+    fmt::print("  agent {:>2}: final {:10.3f} +- {:8.3f}  average over training {:10.3f}  {}{}{}\n",
                a.agent, a.final_mean, a.final_std, a.average_over_training,
-               a.success ? "solved" : "not solved", restarts);
+               a.success ? "solved" : "not solved", restarts, stopped);
     if (a.trap) fmt::print("            stuck in {}\n", *a.trap);
     if (r.extended_from >= 0 && a.restart_withheld_iteration >= 0 &&
         a.restart_withheld_iteration < r.extended_from && a.iterations > r.extended_from)
@@ -251,6 +256,7 @@ struct Session {
 int train_command(TrainCliOptions& o, const Session* session) {
   const auto limit = o.threads.apply();
   if (!o.method.empty()) o.task.overrides.push_back("search.method=" + o.method);
+  if (o.stop_when_solved) o.task.overrides.push_back("search.stop_when_solved=true");
   const TrainingJob job = o.task.task.empty() ? job_from_record(o) : job_from_command(o);
   const Task& task = job.task;
   if (o.out.empty()) {
@@ -354,6 +360,10 @@ void add_train_command(CLI::App& app, Action& action) {
                    "runs, the best evaluated circuit kept) or paper (Algorithm 1 exactly as the "
                    "original code; what ncp reproduce uses)")
       ->check(CLI::IsMember({"restarts", "paper"}));
+  command->add_flag("--stop-when-solved", options->stop_when_solved,
+                    "Stop each agent as soon as it is solved (an evaluation at the success "
+                    "threshold, confirmed on more episodes) instead of running its whole budget "
+                    "(search.stop_when_solved; method restarts)");
   command->add_option("--policy", options->policy,
                       "What to train: circuit (the default: the task's circuit, or --circuit's), "
                       "or a baseline network: mlp:H[,H...] (tanh hidden layers, linear output), "

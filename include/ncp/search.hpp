@@ -115,6 +115,7 @@ struct AgentState {
   std::int64_t environment_steps = 0;
   double elapsed_seconds = 0;
   std::vector<CurvePoint> curve;
+  // search.stop_when_solved: the agent stopped before its budget was spent, solved.
   bool finished = false;
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
   // best evaluation of the current run, the start of its progress window with the run's best
@@ -156,6 +157,7 @@ struct AgentResult {
   int first_success_iteration = -1;                 // first evaluation at the threshold; -1: never
   std::int64_t first_success_steps = -1;
   int restart_withheld_iteration = -1;  // AgentState's
+  bool stopped_solved = false;          // search.stop_when_solved stopped it before its budget
   // What the known local optimum it ended in is (the task's [[success.trap]]), if any.
   std::optional<std::string> trap;
 };
@@ -187,6 +189,7 @@ struct Progress {
   double objective;
   double last_evaluation;  // NaN before the first
   int restarts = 0;
+  bool stopped_solved = false;  // search.stop_when_solved: done before `iterations`
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 

@@ -111,6 +111,8 @@ void bind_results(py::module_& m) {
       .def_readonly("objective", &Progress::objective)
       .def_readonly("last_evaluation", &Progress::last_evaluation, "NaN before the first")
       .def_readonly("restarts", &Progress::restarts, "Restarts of the search so far")
+      .def_readonly("stopped_solved", &Progress::stopped_solved,
+                    "Stopped before its budget, solved (stop_when_solved)")
       .def("__repr__", [](const Progress& p) {
         return "Progress(agent=" + std::to_string(p.agent) +
                ", iteration=" + std::to_string(p.iteration) + "/" + std::to_string(p.iterations) +
@@ -141,6 +143,8 @@ void bind_results(py::module_& m) {
                     "The task's known local optimum the agent ended in, or None")
       .def_readonly("iterations", &AgentResult::iterations)
       .def_readonly("restarts", &AgentResult::restarts)
+      .def_readonly("stopped_solved", &AgentResult::stopped_solved,
+                    "Stopped before its budget, solved (stop_when_solved)")
       .def_property_readonly(
           "first_success_iteration",
           [](const AgentResult& r) -> std::optional<int> {

@@ -125,14 +125,16 @@ def trace(task, circuit=None, *, seed=1, env=None, overrides=None):
 
 
 def train(task=None, circuit=None, *, agents=0, iterations=-1, threads=0, seed=None, out=None,
-          resume=False, overrides=None, env=None, progress=None, method=None, policy=None):
+          resume=False, overrides=None, env=None, progress=None, method=None, policy=None,
+          stop_when_solved=False):
     """Trains an ensemble of circuits by random search, as ``ncp train``.
 
     The options are the CLI's: ``agents`` and ``iterations`` (0 / -1: the task's), ``threads``
     (0: all cores), ``seed`` (None: 1), ``out`` (a directory for checkpoints, curves, circuits
     and summary.json; None keeps nothing on disk), ``resume`` (continue the run in ``out``),
     ``overrides`` (``--set``), ``method`` (``--method``: "restarts", the default, or "paper";
-    None: the task's). ``env`` trains on an environment written in Python (its class
+    None: the task's), ``stop_when_solved`` (``--stop-when-solved``: each agent stops once it is
+    solved instead of running its whole budget). ``env`` trains on an environment written in Python (its class
     or a factory function); with it, ``threads=0`` means one thread, as the GIL serialises
     Python environments anyway.
 
@@ -153,12 +155,12 @@ def train(task=None, circuit=None, *, agents=0, iterations=-1, threads=0, seed=N
     """
     if task is None:
         return _train_from_record(out, resume, circuit, policy, agents, iterations, threads, seed,
-                                  overrides, env, progress, method)
-    if method is not None:
+                                  overrides, env, progress, method, stop_when_solved)
+    if method is not None or stop_when_solved:
         if isinstance(task, Task):
-            raise Error("train: method applies while loading a task: pass its name or path, or "
-                        "load it with overrides={'search.method': ...}")
-        overrides = _override_strings(overrides) + [f"search.method={method}"]
+            raise Error("train: method and stop_when_solved apply while loading a task: pass its "
+                        "name or path, or load it with overrides={'search.method': ...}")
+        overrides = _override_strings(overrides) + _search_options(method, stop_when_solved)
     task = _task(task, overrides)
     initial = _circuit(circuit, task)
     if policy is not None and policy != "circuit":
@@ -172,8 +174,14 @@ def train(task=None, circuit=None, *, agents=0, iterations=-1, threads=0, seed=N
                        _env_factory(env), progress)
 
 
+def _search_options(method, stop_when_solved):
+    """``method=`` and ``stop_when_solved=`` as the CLI's --method and --stop-when-solved."""
+    options = [] if method is None else [f"search.method={method}"]
+    return options + (["search.stop_when_solved=true"] if stop_when_solved else [])
+
+
 def _train_from_record(out, resume, circuit, policy, agents, iterations, threads, seed, overrides,
-                       env, progress, method):
+                       env, progress, method, stop_when_solved):
     if out is None or not resume:
         raise Error("train: a task is needed, except to continue a run from its record: "
                     "train(out=DIR, resume=True)")
@@ -182,9 +190,7 @@ def _train_from_record(out, resume, circuit, policy, agents, iterations, threads
                     f"{'circuit' if circuit is not None else 'policy'}: drop it, or give the "
                     "run's task as well")
     run = _ncp._recorded_run(str(out))
-    extra = _override_strings(overrides)
-    if method is not None:
-        extra.append(f"search.method={method}")
+    extra = _override_strings(overrides) + _search_options(method, stop_when_solved)
     task = _task(run["task"], run["overrides"] + extra)
     return _ncp._train(task, run["policy"], agents if agents > 0 else run["agents"],
                        iterations if iterations >= 0 else run["iterations"],

@@ -343,6 +343,10 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
     state_.elite_evaluation = score;
     state_.elite_theta = state_.theta;
   }
+  // Every earlier elite scored below the threshold (else the agent would have stopped), so
+  // this theta is the elite, the agent's result.
+  if (task_.search.stop_when_solved && reached && score >= task_.success.threshold)
+    state_.finished = true;
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;
   if (state_.first_success_iteration >= 0) return;  // solved: refine, no restart

@@ -18,6 +18,7 @@ void add_search(json& j, const SearchSettings& s) {
   // Only when set (kNamedOnlyWhenOn): the identities of runs from before the setting stay as
   // they were.
   if (s.restart_from_elite) j["search.restart_from_elite"] = true;
+  if (s.stop_when_solved) j["search.stop_when_solved"] = true;
   if (s.refines()) {
     j["search.refine_objective"] = s.refine_objective;
     j["search.refine_std_scale"] = s.refine_std_scale;

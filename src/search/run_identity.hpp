@@ -19,7 +19,8 @@ nlohmann::json resolved_task(const Task& task);
 // it off (a run recorded without one ran with it off).
 inline constexpr std::pair<const char*, const char*> kNamedOnlyWhenOn[] = {
     {"search.restart_from_elite", "search.restart_from_elite=false"},
-    {"search.refine_std_scale", "search.refine_std_scale=1"}};
+    {"search.refine_std_scale", "search.refine_std_scale=1"},
+    {"search.stop_when_solved", "search.stop_when_solved=false"}};
 
 // The settings of a network's search, which a network run's identity adds to resolved_task's.
 nlohmann::json network_settings(const Task& task);

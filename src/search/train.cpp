@@ -264,6 +264,7 @@ json summary_json(const Task& task, const TrainOptions& o, int iterations,
          {"success", r.success},
          {"trap", r.trap ? json(*r.trap) : json()},
          {"iterations", r.iterations},
+         {"stopped_solved", r.stopped_solved},
          {"restarts", r.restarts},
          {"confirmations", r.confirmations},
          {"environment_steps", r.environment_steps},
@@ -300,11 +301,17 @@ double last_evaluation(const AgentState& s) {
   return std::nan("");
 }
 
-// What the agent's search did, into its result: its answer once its budget is spent, else
-// where its search stands.
+// Whether the agent has spent its budget or stopped solved (search.stop_when_solved).
+bool done(const AgentState& s, int iterations) {
+  return s.iteration >= iterations || s.finished;
+}
+
+// What the agent's search did, into its result: its answer once it is done, else where its
+// search stands.
 void record_training(const RandomSearchAgent& agent, int iterations, AgentResult& r) {
   const auto& s = agent.state();
-  r.policy = s.iteration >= iterations ? agent.result() : agent.policy();
+  r.policy = done(s, iterations) ? agent.result() : agent.policy();
+  r.stopped_solved = s.finished;
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.training_seconds = s.elapsed_seconds;
@@ -395,10 +402,11 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
-      progress({a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts});
+      progress(
+          {a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts, s.finished});
     };
     report();
-    while (agent->state().iteration < iterations) {
+    while (!done(agent->state(), iterations)) {
       if (o.stop && o.stop->load()) {
         interrupted = true;
         break;
@@ -411,7 +419,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
     auto& r = result.agents[a];
     record_training(*agent, iterations, r);
     if (keep) save_agent(o.out_dir, agent->state(), r.policy);
-    if (r.iterations >= iterations) record_final_evaluation(task, *agent, r);
+    if (done(agent->state(), iterations)) record_final_evaluation(task, *agent, r);
   });
   result.interrupted = interrupted;
   if (result.interrupted) return result;

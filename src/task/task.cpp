@@ -113,6 +113,12 @@ void read_search(TableReader& r, Task& task) {
   s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
   s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
   read_refinement(r, s);
+  s.stop_when_solved = r.get_or("stop_when_solved", s.stop_when_solved);
+  if (s.stop_when_solved && s.method != SearchMethod::restarts)
+    r.fail_on({"stop_when_solved", "method"},
+              fmt::format("'{}' needs method \"restarts\" (method \"paper\" runs Algorithm 1's "
+                          "whole budget and keeps its last theta)",
+                          r.path("stop_when_solved")));
   s.iterations = r.get_at_least("iterations", s.iterations, 0);
   s.agents = r.get_at_least("agents", s.agents, 1, kMaxAgents);
   s.stall_limit = r.get_at_least("stall_limit", s.stall_limit, 1);

@@ -115,6 +115,26 @@ TEST(CliTrain, ResumesARunFromItsRecordAndExtendsIt) {
   EXPECT_THAT(no_task.err, HasSubstr("TASK is required (or --out DIR --resume"));
 }
 
+// --stop-when-solved: a circuit that already solves the task (started without symmetry-breaking
+// noise) stops at its first evaluation.
+TEST(CliTrain, StopWhenSolvedEndsAnAgentAtItsFirstConfirmedSuccess) {
+  test::TempDir dir;
+  const auto r = test::run_cli(
+      "train mountaincar-gym --circuit trained --stop-when-solved --agents 2 --iterations 40 "
+      "--set search.symmetry_breaking=false --set search.eval_interval=5 --set "
+      "success.episodes=10 --out " +
+      (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("solved  (stopped at iteration 0)"));
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["per_agent"][1]["iterations"], 0);
+  EXPECT_EQ(summary["per_agent"][1]["stopped_solved"], true);
+  const auto paper = test::run_cli("train mountaincar-gym --method paper --stop-when-solved");
+  EXPECT_NE(paper.exit_code, 0);
+  EXPECT_THAT(paper.err, HasSubstr("--set search.stop_when_solved: 'search.stop_when_solved' "
+                                   "needs method \"restarts\""));
+}
+
 // A task file based on a built-in one trains and resumes from its record; a base changed since
 // the run is caught by the run's command and restored from the record (run.json holds every
 // resolved setting).

@@ -65,6 +65,16 @@ def test_resume_without_a_task_continues_the_run_from_its_record_and_extends_it(
         ncp.train(out=tmp_path / "nothing", resume=True)
 
 
+def test_stop_when_solved_ends_an_agent_that_already_solves(tmp_path):
+    result = ncp.train("mountaincar-gym", "trained", agents=1, iterations=40, stop_when_solved=True,
+                       overrides={"search.eval_interval": 5, "success.episodes": 10,
+                                  "search.symmetry_breaking": False})
+    agent = result.agents[0]
+    assert agent.stopped_solved and agent.success and agent.iterations == 0
+    with pytest.raises(ncp.Error, match="needs method"):
+        ncp.train("mountaincar-gym", method="paper", stop_when_solved=True)
+
+
 def test_method_chooses_the_search_and_the_summary_says_which(tmp_path):
     for method in ("paper", "restarts"):
         out = tmp_path / method

@@ -367,5 +367,46 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   EXPECT_EQ(result.final_return->mean, result.agents[0].final_mean);
 }
 
+// search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
+// passes too, with the result a run of exactly that many iterations has; a resumed or extended
+// run keeps it stopped; method "paper" refuses it.
+TEST(Train, AnAgentStopsWhenSolvedWithTheResultOfARunThatLong) {
+  const std::vector<std::string> set{"success.threshold=60", "search.restart_patience=1000",
+                                     "search.confirm_episodes=6"};
+  auto stopping = set;
+  stopping.push_back("search.stop_when_solved=true");
+  const Task task = pendulum_task(stopping);
+  constexpr int kBudget = 300;
+  test::TempDir dir;
+  const auto stopped = train(task, load_circuit("tw"), one_agent(kBudget, dir / "run", 5));
+  const auto& a = stopped.agents[0];
+  ASSERT_TRUE(a.stopped_solved);
+  ASSERT_LT(a.iterations, kBudget);
+  EXPECT_EQ(a.iterations % task.search.eval_interval, 0);
+  // Here the evaluation at iteration 30 reached the threshold, its check on 6 more episodes did
+  // not; the stop waits for one that does.
+  EXPECT_LT(a.first_success_iteration, a.iterations);
+  // The same search, run for exactly that long without the rule: the same result.
+  const auto whole = train(pendulum_task(set), load_circuit("tw"), one_agent(a.iterations, {}, 5));
+  EXPECT_FALSE(whole.agents[0].stopped_solved);
+  EXPECT_EQ(a.policy.parameters(), whole.agents[0].policy.parameters());
+  EXPECT_EQ(a.final_mean, whole.agents[0].final_mean);
+  EXPECT_EQ(a.success, whole.agents[0].success);
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["per_agent"][0]["stopped_solved"], true);
+  EXPECT_EQ(summary["per_agent"][0]["iterations"], a.iterations);
+  // Resumed, and extended: it stays where it stopped.
+  auto again = one_agent(2 * kBudget, dir / "run", 5);
+  again.resume = true;
+  const auto extended = train(task, load_circuit("tw"), again);
+  EXPECT_EQ(extended.agents[0].iterations, a.iterations);
+  EXPECT_EQ(extended.agents[0].policy.parameters(), a.policy.parameters());
+  const auto refused = test::error_of([] {
+    pendulum_task({"search.method=paper", "search.stop_when_solved=true"});
+  });
+  EXPECT_NE(refused.find("'search.stop_when_solved' needs method \"restarts\""), std::string::npos)
+      << refused;
+}
+
 }  // namespace
 }  // namespace ncp
