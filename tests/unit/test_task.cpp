@@ -102,17 +102,26 @@ TEST(Task, SymmetryBreakingCanBeSwitchedOffForAShapedStart) {
               HasSubstr("search.symmetry_breaking"));
 }
 
+// A task derived from `base` (its `base` key) with the base's environment and inputs.
+void expect_same_environment_and_sensory_mapping(const Task& task, const Task& base) {
+  EXPECT_EQ(task.environment, base.environment);
+  EXPECT_EQ(task.horizon, base.horizon);
+  ASSERT_EQ(task.sensory.size(), base.sensory.size());
+  for (std::size_t i = 0; i < base.sensory.size(); ++i) {
+    EXPECT_EQ(task.sensory[i].observation, base.sensory[i].observation) << i;
+    EXPECT_EQ(task.sensory[i].positive, base.sensory[i].positive) << i;
+    EXPECT_EQ(task.sensory[i].negative, base.sensory[i].negative) << i;
+    EXPECT_EQ(task.sensory[i].upper, base.sensory[i].upper) << i;
+  }
+}
+
 // The rllab mountain car's first stage: the task itself with the work bonus on the velocity and
 // a criterion on the training return (a circuit that pumps), and the trap its second stage
 // names.
 TEST(Task, TheRllabMountainCarsPumpingStageIsTheTaskWithAWorkBonus) {
   const Task pump = load_task("mountaincar-rllab-pump");
   const Task task = load_task("mountaincar-rllab");
-  EXPECT_EQ(pump.environment, task.environment);
-  EXPECT_EQ(pump.horizon, task.horizon);
-  ASSERT_EQ(pump.sensory.size(), task.sensory.size());
-  for (std::size_t i = 0; i < task.sensory.size(); ++i)
-    EXPECT_EQ(pump.sensory[i].upper, task.sensory[i].upper) << i;
+  expect_same_environment_and_sensory_mapping(pump, task);
   EXPECT_EQ(pump.shaping.kind, ShapingSpec::Kind::work_bonus);
   EXPECT_EQ(pump.shaping.observation, 1);
   EXPECT_EQ(pump.shaping.action, 0);
@@ -159,13 +168,7 @@ TEST(Task, ABaseTaskIsMergedTableByTableWithArraysReplaced) {
 TEST(Task, ParkingWithFourMotorNeuronsIsParkingWithItsOwnCircuitAndMotors) {
   const Task parking = load_task("parking");
   const Task four = load_task("parking-4dof");
-  EXPECT_EQ(four.environment, parking.environment);
-  EXPECT_EQ(four.horizon, parking.horizon);
-  ASSERT_EQ(four.sensory.size(), parking.sensory.size());
-  for (std::size_t i = 0; i < parking.sensory.size(); ++i) {
-    EXPECT_EQ(four.sensory[i].observation, parking.sensory[i].observation) << i;
-    EXPECT_EQ(four.sensory[i].positive, parking.sensory[i].positive) << i;
-  }
+  expect_same_environment_and_sensory_mapping(four, parking);
   EXPECT_EQ(four.circuit, "parking-4dof");
   ASSERT_EQ(four.motor.size(), 2u);
   EXPECT_EQ(four.motor[0].positive, "FWD");
