@@ -243,7 +243,7 @@ class RandomSearchAgent {
   std::vector<double> candidate();
   void after_acceptance();
   void after_stall();  // Algorithm 1's re-estimate and raised counts
-  void after_evaluation(double evaluation);
+  void after_evaluation(double evaluation, double evaluation_std);
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);

@@ -62,8 +62,9 @@ struct SearchSettings {
   double refine_std_scale = 1;
   bool refines() const { return method == SearchMethod::restarts && refine_std_scale != 1; }
   // restarts: an agent stops as soon as an evaluation reaches the success threshold and its
-  // check on confirm_episodes more episodes does too, its budget unspent (the result is that
-  // theta); off: every agent runs its whole budget, as the paper's.
+  // check on confirm_episodes more episodes is two standard errors above it, with that theta
+  // the elite (the result), its budget unspent; off: every agent runs its whole budget, as the
+  // paper's.
   bool stop_when_solved = false;
   // Stop a candidate's episodes once those ended prove that it will be rejected (its estimate
   // is then not known: the running means over training skip it). Circuits and every

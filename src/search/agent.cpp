@@ -89,9 +89,10 @@ RandomSearchAgent::RandomSearchAgent(const Task& task, const Trainable& initial,
   random_.reseed(seed_);
   start_run();
   state_.random = random_.state();
-  const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt);
+  double spread = 0;
+  const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt, &spread);
   record_curve_point(evaluation);
-  after_evaluation(evaluation);
+  after_evaluation(evaluation, spread);
 }
 
 void RandomSearchAgent::check_parameters(std::span<const double> theta,
@@ -322,7 +323,7 @@ void RandomSearchAgent::after_stall() {
   }
 }
 
-void RandomSearchAgent::after_evaluation(double evaluation) {
+void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_std) {
   const bool reached = evaluation >= task_.success.threshold;
   if (reached && state_.first_success_iteration < 0) {
     state_.first_success_iteration = state_.iteration;
@@ -334,18 +335,24 @@ void RandomSearchAgent::after_evaluation(double evaluation) {
   // of two equally scored thetas is the more robust one on fresh episodes. A check on more
   // episodes separates the thetas whose evaluations saturate.
   const int check = task_.search.confirmation_episodes(task_.success.episodes);
-  double score = evaluation;
+  double score = evaluation, spread = evaluation_std;
+  int episodes = task_.search.eval_episodes;
   if (reached && check > 0) {
-    score = evaluate(check, kConfirmationSalt);
+    score = evaluate(check, kConfirmationSalt, &spread);
+    episodes = check;
     ++state_.confirmations;
   }
-  if (score >= state_.elite_evaluation || state_.elite_theta.empty()) {
+  const bool elite = score >= state_.elite_evaluation || state_.elite_theta.empty();
+  if (elite) {
     state_.elite_evaluation = score;
     state_.elite_theta = state_.theta;
   }
-  // Every earlier elite scored below the threshold (else the agent would have stopped), so
-  // this theta is the elite, the agent's result.
-  if (task_.search.stop_when_solved && reached && score >= task_.success.threshold)
+  // Stop on the elite only (the result), and only two standard errors above the threshold:
+  // cart-pole's returns spread by about 1,500, so a check just above 3,500 was followed by a
+  // final evaluation below it for 3 of 12 agents.
+  const double standard_error = spread / std::sqrt(static_cast<double>(episodes));
+  if (task_.search.stop_when_solved && reached && elite &&
+      score - 2 * standard_error >= task_.success.threshold)
     state_.finished = true;
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;
@@ -391,9 +398,10 @@ void RandomSearchAgent::iterate() {
   ++state_.iteration;
   state_.elapsed_seconds += now() - start;
   if (state_.iteration % task_.search.eval_interval == 0) {
-    const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt);
+    double spread = 0;
+    const double evaluation = evaluate(task_.search.eval_episodes, kPeriodicSalt, &spread);
     record_curve_point(evaluation);
-    after_evaluation(evaluation);                    // may restart the run, drawing from random_
+    after_evaluation(evaluation, spread);            // may restart the run, drawing from random_
     state_.curve.back().restarts = state_.restarts;  // with the one this evaluation caused
   }
   state_.random = random_.state();

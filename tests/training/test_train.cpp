@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -365,6 +366,35 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   EXPECT_EQ(result.agents[0].first_success_iteration, 0);
   ASSERT_TRUE(result.final_return.has_value());
   EXPECT_EQ(result.final_return->mean, result.agents[0].final_mean);
+}
+
+// The stopping rule itself, followed evaluation by evaluation: the first evaluation at the
+// threshold whose check (6 episodes, salt 2) is the best so far and two standard errors above
+// the threshold stops the agent; before it, checks at the threshold that were not did not.
+TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
+  const Task task = pendulum_task({"success.threshold=60", "search.restart_patience=1000",
+                                   "search.confirm_episodes=6", "search.stop_when_solved=true"});
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
+  double best = agent.state().elite_evaluation;  // iteration 0's
+  int checks_short_of_stopping = 0;
+  for (int i = 1; i <= 400 && !agent.state().finished; ++i) {
+    agent.iterate();
+    if (i % task.search.eval_interval != 0) continue;
+    const double evaluation = agent.state().curve.back().evaluation;
+    bool stop = false;
+    if (evaluation >= 60) {
+      double spread = 0;
+      const double score = agent.evaluate(6, 2, &spread);
+      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= 60;
+      best = std::max(best, score);
+      checks_short_of_stopping += !stop;
+    } else {
+      best = std::max(best, evaluation);
+    }
+    ASSERT_EQ(agent.state().finished, stop) << "iteration " << i;
+  }
+  EXPECT_TRUE(agent.state().finished);
+  EXPECT_GT(checks_short_of_stopping, 0);  // the margin mattered here
 }
 
 // search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
