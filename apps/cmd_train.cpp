@@ -146,7 +146,10 @@ class ProgressDisplay {
       remaining += r.stopped ? 0 : r.iterations - r.iteration;
       if (r.first >= 0) this_session += r.iteration - r.first;
     }
-    const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 0;
+    // Every agent stopped solved at iteration 0 (a start circuit that solves): all done.
+    const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total)
+                            : remaining == 0 ? 1
+                                             : 0;
     const std::string eta = this_session > 0 && remaining > 0
                                 ? format_seconds(elapsed * static_cast<double>(remaining) /
                                                  static_cast<double>(this_session))
