@@ -116,7 +116,7 @@ struct AgentState {
   double elapsed_seconds = 0;
   std::vector<CurvePoint> curve;
   // search.stop_when_solved: the agent stopped before its budget was spent, solved.
-  bool finished = false;
+  bool stopped_solved = false;
   // Method "restarts": the best evaluated parameters over every run (the agent's result), the
   // best evaluation of the current run, the start of its progress window with the run's best
   // evaluation then (-inf: at the run's first evaluation), and the restarts so far.

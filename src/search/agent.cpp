@@ -353,7 +353,7 @@ void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_st
   const double standard_error = spread / std::sqrt(static_cast<double>(episodes));
   if (task_.search.stop_when_solved && reached && elite &&
       score - 2 * standard_error >= task_.success.threshold)
-    state_.finished = true;
+    state_.stopped_solved = true;
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;
   if (state_.first_success_iteration >= 0) return;  // solved: refine, no restart

@@ -39,7 +39,7 @@ json to_json(const AgentState& s) {
        {{"words", s.random.words}, {"spare", s.random.spare}, {"has_spare", s.random.has_spare}}},
       {"environment_steps", s.environment_steps},
       {"elapsed_seconds", s.elapsed_seconds},
-      {"finished", s.finished},
+      {"stopped_solved", s.stopped_solved},
       {"elite_theta", s.elite_theta},
       {"elite_evaluation", finite_or_null(s.elite_evaluation)},
       {"run_best_evaluation", finite_or_null(s.run_best_evaluation)},
@@ -204,7 +204,13 @@ AgentState agent_from_json(const json& j, const Task& task, const Trainable& ini
   s.environment_steps = integer(field(j, "environment_steps"), "environment_steps", 0, kMaxInt64);
   s.elapsed_seconds = real_field(j, "elapsed_seconds");
   if (s.elapsed_seconds < 0) throw Error("elapsed_seconds is negative");
-  s.finished = boolean(field(j, "finished"), "finished");
+  // Checkpoints from before 2026-12-24 have no stopped_solved but "finished": whether the
+  // budget was spent then, which the iteration says (read for its type, not kept).
+  if (j.contains("finished")) boolean(j["finished"], "finished");
+  if (j.contains("stopped_solved"))
+    s.stopped_solved = boolean(j["stopped_solved"], "stopped_solved");
+  if (s.stopped_solved && !task.search.stop_when_solved)
+    throw Error("stopped_solved is set, but the run does not stop when solved");
   s.elite_theta = parameters(field(j, "elite_theta"), "elite_theta", layout, true);
   s.elite_evaluation = real_or(field(j, "elite_evaluation"), "elite_evaluation", kNone);
   s.run_best_evaluation = real_or(field(j, "run_best_evaluation"), "run_best_evaluation", kNone);

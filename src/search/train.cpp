@@ -303,7 +303,7 @@ double last_evaluation(const AgentState& s) {
 
 // Whether the agent has spent its budget or stopped solved (search.stop_when_solved).
 bool done(const AgentState& s, int iterations) {
-  return s.iteration >= iterations || s.finished;
+  return s.iteration >= iterations || s.stopped_solved;
 }
 
 // What the agent's search did, into its result: its answer once it is done, else where its
@@ -311,7 +311,7 @@ bool done(const AgentState& s, int iterations) {
 void record_training(const RandomSearchAgent& agent, int iterations, AgentResult& r) {
   const auto& s = agent.state();
   r.policy = done(s, iterations) ? agent.result() : agent.policy();
-  r.stopped_solved = s.finished;
+  r.stopped_solved = s.stopped_solved;
   r.iterations = s.iteration;
   r.environment_steps = s.environment_steps;
   r.training_seconds = s.elapsed_seconds;
@@ -402,8 +402,8 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
     const auto report = [&] {
       if (!progress) return;
       const auto& s = agent->state();
-      progress(
-          {a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts, s.finished});
+      progress({a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts,
+                s.stopped_solved});
     };
     report();
     while (!done(agent->state(), iterations)) {

@@ -377,7 +377,7 @@ TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
   RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
   double best = agent.state().elite_evaluation;  // iteration 0's
   int checks_short_of_stopping = 0;
-  for (int i = 1; i <= 400 && !agent.state().finished; ++i) {
+  for (int i = 1; i <= 400 && !agent.state().stopped_solved; ++i) {
     agent.iterate();
     if (i % task.search.eval_interval != 0) continue;
     const double evaluation = agent.state().curve.back().evaluation;
@@ -391,9 +391,9 @@ TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
     } else {
       best = std::max(best, evaluation);
     }
-    ASSERT_EQ(agent.state().finished, stop) << "iteration " << i;
+    ASSERT_EQ(agent.state().stopped_solved, stop) << "iteration " << i;
   }
-  EXPECT_TRUE(agent.state().finished);
+  EXPECT_TRUE(agent.state().stopped_solved);
   EXPECT_GT(checks_short_of_stopping, 0);  // the margin mattered here
 }
 

@@ -194,6 +194,8 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   expect_refused(forged([](auto& j) { j["random"]["words"] = {0, 0, 0, 0}; }), "all zero");
   expect_refused(forged([](auto& j) { j["elite_theta"] = {1.0}; }), "elite_theta has 1 parameters");
   expect_refused(forged([](auto& j) { j["version"] = 1; }), "checkpoint version 1 was written");
+  expect_refused(forged([](auto& j) { j["stopped_solved"] = true; }),
+                 "stopped_solved is set, but the run does not stop when solved");
   // Values of the wrong JSON type: a double 1e300 read as an int was undefined behaviour, a
   // sixth count or a shorter curve point was dropped or read past.
   expect_refused(forged([](auto& j) { j["agent"] = 1e300; }), "agent must be an integer");
@@ -219,6 +221,29 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
 
 // A run started before the float32 engine (its run.json names no precision) ran in float64: it
 // resumes with model.precision = float64 and is refused, naming the setting, without it.
+// Checkpoints written before 2026-12-24 say "finished": true once the budget was spent; such
+// an agent is extended like any other, not taken for one stopped solved.
+TEST(Train, AnAgentAnOlderNcpMarkedFinishedIsExtended) {
+  const Task task = small_task();
+  test::TempDir dir;
+  TrainOptions o = one_agent(20, dir.path(), 1);
+  train(task, load_circuit("tw"), o);
+  const auto file = dir / "agent-00" / "checkpoint.json";
+  auto j = nlohmann::json::parse(read_text_file(file));
+  j.erase("checksum");
+  j.erase("stopped_solved");
+  j["finished"] = true;
+  j["checksum"] = forged_checksum(j);
+  test::write_file(file, j.dump());
+  o.iterations = 40;
+  o.resume = true;
+  const auto extended = train(task, load_circuit("tw"), o);
+  const auto straight = train(task, load_circuit("tw"), one_agent(40, {}, 1));
+  EXPECT_FALSE(extended.agents[0].stopped_solved);
+  EXPECT_EQ(extended.agents[0].iterations, 40);
+  EXPECT_EQ(extended.agents[0].policy.parameters(), straight.agents[0].policy.parameters());
+}
+
 TEST(Train, ARunFromBeforeThePrecisionSettingResumesInFloat64) {
   test::TempDir dir;
   TrainOptions o = one_agent(10, dir.path(), 1);
