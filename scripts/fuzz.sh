@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fuzz campaigns (tests/fuzz/README.md): builds the libFuzzer harnesses with clang 14
-# (ASan + UBSan) in build-fuzz/ and runs each for SECONDS (default 600), one after the other.
+# (ASan + UBSan) in build-fuzz/ and runs each for SECONDS (default 600), NCP_JOBS (default:
+# the cores) at a time.
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     e.g. scripts/fuzz.sh 60 ncp bnn
 # SECONDS 0 only builds them (`ctest --test-dir build-fuzz` then runs each over its seeds).
 # New inputs go to build-fuzz/corpus/HARNESS/ (kept between campaigns, never in the
@@ -37,13 +38,11 @@ dict_of() {
 }
 
 mkdir -p build-fuzz/artifacts
-status=0
-summary=""
-for h in "${harnesses[@]}"; do
-  corpus=build-fuzz/corpus/$h
-  log=build-fuzz/fuzz-$h.log
+# One campaign per harness, NCP_JOBS (default: the cores) at a time; each writes its own log
+# and result line, printed in the harnesses' order once all have ended.
+fuzz_one() {
+  local h=$1 corpus=build-fuzz/corpus/$1 log=build-fuzz/fuzz-$1.log result runs
   mkdir -p "$corpus"
-  echo "== fuzz_$h for ${seconds}s =="
   # shellcheck disable=SC2046
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     build-fuzz/fuzz/fuzz_$h -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
@@ -52,13 +51,21 @@ for h in "${harnesses[@]}"; do
     result=ok
   else
     result="FAILED (see $log)"
-    status=1
   fi
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  line="fuzz_$h: ${seconds}s, ${runs:-?} executions, corpus $(ls "$corpus" | wc -l) files: $result"
-  echo "$line"
-  summary+="$line"$'\n'
+  echo "fuzz_$h: ${seconds}s, ${runs:-?} executions, corpus $(ls "$corpus" | wc -l) files: $result" \
+    >"build-fuzz/fuzz-$h.result"
+}
+parallel=${NCP_JOBS:-$(nproc)}
+echo "== fuzzing ${#harnesses[@]} harnesses for ${seconds}s each, $parallel at a time =="
+for h in "${harnesses[@]}"; do
+  rm -f "build-fuzz/fuzz-$h.result"
+  while [ "$(jobs -rp | wc -l)" -ge "$parallel" ]; do wait -n || true; done
+  fuzz_one "$h" &
 done
+wait
 echo "== summary =="
-printf '%s' "$summary" | tee build-fuzz/fuzz-summary.txt
-exit $status
+for h in "${harnesses[@]}"; do
+  cat "build-fuzz/fuzz-$h.result" 2>/dev/null || echo "fuzz_$h: no result (see build-fuzz/fuzz-$h.log)"
+done | tee build-fuzz/fuzz-summary.txt
+! grep -qv ': ok$' build-fuzz/fuzz-summary.txt
