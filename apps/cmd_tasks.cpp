@@ -11,10 +11,21 @@ namespace ncp::cli {
 
 void add_tasks_command(CLI::App& app, Action& action) {
   auto show = std::make_shared<std::string>();
+  auto resolved = std::make_shared<bool>(false);
   auto* command = app.add_subcommand("tasks", "List the built-in tasks");
-  command->add_option("--show", *show, "Print a built-in task's TOML (a template for your own)");
-  command->callback([show, &action] {
-    action = [show] {
+  auto* show_option = command->add_option("--show", *show,
+                                          "Print a built-in task's TOML (a template for your own)");
+  command
+      ->add_flag("--resolved", *resolved,
+                 "With --show: the task (also a task file) as one document, its 'base' tasks "
+                 "merged in")
+      ->needs(show_option);
+  command->callback([show, resolved, &action] {
+    action = [show, resolved] {
+      if (*resolved) {
+        fmt::print("{}", resolved_task_text(*show));
+        return 0;
+      }
       if (!show->empty()) {
         const auto text = builtin_task_text(*show);
         if (text.empty()) throw Error(fmt::format("--show: no built-in task '{}'", *show));

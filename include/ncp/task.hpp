@@ -106,6 +106,10 @@ Task parse_task(std::string_view toml_text, std::string_view source,
                 std::span<const std::string> overrides = {});
 std::vector<std::string> builtin_task_names();
 std::string builtin_task_text(std::string_view name);  // empty if unknown
+// A task file or built-in task as one TOML document with its `base` chain merged in (keys in
+// order of name, comments dropped; a circuit file as an absolute path, since a base's is
+// relative to the base's file), read back as the same task: `ncp tasks --show T --resolved`.
+std::string resolved_task_text(std::string_view path_or_name);
 
 // Resolves neuron names against a circuit; throws ncp::Error naming the task and neuron, and
 // when the circuit's projection is missing or has another shape than the task's. A circuit

@@ -1,7 +1,10 @@
 // ncp.Task: task files and built-in tasks, read-only from Python (change them with overrides).
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "ncp/error.hpp"
 #include "ncp/task.hpp"
 
 namespace ncp::python {
@@ -95,7 +98,19 @@ void bind_task(py::module_& m) {
          const std::vector<std::string>& overrides) { return parse_task(text, source, overrides); },
       py::arg("text"), py::arg("source"), py::arg("overrides"));
   m.def("tasks", &builtin_task_names, "The names of the built-in tasks");
-  m.def("task_text", &builtin_task_text, py::arg("name"), "A built-in task's TOML text");
+  m.def(
+      "task_text",
+      [](const std::string& name, bool resolved) {
+        if (resolved) return resolved_task_text(name);
+        auto text = builtin_task_text(name);
+        if (text.empty())
+          throw Error(fmt::format("task_text: no built-in task '{}' (built-ins: {})", name,
+                                  fmt::join(builtin_task_names(), ", ")));
+        return text;
+      },
+      py::arg("name"), py::kw_only(), py::arg("resolved") = false,
+      "A built-in task's TOML text; resolved=True: the task (also a task file) as one document "
+      "with its base tasks merged in, as `ncp tasks --show NAME --resolved`");
 }
 
 }  // namespace ncp::python

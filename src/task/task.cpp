@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 
 #include "ncp/circuit_io.hpp"
@@ -395,6 +396,16 @@ Task read_task_document(std::string_view text, std::string_view source, bool bui
   return task;
 }
 
+[[noreturn]] void no_such_task(std::string_view path_or_name) {
+  throw Error(fmt::format("{}: no such task file or built-in task (built-ins: {})", path_or_name,
+                          fmt::join(builtin_task_names(), ", ")));
+}
+
+bool is_task_file(std::string_view path_or_name) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(std::filesystem::path(path_or_name), ec);
+}
+
 }  // namespace
 
 Task parse_task(std::string_view text, std::string_view source,
@@ -403,15 +414,31 @@ Task parse_task(std::string_view text, std::string_view source,
 }
 
 Task load_task(std::string_view path_or_name, std::span<const std::string> overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(std::filesystem::path(path_or_name), ec))
+  if (is_task_file(path_or_name))
     return parse_task(read_text_file(std::filesystem::path(path_or_name)), path_or_name, overrides);
   if (const auto* file = builtin_task(path_or_name))
     return read_task_document({file->data, file->size}, file->path, true, overrides);
-  std::string known;
-  for (const auto& n : builtin_task_names()) known += (known.empty() ? "" : ", ") + n;
-  throw Error(
-      fmt::format("{}: no such task file or built-in task (built-ins: {})", path_or_name, known));
+  no_such_task(path_or_name);
+}
+
+std::string resolved_task_text(std::string_view path_or_name) {
+  const Task task = load_task(path_or_name);  // checks every key first
+  std::set<std::string> builtins;
+  toml::table root;
+  if (is_task_file(path_or_name))
+    root = resolve_document(read_text_file(std::filesystem::path(path_or_name)), path_or_name,
+                            false, builtins);
+  else if (const auto* file = builtin_task(path_or_name))
+    root = resolve_document({file->data, file->size}, file->path, true, builtins);
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(task.circuit, ec))
+    root.insert_or_assign("circuit",
+                          std::filesystem::absolute(task.circuit).lexically_normal().string());
+  std::ostringstream text;
+  text << "# " << path_or_name
+       << " with its base tasks merged in (ncp tasks --show ... --resolved; comments dropped)\n"
+       << root << "\n";
+  return text.str();
 }
 
 std::vector<std::string> builtin_task_names() {

@@ -123,6 +123,17 @@ TEST(CliCircuit, ShowAndConvert) {
   EXPECT_THAT(tasks.out, HasSubstr("RoboschoolInvertedPendulum-v1  Roboschool"));
   const auto template_text = test::run_cli("tasks --show mountaincar-gym");
   EXPECT_THAT(template_text.out, HasSubstr("[objective]"));
+  // --resolved: parking-4dof with the keys it inherits from parking.
+  const auto resolved = test::run_cli("tasks --show parking-4dof --resolved");
+  ASSERT_EQ(resolved.exit_code, 0) << resolved.err;
+  EXPECT_THAT(resolved.out, HasSubstr("horizon = 320"));
+  EXPECT_THAT(resolved.out, Not(HasSubstr("base =")));
+  const auto alone = test::run_cli("tasks --resolved");
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_THAT(alone.err, HasSubstr("--show"));
+  const auto unknown = test::run_cli("tasks --show nope --resolved");
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_THAT(unknown.err, HasSubstr("nope: no such task file or built-in task"));
 }
 
 TEST(CliCircuit, GenerateWritesACircuitThatLoads) {

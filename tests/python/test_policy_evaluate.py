@@ -98,6 +98,11 @@ def test_tasks_and_their_errors(tmp_path):
     assert cheetah.sensory[0]["projected"] and not cheetah.sensory[1]["projected"]
     assert cheetah.motor[1]["projected"] and cheetah.motor[1]["action"] == 1
     assert ncp.parse_task(ncp.task_text("mountaincar-gym")).name == "mountaincar-gym"
+    with pytest.raises(ncp.Error, match="task_text: no built-in task 'nope'"):
+        ncp.task_text("nope")
+    resolved = ncp.task_text("parking-4dof", resolved=True)
+    assert "base =" not in resolved and "horizon = 320" in resolved
+    assert ncp.parse_task(resolved).motor == ncp.load_task("parking-4dof").motor
     with pytest.raises(ncp.Error, match="no such task file or built-in task"):
         ncp.load_task("no-such-task")
     with pytest.raises(ncp.Error, match="unknown key 'bogus'"):

@@ -10,6 +10,7 @@
 #include "ncp/error.hpp"
 #include "ncp/rollout.hpp"
 #include "ncp/task.hpp"
+#include "search/run_identity.hpp"
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
@@ -195,6 +196,33 @@ TEST(Task, ABasesPathsAndErrorsAreItsOwnFiles) {
   test::write_file(dir / "bad-child.toml", "base = 'sub/bad.toml'\nname = 'c'\n");
   const auto bad = error_of([&] { load_task((dir / "bad-child.toml").string()); });
   EXPECT_THAT(bad, HasSubstr((dir / "sub" / "bad.toml").string() + ":1: unknown key 'bogus'"));
+}
+
+// `ncp tasks --show T --resolved`: one document, bases merged, that reads back as the task
+// (every setting a run records), the circuit of a base file by its absolute path.
+TEST(Task, AResolvedTaskReadsBackAsTheSameTask) {
+  const test::TempDir dir;
+  for (const auto& name : builtin_task_names()) {
+    const auto text = resolved_task_text(name);
+    EXPECT_EQ(text.find("base ="), std::string::npos) << name;
+    EXPECT_EQ(detail::resolved_task(parse_task(text, (dir / "r.toml").string())),
+              detail::resolved_task(load_task(name)))
+        << name;
+  }
+  std::filesystem::create_directories(dir / "sub");
+  test::write_file(dir / "sub" / "base.toml",
+                   "base = 'parking-4dof'\nname = 'base'\ncircuit = 'mine.ncp'\n");
+  save_circuit(load_circuit("parking-4dof"), dir / "sub" / "mine.ncp");
+  test::write_file(dir / "child.toml", "base = 'sub/base.toml'\nname = 'child'\nhorizon = 9\n");
+  const auto child = (dir / "child.toml").string();
+  const auto text = resolved_task_text(child);
+  EXPECT_THAT(text, HasSubstr("circuit = '" + (dir / "sub" / "mine.ncp").string() + "'"));
+  std::filesystem::create_directories(dir / "elsewhere");
+  test::write_file(dir / "elsewhere" / "child.toml", text);
+  EXPECT_EQ(detail::resolved_task(load_task((dir / "elsewhere" / "child.toml").string())),
+            detail::resolved_task(load_task(child)));
+  EXPECT_THAT(error_of([] { resolved_task_text("nope"); }),
+              HasSubstr("nope: no such task file or built-in task"));
 }
 
 TEST(Task, ABadBaseIsOneErrorNamingTheFileAndLine) {
