@@ -94,8 +94,13 @@ TrainingJob job_from_record(const TrainCliOptions& o) {
 // Shows each agent's progress: a live table on a terminal, periodic lines otherwise.
 class ProgressDisplay {
  public:
-  ProgressDisplay(int agents, int iterations, bool terminal)
-      : rows_(agents), terminal_(terminal), start_(std::chrono::steady_clock::now()) {
+  // `may_stop`: agents stop once solved (search.stop_when_solved), so the ETA, which assumes
+  // every budget is spent, is an upper bound.
+  ProgressDisplay(int agents, int iterations, bool terminal, bool may_stop)
+      : rows_(agents),
+        terminal_(terminal),
+        eta_label_(may_stop ? "ETA at most" : "ETA"),
+        start_(std::chrono::steady_clock::now()) {
     for (auto& row : rows_) row.iterations = iterations;
     worker_ = std::thread([this] { loop(); });
   }
@@ -156,8 +161,8 @@ class ProgressDisplay {
                                 : "-";
     std::string text;
     if (terminal_ && drawn_lines_ > 0) text += fmt::format("\x1b[{}F", drawn_lines_);
-    text += fmt::format("{}elapsed {}  ETA {}  ({:.1f}%)\n", terminal_ ? "\x1b[2K" : "",
-                        format_seconds(elapsed), eta, 100 * fraction);
+    text += fmt::format("{}elapsed {}  {} {}  ({:.1f}%)\n", terminal_ ? "\x1b[2K" : "",
+                        format_seconds(elapsed), eta_label_, eta, 100 * fraction);
     if (terminal_ || rows_.size() <= 16) {
       for (std::size_t a = 0; a < rows_.size(); ++a) {
         const auto& r = rows_[a];
@@ -184,6 +189,7 @@ class ProgressDisplay {
 
   std::vector<Row> rows_;
   bool terminal_;
+  const char* eta_label_;
   std::chrono::steady_clock::time_point start_;
   int drawn_lines_ = 0;
   std::mutex mutex_;
@@ -289,7 +295,9 @@ int train_command(TrainCliOptions& o, const Session* session) {
   }
   const bool leader = !session || session->rank() == 0;  // the one process that reports
   std::optional<ProgressDisplay> display;
-  if (leader) display.emplace(agents, job.iterations, ::isatty(STDOUT_FILENO) != 0);
+  if (leader)
+    display.emplace(agents, job.iterations, ::isatty(STDOUT_FILENO) != 0,
+                    task.search.stop_when_solved);
   const auto result = train(task, job.policy, options, [&display](const Progress& p) {
     if (display) display->update(p);
   });

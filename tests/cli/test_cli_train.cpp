@@ -126,6 +126,7 @@ TEST(CliTrain, StopWhenSolvedEndsAnAgentAtItsFirstConfirmedSuccess) {
       (dir / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("solved  (stopped at iteration 0)"));
+  EXPECT_THAT(r.out, HasSubstr("  ETA at most "));  // the budget's, which agents may not spend
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "run" / "summary.json"));
   EXPECT_EQ(summary["per_agent"][1]["iterations"], 0);
   EXPECT_EQ(summary["per_agent"][1]["stopped_solved"], true);
