@@ -219,8 +219,6 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "agent-07"));  // nothing written for a stray agent
 }
 
-// A run started before the float32 engine (its run.json names no precision) ran in float64: it
-// resumes with model.precision = float64 and is refused, naming the setting, without it.
 // Checkpoints written before 2026-12-24 say "finished": true once the budget was spent; such
 // an agent is extended like any other, not taken for one stopped solved.
 TEST(Train, AnAgentAnOlderNcpMarkedFinishedIsExtended) {
@@ -244,6 +242,8 @@ TEST(Train, AnAgentAnOlderNcpMarkedFinishedIsExtended) {
   EXPECT_EQ(extended.agents[0].policy.parameters(), straight.agents[0].policy.parameters());
 }
 
+// A run started before the float32 engine (its run.json names no precision) ran in float64: it
+// resumes with model.precision = float64 and is refused, naming the setting, without it.
 TEST(Train, ARunFromBeforeThePrecisionSettingResumesInFloat64) {
   test::TempDir dir;
   TrainOptions o = one_agent(10, dir.path(), 1);
