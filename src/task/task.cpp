@@ -396,14 +396,22 @@ Task read_task_document(std::string_view text, std::string_view source, bool bui
   return task;
 }
 
-[[noreturn]] void no_such_task(std::string_view path_or_name) {
+// A task file's text, else a built-in task's (whose base is a built-in task too).
+struct TaskSource {
+  std::string text;
+  std::string source;
+  bool builtin;
+};
+
+TaskSource find_task(std::string_view path_or_name) {
+  std::error_code ec;
+  const std::filesystem::path path(path_or_name);
+  if (std::filesystem::is_regular_file(path, ec))
+    return {read_text_file(path), std::string(path_or_name), false};
+  if (const auto* file = builtin_task(path_or_name))
+    return {std::string(file->data, file->size), file->path, true};
   throw Error(fmt::format("{}: no such task file or built-in task (built-ins: {})", path_or_name,
                           fmt::join(builtin_task_names(), ", ")));
-}
-
-bool is_task_file(std::string_view path_or_name) {
-  std::error_code ec;
-  return std::filesystem::is_regular_file(std::filesystem::path(path_or_name), ec);
 }
 
 }  // namespace
@@ -414,22 +422,16 @@ Task parse_task(std::string_view text, std::string_view source,
 }
 
 Task load_task(std::string_view path_or_name, std::span<const std::string> overrides) {
-  if (is_task_file(path_or_name))
-    return parse_task(read_text_file(std::filesystem::path(path_or_name)), path_or_name, overrides);
-  if (const auto* file = builtin_task(path_or_name))
-    return read_task_document({file->data, file->size}, file->path, true, overrides);
-  no_such_task(path_or_name);
+  const auto found = find_task(path_or_name);
+  return read_task_document(found.text, found.source, found.builtin, overrides);
 }
 
 std::string resolved_task_text(std::string_view path_or_name) {
-  const Task task = load_task(path_or_name);  // checks every key first
+  const auto found = find_task(path_or_name);
+  // Read as a task first: every key checked, and the circuit found where the file naming it is.
+  const Task task = read_task_document(found.text, found.source, found.builtin, {});
   std::set<std::string> builtins;
-  toml::table root;
-  if (is_task_file(path_or_name))
-    root = resolve_document(read_text_file(std::filesystem::path(path_or_name)), path_or_name,
-                            false, builtins);
-  else if (const auto* file = builtin_task(path_or_name))
-    root = resolve_document({file->data, file->size}, file->path, true, builtins);
+  toml::table root = resolve_document(found.text, found.source, found.builtin, builtins);
   std::error_code ec;
   if (std::filesystem::is_regular_file(task.circuit, ec))
     root.insert_or_assign("circuit",
