@@ -40,11 +40,15 @@ struct EpisodeResult {
 // would have been rejected whatever the other episodes returned. On a task whose rewards are
 // never positive (objective.nonpositive_rewards) an episode still running counts too, once its
 // running return is below `below`: with the running return it had then, an upper bound of its
-// final return (the rounded sum of rewards <= 0 can only fall).
+// final return (the rounded sum of rewards <= 0 can only fall). On a task whose returns are
+// bounded above (objective.max_return) the episodes not known yet count as that bound, so
+// fewer than `filter` ended ones can prove it.
 struct RejectionBound {
   int filter = 0;  // 0: no bound, every episode runs to its end
   double below = 0;
   bool returns_only_fall = false;
+  double max_return = std::numeric_limits<double>::infinity();
+  int episodes = 0;  // N of the estimate, of which those not known count as max_return
   bool active() const { return filter > 0; }
   bool tracks_falls() const { return active() && returns_only_fall; }
 };

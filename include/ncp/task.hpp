@@ -2,6 +2,7 @@
 // A task: an environment, the mapping of its vectors onto circuit neurons, the return to
 // maximise, and the trainer's settings. Loaded from TOML (docs/task-format.md).
 #include <filesystem>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -59,6 +60,10 @@ struct ObjectiveSpec {
   // No step's training reward is positive (checked on every step): a running return bounds
   // its episode's final return, so early rejection may stop episodes still running.
   bool nonpositive_rewards = false;
+  // No episode's training return is above this (checked at every episode's end): an episode
+  // still running counts as this much, so early rejection may stop a candidate's episodes
+  // before `filter` of them have ended. Infinite: no such bound.
+  double max_return = std::numeric_limits<double>::infinity();
 };
 
 // A known local optimum of a task: an agent whose final mean return is within `tolerance`

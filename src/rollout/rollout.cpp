@@ -75,6 +75,16 @@ inline void require_finite_reward(double reward, const Environment& env, std::ui
       task.name, step, seed, env.name(), reward));
 }
 
+[[noreturn, gnu::cold, gnu::noinline]] void throw_return_above_bound(const Task& task,
+                                                                     double training_return,
+                                                                     const Environment& env,
+                                                                     std::uint64_t seed) {
+  throw Error(fmt::format(
+      "task {}: objective.max_return is {}, but the episode with seed {} ({}) ended with the "
+      "training return {}",
+      task.name, task.objective.max_return, seed, env.name(), training_return));
+}
+
 double shaping_bonus(const ShapingSpec& shaping, double reward, std::span<const double> action,
                      std::span<const double> obs) {
   switch (shaping.kind) {
@@ -130,8 +140,14 @@ class EpisodeRules {
     if (outcome.terminated || outcome.truncated) result.terminated = outcome.terminated;
     return training_reward;
   }
-  bool ended(const StepResult& outcome, const EpisodeResult& result) const {
-    return outcome.terminated || outcome.truncated || result.steps >= task_.horizon;
+  // Whether the episode has ended; an ended one's training return is checked against
+  // objective.max_return.
+  bool ended(const StepResult& outcome, const EpisodeResult& result, const Environment& env,
+             std::uint64_t seed) const {
+    if (!(outcome.terminated || outcome.truncated || result.steps >= task_.horizon)) return false;
+    if (result.training_return > task_.objective.max_return) [[unlikely]]
+      throw_return_above_bound(task_, result.training_return, env, seed);
+    return true;
   }
 
  private:
@@ -164,8 +180,17 @@ double mean_of_worst(std::span<const double> values, int k) {
 namespace {
 
 bool proves_rejection(std::span<const double> known, const RejectionBound& bound) {
-  return bound.active() && known.size() >= static_cast<std::size_t>(bound.filter) &&
-         mean_of_worst(known, bound.filter) < bound.below;
+  if (!bound.active()) return false;
+  const auto filter = static_cast<std::size_t>(bound.filter);
+  const auto episodes = static_cast<std::size_t>(std::max(bound.episodes, 0));
+  if (known.size() >= filter || !std::isfinite(bound.max_return) || episodes < filter)
+    return known.size() >= filter && mean_of_worst(known, bound.filter) < bound.below;
+  // Every episode's return is at most its known bound or max_return, and a mean of the worst k
+  // summed in order cannot fall when a value rises (rounding is monotone), so the estimate is
+  // at most this one.
+  std::vector<double> bounds(known.begin(), known.end());
+  bounds.resize(std::max(episodes, known.size()), bound.max_return);
+  return mean_of_worst(bounds, bound.filter) < bound.below;
 }
 
 // Keeps the step at which a running return first fell below the bound (it can only fall).
@@ -273,7 +298,7 @@ EpisodeResult run_episode(const Task& task, EnvironmentPool& pool, Stepper& poli
     if (observer)
       observer(
           {result.steps, previous, action, outcome.reward, training_reward, policy.potentials()});
-    if (rules.ended(outcome, result)) return result;
+    if (rules.ended(outcome, result, *env, seed)) return result;
     // With filter 1 an episode that fell below the bound proves the rejection on its own.
     if (bound.filter == 1 && result.fell_below_at > 0) {
       result.abandoned = true;
@@ -529,7 +554,7 @@ class BatchWorker {
     const auto outcome = l.env->step(l.action, l.observation);
     rules.book(l.action, outcome, l.observation, *l.env, l.seed, l.result);
     track_fall(l.result, s.bound);
-    return rules.ended(outcome, l.result);
+    return rules.ended(outcome, l.result, *l.env, l.seed);
   }
 
   BatchSolver batch_;

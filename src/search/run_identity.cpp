@@ -1,5 +1,7 @@
 #include "search/run_identity.hpp"
 
+#include <cmath>
+
 #include "ncp/circuit_io.hpp"
 
 namespace ncp::detail {
@@ -109,6 +111,8 @@ json resolved_task(const Task& t) {
          {"success.threshold", t.success.threshold},
          {"success.episodes", t.success.episodes},
          {"success.return", t.success.on_environment_return ? "environment" : "training"}};
+  // Only when set (kNamedOnlyWhenOn), as the search settings below.
+  if (std::isfinite(t.objective.max_return)) j["objective.max_return"] = t.objective.max_return;
   add_mapping(j, t);
   add_search(j, t.search);
   j["search.confirm_episodes"] = t.search.confirmation_episodes(t.success.episodes);

@@ -20,7 +20,8 @@ nlohmann::json resolved_task(const Task& task);
 inline constexpr std::pair<const char*, const char*> kNamedOnlyWhenOn[] = {
     {"search.restart_from_elite", "search.restart_from_elite=false"},
     {"search.refine_std_scale", "search.refine_std_scale=1"},
-    {"search.stop_when_solved", "search.stop_when_solved=false"}};
+    {"search.stop_when_solved", "search.stop_when_solved=false"},
+    {"objective.max_return", "objective.max_return=none"}};
 
 // The settings of a network's search, which a network run's identity adds to resolved_task's.
 nlohmann::json network_settings(const Task& task);

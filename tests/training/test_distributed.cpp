@@ -150,7 +150,8 @@ TEST_F(Distributed, NetworkPoliciesGiveTheSingleProcessResult) {
 // Early rejection across processes: each stops its share (6 of 12 episodes, filter 3) of a
 // candidate's episodes on its own evidence, and the run still equals the single-process one.
 // On parking (rewards never positive) also on episodes still running, whose fall below the
-// bound travels with their results (2 of 4 episodes, filter 2).
+// bound travels with their results (2 of 4 episodes, filter 2). With a bounded return
+// (objective.max_return) the other process's episodes count as that bound.
 TEST_F(Distributed, EarlyRejectionGivesTheSingleProcessResult) {
   SKIP_WITHOUT_MPI();
   const std::string pendulum =
@@ -160,8 +161,14 @@ TEST_F(Distributed, EarlyRejectionGivesTheSingleProcessResult) {
   const std::string parking =
       "train parking --set objective.rollouts=4 --set objective.filter=2 "
       "--set search.eval_interval=10 --agents 2 --iterations 40 --threads 1 --seed 3 ";
+  const std::string bounded =
+      "train invpend-roboschool --set horizon=50 --set objective.max_return=60 "
+      "--set objective.rollouts=12 --set objective.filter=6 --set search.eval_interval=5 "
+      "--set search.eval_episodes=3 --set success.episodes=3 --agents 2 --iterations 30 "
+      "--threads 1 --seed 3 ";
   test::TempDir dir;
-  for (const auto& [name, command] : {std::pair{"pendulum", pendulum}, {"parking", parking}}) {
+  for (const auto& [name, command] :
+       {std::pair{"pendulum", pendulum}, {"parking", parking}, {"bounded", bounded}}) {
     SCOPED_TRACE(name);
     const auto one = dir / (std::string(name) + "-one"), two = dir / (std::string(name) + "-two");
     const auto single = test::run_cli(command + "--out " + one.string());

@@ -224,6 +224,32 @@ TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
   }
 }
 
+// The pendulum's training reward is at most 1.2 per step (1 and a centering bonus of at most
+// 0.2), so with horizon 50 (short, so that the search comes near the bound) no return is above
+// 60: an episode still running counts as 60, so fewer ended ones prove a rejection, and the
+// search is the same.
+TEST(Train, ABoundedReturnChangesNothingButTheStepsRun) {
+  const Task on = pendulum_task({"horizon=50", "objective.max_return=60"});
+  const Task off = pendulum_task({"horizon=50"});
+  std::uint64_t steps_on = 0, steps_off = 0;
+  for (const int agent : {0, 1}) {
+    RandomSearchAgent a(on, load_circuit("tw"), {}, 3, agent);
+    RandomSearchAgent b(off, load_circuit("tw"), {}, 3, agent);
+    for (int i = 0; i < 60; ++i) {
+      a.iterate();
+      b.iterate();
+      ASSERT_EQ(a.state().theta, b.state().theta) << "agent " << agent << " iteration " << i;
+      ASSERT_EQ(a.state().objective, b.state().objective) << i;
+    }
+    EXPECT_EQ(a.state().restarts, b.state().restarts);
+    EXPECT_GE(a.state().rejected_early, b.state().rejected_early);
+    EXPECT_LE(a.state().environment_steps, b.state().environment_steps) << "agent " << agent;
+    steps_on += a.state().environment_steps;
+    steps_off += b.state().environment_steps;
+  }
+  EXPECT_LT(steps_on, steps_off);
+}
+
 // Parking's rewards are never positive (objective.nonpositive_rewards): a candidate's episode
 // stops once its running return is below the current estimate, and the search is the same.
 TEST(Train, RejectingWithinAnEpisodeChangesNothingButTheStepsRun) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -55,6 +56,72 @@ TEST(RejectionBound, RefusesAbandonedEpisodesWithoutAProof) {
   std::vector<EpisodeResult> results{ended(10, 100), ended(2, 20)};
   results[0].abandoned = true;
   EXPECT_THROW(apply_rejection_bound(results, {1, 1.0}), Error);
+}
+
+TEST(RejectionBound, ABoundedReturnLetsFewerThanFilterEndedEpisodesProveIt) {
+  // filter 3 of 5, every return at most 100: at step 8 the bound is (0 + 10 + 100) / 3 < 50.
+  const std::vector<EpisodeResult> all{ended(0, 5), ended(10, 8), ended(90, 60), ended(95, 100),
+                                       ended(100, 100)};
+  RejectionBound bound{3, 50.0};
+  bound.max_return = 100;
+  bound.episodes = 5;
+  auto results = all;
+  ASSERT_TRUE(apply_rejection_bound(results, bound));
+  EXPECT_FALSE(results[1].abandoned);
+  for (int i : {2, 3, 4}) {
+    EXPECT_TRUE(results[i].abandoned) << i;
+    EXPECT_EQ(results[i].steps, 8) << i;
+  }
+  // Without the bound the three ended by step 60 prove it: (0 + 10 + 90) / 3.
+  auto unbounded = all;
+  ASSERT_TRUE(apply_rejection_bound(unbounded, {3, 50.0}));
+  EXPECT_EQ(unbounded[3].steps, 60);
+  // Just above the padded mean at step 8 (110 / 3) only step 60 proves it.
+  bound.below = 110.0 / 3;
+  results = all;
+  ASSERT_TRUE(apply_rejection_bound(results, bound));
+  EXPECT_EQ(results[3].steps, 60);
+}
+
+TEST(RejectionBound, AReturnAboveTheDeclaredBoundIsAnError) {
+  const Task task = load_task("invpend-roboschool", std::vector<std::string>{
+                                                        "horizon=300", "objective.max_return=5"});
+  const Evaluator evaluator{task, load_circuit("tw")};
+  for (const bool batched : {false, true}) {
+    try {
+      if (batched)
+        (void)evaluator.episodes(episode_seeds(1, 3));
+      else
+        (void)evaluator.episode(1);
+      FAIL() << "no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("objective.max_return is 5, but the episode with seed"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  for (const char* bad : {"objective.max_return=nan", "objective.max_return=inf",
+                          "objective.max_return=1e13", "objective.max_return=never"})
+    EXPECT_THROW(load_task("invpend-roboschool", std::vector<std::string>{bad}), Error) << bad;
+  EXPECT_FALSE(std::isfinite(
+      load_task("invpend-roboschool", std::vector<std::string>{"objective.max_return=none"})
+          .objective.max_return));
+}
+
+// What a task file declares is true of its trained circuit's episodes, the best ones there are.
+TEST(RejectionBound, TheBuiltInTasksDeclareBoundsTheirTrainedCircuitsKeep) {
+  int declared = 0;
+  for (const auto& name : builtin_task_names()) {
+    const Task task = load_task(name);
+    if (!std::isfinite(task.objective.max_return)) continue;
+    ++declared;
+    const Evaluator evaluator{task, load_circuit_for_task(task, "trained")};
+    for (const auto& r : evaluator.episodes(episode_seeds(5, 3))) {
+      EXPECT_LE(r.training_return, task.objective.max_return) << name;
+      EXPECT_GT(r.training_return, 0.5 * task.objective.max_return) << name;  // near it
+    }
+  }
+  EXPECT_EQ(declared, 4);
 }
 
 EpisodeResult fell(double final_return, int steps, int fell_at, double return_then) {
@@ -193,6 +260,40 @@ TEST(RejectionBound, TheEngineStopsEarlyWithTheResultOfTheFullEpisodes) {
         EXPECT_EQ(stopped[i].environment_return, cut_after[i].environment_return) << i;
       }
     }
+}
+
+// The pendulum's training reward is at most 1.2 per step (1 and a centering bonus of at most
+// 0.2), so with horizon 300 no return is above 360: the first episode to end proves a
+// rejection that without the bound needs `filter` of them.
+TEST(RejectionBound, TheEngineStopsOnABoundedReturnWhereTheFullEpisodesProveIt) {
+  PendulumEpisodes p;
+  const auto full = p.evaluator.episodes(p.seeds, best_isa(), 1);
+  const auto first = std::min_element(full.begin(), full.end(), [](const auto& a, const auto& b) {
+    return a.steps < b.steps;
+  });
+  ASSERT_LT(first->steps, 300);
+  std::vector<double> padded(p.seeds.size(), 360.0);
+  padded[0] = first->training_return;
+  RejectionBound bound{6, mean_of_worst(padded, 6) + 1e-9};
+  bound.max_return = 360;
+  bound.episodes = static_cast<int>(p.seeds.size());
+  auto cut_after = full;
+  ASSERT_TRUE(apply_rejection_bound(cut_after, bound));
+  for (const auto& r : cut_after) EXPECT_LE(r.steps, first->steps);
+  for (const Isa isa : supported_isas())
+    for (const int workers : {1, 2}) {
+      auto stopped = p.evaluator.episodes(p.seeds, isa, workers, bound);
+      ASSERT_TRUE(apply_rejection_bound(stopped, bound));
+      for (std::size_t i = 0; i < stopped.size(); ++i) {
+        EXPECT_EQ(stopped[i].abandoned, cut_after[i].abandoned) << to_string(isa) << i;
+        EXPECT_EQ(stopped[i].steps, cut_after[i].steps) << to_string(isa) << i;
+        EXPECT_EQ(stopped[i].training_return, cut_after[i].training_return) << i;
+      }
+    }
+  // The estimate of the full episodes is indeed below the bound.
+  std::vector<double> returns;
+  for (const auto& r : full) returns.push_back(r.training_return);
+  EXPECT_LT(mean_of_worst(returns, 6), bound.below);
 }
 
 }  // namespace
