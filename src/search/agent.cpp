@@ -173,10 +173,10 @@ double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<
   // Under a tie-accepting method a candidate equal to the incumbent is taken, so only a
   // bound strictly below the incumbent rejects.
   const ObjectiveSpec& o = task_.objective;
-  const RejectionBound bound = incumbent && task_.search.rejects_early()
-                                   ? RejectionBound{o.filter, *incumbent, o.nonpositive_rewards,
-                                                    o.max_return, o.rollouts}
-                                   : RejectionBound{};
+  const RejectionBound bound =
+      incumbent && task_.search.rejects_early()
+          ? RejectionBound{o.filter, *incumbent, o.nonpositive_rewards, o.max_return, o.rollouts}
+          : RejectionBound{};
   auto results = run(evaluator, seeds, bound);
   const bool rejected = apply_rejection_bound(results, bound);
   for (const auto& r : results) state_.environment_steps += r.steps;

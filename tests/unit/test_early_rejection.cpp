@@ -84,8 +84,8 @@ TEST(RejectionBound, ABoundedReturnLetsFewerThanFilterEndedEpisodesProveIt) {
 }
 
 TEST(RejectionBound, AReturnAboveTheDeclaredBoundIsAnError) {
-  const Task task = load_task("invpend-roboschool", std::vector<std::string>{
-                                                        "horizon=300", "objective.max_return=5"});
+  const Task task = load_task("invpend-roboschool",
+                              std::vector<std::string>{"horizon=300", "objective.max_return=5"});
   const Evaluator evaluator{task, load_circuit("tw")};
   for (const bool batched : {false, true}) {
     try {
@@ -268,9 +268,8 @@ TEST(RejectionBound, TheEngineStopsEarlyWithTheResultOfTheFullEpisodes) {
 TEST(RejectionBound, TheEngineStopsOnABoundedReturnWhereTheFullEpisodesProveIt) {
   PendulumEpisodes p;
   const auto full = p.evaluator.episodes(p.seeds, best_isa(), 1);
-  const auto first = std::min_element(full.begin(), full.end(), [](const auto& a, const auto& b) {
-    return a.steps < b.steps;
-  });
+  const auto first = std::min_element(
+      full.begin(), full.end(), [](const auto& a, const auto& b) { return a.steps < b.steps; });
   ASSERT_LT(first->steps, 300);
   std::vector<double> padded(p.seeds.size(), 360.0);
   padded[0] = first->training_return;
