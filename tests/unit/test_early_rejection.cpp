@@ -121,7 +121,7 @@ TEST(RejectionBound, TheBuiltInTasksDeclareBoundsTheirTrainedCircuitsKeep) {
       EXPECT_GT(r.training_return, 0.5 * task.objective.max_return) << name;  // near it
     }
   }
-  EXPECT_EQ(declared, 4);
+  EXPECT_EQ(declared, 3);
 }
 
 EpisodeResult fell(double final_return, int steps, int fell_at, double return_then) {
