@@ -124,7 +124,7 @@ struct AgentState {
   // search.confirm_episodes more episodes when the evaluation reached the threshold.
   std::vector<double> elite_theta;
   double elite_evaluation = -std::numeric_limits<double>::infinity();
-  int confirmations = 0;  // evaluations checked on search.confirm_episodes more episodes
+  int confirmations = 0;  // checks of evaluations at the threshold (docs/training.md)
   double run_best_evaluation = -std::numeric_limits<double>::infinity();
   int window_iteration = 0;
   double window_evaluation = -std::numeric_limits<double>::infinity();
@@ -148,7 +148,7 @@ struct AgentResult {
   bool success = false;
   int iterations = 0;
   int restarts = 0;
-  int confirmations = 0;  // evaluations checked on search.confirm_episodes more episodes
+  int confirmations = 0;  // checks of evaluations at the threshold (docs/training.md)
   std::int64_t environment_steps = 0;
   // The agent's search, over every session of the run (not in summary.json, which is the same
   // for the same seed whatever the machine).
@@ -244,6 +244,8 @@ class RandomSearchAgent {
   void after_acceptance();
   void after_stall();  // Algorithm 1's re-estimate and raised counts
   void after_evaluation(double evaluation, double evaluation_std);
+  // Whether a check of the elite is far enough above the threshold to stop on (stop_when_solved).
+  bool shows_margin(double score, double spread, int episodes);
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);

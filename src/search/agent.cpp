@@ -16,9 +16,13 @@ constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;    // "obje"
 constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
 constexpr std::uint64_t kCommonSeedStream = 0x636f6d6dULL;  // "comm"
 // Salts of evaluate(): 0 the periodic evaluations, 1 the final one (train.cpp), 2 the checks of
-// evaluations that reached the threshold, so that a check never sees the final episodes.
+// evaluations that reached the threshold, 3 the longer checks of a stop without a margin, so
+// that a check never sees the final episodes.
 constexpr std::uint64_t kPeriodicSalt = 0;
 constexpr std::uint64_t kConfirmationSalt = 2;
+constexpr std::uint64_t kLongCheckSalt = 3;
+// A stop on a check at the threshold without spread needs this many times its episodes.
+constexpr int kLongCheckFactor = 9;
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
@@ -324,6 +328,23 @@ void RandomSearchAgent::after_stall() {
   }
 }
 
+// Stop on the elite only (the result), and only two standard errors above the threshold:
+// cart-pole's returns spread by about 1,500, so a check just above 3,500 was followed by a
+// final evaluation below it for 3 of 12 agents. A check exactly at the threshold without spread
+// shows no margin at all (the threshold is the largest return, as the roboschool pendulum's
+// 1000: three of its agents that stopped on 1000 +- 0 ended at 996-999.8), so it must hold on
+// kLongCheckFactor times as many other episodes too.
+bool RandomSearchAgent::shows_margin(double score, double spread, int episodes) {
+  const double threshold = task_.success.threshold;
+  if (score - 2 * spread / std::sqrt(static_cast<double>(episodes)) < threshold) return false;
+  if (spread > 0 || score > threshold) return true;
+  const int more = kLongCheckFactor * episodes;
+  double long_spread = 0;
+  const double long_score = evaluate(more, kLongCheckSalt, &long_spread);
+  ++state_.confirmations;
+  return long_score - 2 * long_spread / std::sqrt(static_cast<double>(more)) >= threshold;
+}
+
 void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_std) {
   const bool reached = evaluation >= task_.success.threshold;
   if (reached && state_.first_success_iteration < 0) {
@@ -348,12 +369,7 @@ void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_st
     state_.elite_evaluation = score;
     state_.elite_theta = state_.theta;
   }
-  // Stop on the elite only (the result), and only two standard errors above the threshold:
-  // cart-pole's returns spread by about 1,500, so a check just above 3,500 was followed by a
-  // final evaluation below it for 3 of 12 agents.
-  const double standard_error = spread / std::sqrt(static_cast<double>(episodes));
-  if (task_.search.stop_when_solved && reached && elite &&
-      score - 2 * standard_error >= task_.success.threshold)
+  if (task_.search.stop_when_solved && reached && elite && shows_margin(score, spread, episodes))
     state_.stopped_solved = true;
   state_.run_best_evaluation = std::max(state_.run_best_evaluation, evaluation);
   const auto& search = task_.search;

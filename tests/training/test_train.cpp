@@ -423,6 +423,41 @@ TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
   EXPECT_GT(checks_short_of_stopping, 0);  // the margin mattered here
 }
 
+// Where the threshold is the largest return (horizon 50, the environment's return 1 per step
+// held), a check of 50 +- 0 shows no margin: the agent stops only once a check 9 times as long
+// (salt 3) holds at the threshold too. Here the first such check did not, the second did.
+TEST(Train, ACheckWithoutAMarginStopsOnlyOnALongerOneAtTheThresholdToo) {
+  const Task task =
+      pendulum_task({"horizon=50", "success.threshold=50", "search.confirm_episodes=6",
+                     "search.restart_patience=1000", "search.stop_when_solved=true"});
+  RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
+  double best = agent.state().elite_evaluation;
+  int long_checks = 0, refused = 0;
+  for (int i = 1; i <= 600 && !agent.state().stopped_solved; ++i) {
+    agent.iterate();
+    if (i % task.search.eval_interval != 0) continue;
+    const double evaluation = agent.state().curve.back().evaluation;
+    bool stop = false;
+    if (evaluation >= 50) {
+      double spread = 0;
+      const double score = agent.evaluate(6, 2, &spread);
+      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= 50;
+      if (stop && spread == 0 && score == 50) {
+        ++long_checks;
+        double long_spread = 0;
+        stop = agent.evaluate(54, 3, &long_spread) - 2 * long_spread / std::sqrt(54.0) >= 50;
+        refused += !stop;
+      }
+      best = std::max(best, score);
+    } else {
+      best = std::max(best, evaluation);
+    }
+    ASSERT_EQ(agent.state().stopped_solved, stop) << "iteration " << i;
+  }
+  EXPECT_TRUE(agent.state().stopped_solved);
+  EXPECT_GT(refused, 0);  // a check of 50 +- 0 that the longer one did not bear out
+}
+
 // search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
 // passes too, with the result a run of exactly that many iterations has; a resumed or extended
 // run keeps it stopped; method "paper" refuses it.
