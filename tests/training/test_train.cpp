@@ -394,68 +394,60 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
   EXPECT_EQ(result.final_return->mean, result.agents[0].final_mean);
 }
 
-// The stopping rule itself, followed evaluation by evaluation: the first evaluation at the
-// threshold whose check (6 episodes, salt 2) is the best so far and two standard errors above
-// the threshold stops the agent; before it, checks at the threshold that were not did not.
-TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
-  const Task task = pendulum_task({"success.threshold=60", "search.restart_patience=1000",
-                                   "search.confirm_episodes=6", "search.stop_when_solved=true"});
+// The stopping rule itself, followed evaluation by evaluation until the agent stops: it stops at
+// the first evaluation at the threshold whose check (6 episodes, salt 2) is the best so far and
+// two standard errors above the threshold, a check exactly at the threshold without spread only
+// if a check of 54 episodes (salt 3) holds at the threshold too. Counts the checks at the
+// threshold that did not stop it, and those of them the longer check refused.
+struct StopsRefused {
+  int checks = 0, by_longer_check = 0;
+};
+StopsRefused follow_the_stopping_rule(const Task& task) {
+  const double threshold = task.success.threshold;
   RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
   double best = agent.state().elite_evaluation;  // iteration 0's
-  int checks_short_of_stopping = 0;
-  for (int i = 1; i <= 400 && !agent.state().stopped_solved; ++i) {
-    agent.iterate();
-    if (i % task.search.eval_interval != 0) continue;
-    const double evaluation = agent.state().curve.back().evaluation;
-    bool stop = false;
-    if (evaluation >= 60) {
-      double spread = 0;
-      const double score = agent.evaluate(6, 2, &spread);
-      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= 60;
-      best = std::max(best, score);
-      checks_short_of_stopping += !stop;
-    } else {
-      best = std::max(best, evaluation);
-    }
-    ASSERT_EQ(agent.state().stopped_solved, stop) << "iteration " << i;
-  }
-  EXPECT_TRUE(agent.state().stopped_solved);
-  EXPECT_GT(checks_short_of_stopping, 0);  // the margin mattered here
-}
-
-// Where the threshold is the largest return (horizon 50, the environment's return 1 per step
-// held), a check of 50 +- 0 shows no margin: the agent stops only once a check 9 times as long
-// (salt 3) holds at the threshold too. Here the first such check did not, the second did.
-TEST(Train, ACheckWithoutAMarginStopsOnlyOnALongerOneAtTheThresholdToo) {
-  const Task task =
-      pendulum_task({"horizon=50", "success.threshold=50", "search.confirm_episodes=6",
-                     "search.restart_patience=1000", "search.stop_when_solved=true"});
-  RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
-  double best = agent.state().elite_evaluation;
-  int long_checks = 0, refused = 0;
+  StopsRefused refused;
   for (int i = 1; i <= 600 && !agent.state().stopped_solved; ++i) {
     agent.iterate();
     if (i % task.search.eval_interval != 0) continue;
     const double evaluation = agent.state().curve.back().evaluation;
     bool stop = false;
-    if (evaluation >= 50) {
+    if (evaluation >= threshold) {
       double spread = 0;
       const double score = agent.evaluate(6, 2, &spread);
-      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= 50;
-      if (stop && spread == 0 && score == 50) {
-        ++long_checks;
+      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= threshold;
+      if (stop && spread == 0 && score == threshold) {
         double long_spread = 0;
-        stop = agent.evaluate(54, 3, &long_spread) - 2 * long_spread / std::sqrt(54.0) >= 50;
-        refused += !stop;
+        stop = agent.evaluate(54, 3, &long_spread) - 2 * long_spread / std::sqrt(54.0) >= threshold;
+        refused.by_longer_check += !stop;
       }
       best = std::max(best, score);
+      refused.checks += !stop;
     } else {
       best = std::max(best, evaluation);
     }
-    ASSERT_EQ(agent.state().stopped_solved, stop) << "iteration " << i;
+    EXPECT_EQ(agent.state().stopped_solved, stop) << "iteration " << i;
+    if (agent.state().stopped_solved != stop) break;
   }
   EXPECT_TRUE(agent.state().stopped_solved);
-  EXPECT_GT(refused, 0);  // a check of 50 +- 0 that the longer one did not bear out
+  return refused;
+}
+
+TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
+  const auto refused = follow_the_stopping_rule(
+      pendulum_task({"success.threshold=60", "search.restart_patience=1000",
+                     "search.confirm_episodes=6", "search.stop_when_solved=true"}));
+  EXPECT_GT(refused.checks, 0);  // the margin mattered here
+}
+
+// Where the threshold is the largest return (horizon 50, the environment's return 1 per step
+// held), a check of 50 +- 0 shows no margin. Here the first such check was not borne out by the
+// longer one, the second was.
+TEST(Train, ACheckWithoutAMarginStopsOnlyOnALongerOneAtTheThresholdToo) {
+  const auto refused = follow_the_stopping_rule(
+      pendulum_task({"horizon=50", "success.threshold=50", "search.confirm_episodes=6",
+                     "search.restart_patience=1000", "search.stop_when_solved=true"}));
+  EXPECT_GT(refused.by_longer_check, 0);
 }
 
 // search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
