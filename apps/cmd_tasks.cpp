@@ -28,7 +28,11 @@ void add_tasks_command(CLI::App& app, Action& action) {
       }
       if (!show->empty()) {
         const auto text = builtin_task_text(*show);
-        if (text.empty()) throw Error(fmt::format("--show: no built-in task '{}'", *show));
+        if (text.empty())
+          throw Error(
+              fmt::format("--show: no built-in task '{}' (a task file is shown with "
+                          "--resolved, its base tasks merged in)",
+                          *show));
         fmt::print("{}", text);
         return 0;
       }

@@ -131,6 +131,10 @@ TEST(CliCircuit, ShowAndConvert) {
   const auto alone = test::run_cli("tasks --resolved");
   EXPECT_NE(alone.exit_code, 0);
   EXPECT_THAT(alone.err, HasSubstr("--show"));
+  const auto not_built_in = test::run_cli("tasks --show nope");
+  EXPECT_NE(not_built_in.exit_code, 0);
+  EXPECT_THAT(not_built_in.err, HasSubstr("no built-in task 'nope' (a task file is shown with "
+                                          "--resolved"));
   const auto unknown = test::run_cli("tasks --show nope --resolved");
   EXPECT_NE(unknown.exit_code, 0);
   EXPECT_THAT(unknown.err, HasSubstr("nope: no such task file or built-in task"));
