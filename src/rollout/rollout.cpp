@@ -81,7 +81,8 @@ inline void require_finite_reward(double reward, const Environment& env, std::ui
                                                                      std::uint64_t seed) {
   throw Error(fmt::format(
       "task {}: objective.max_return is {}, but the episode with seed {} ({}) ended with the "
-      "training return {}",
+      "training return {} (a longer horizon or a larger shaping needs a larger bound; "
+      "--set objective.max_return=none drops it)",
       task.name, task.objective.max_return, seed, env.name(), training_return));
 }
 

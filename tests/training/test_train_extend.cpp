@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -202,6 +203,22 @@ TEST(RecordedRun, ASettingTheRunDidNotNameIsOff) {
   const RecordedRun r = read_recorded_run(dir.path());
   EXPECT_FALSE(r.task.search.refines());
   EXPECT_TRUE(load_task("parking-4dof").search.refines());
+  EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
+}
+
+// The same for a bounded return (invpend-v5's, since 2026-12-24).
+TEST(RecordedRun, ARunWithoutABoundedReturnResumesWithout) {
+  const Task task =
+      load_task("invpend-v5", std::vector<std::string>{"objective.max_return=none", "horizon=20"});
+  test::TempDir dir;
+  train(task, load_task_circuit(task), options(1, 2, dir.path()));
+  auto run = read_json(dir / "run.json");
+  ASSERT_FALSE(run["settings"].contains("objective.max_return"));
+  run.erase("overrides");
+  std::ofstream(dir / "run.json") << run.dump(2);
+  const RecordedRun r = read_recorded_run(dir.path());
+  EXPECT_FALSE(std::isfinite(r.task.objective.max_return));
+  EXPECT_EQ(load_task("invpend-v5").objective.max_return, 1000);
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
 }
 
