@@ -198,29 +198,40 @@ TEST(Train, ARestartStartsFromTheCircuitOrFromTheElite) {
   }
 }
 
+// Runs agent `agent` of each task side by side for 60 iterations and checks that they search
+// alike: the same theta, estimate and counts at every iteration, the same evaluations, restarts
+// and number of estimates. Returns their states at the end.
+std::pair<AgentState, AgentState> search_side_by_side(const Task& first, const Task& second,
+                                                      int agent) {
+  RandomSearchAgent a(first, load_circuit("tw"), {}, 3, agent);
+  RandomSearchAgent b(second, load_circuit("tw"), {}, 3, agent);
+  for (int i = 0; i < 60; ++i) {
+    a.iterate();
+    b.iterate();
+    const bool same = a.state().theta == b.state().theta &&
+                      a.state().objective == b.state().objective &&
+                      a.state().counts == b.state().counts;
+    EXPECT_TRUE(same) << "agent " << agent << " iteration " << i;
+    if (!same) break;
+  }
+  EXPECT_EQ(a.state().curve.size(), b.state().curve.size());
+  for (std::size_t i = 0; i < std::min(a.state().curve.size(), b.state().curve.size()); ++i)
+    EXPECT_EQ(a.state().curve[i].evaluation, b.state().curve[i].evaluation) << i;
+  EXPECT_EQ(a.state().restarts, b.state().restarts);
+  EXPECT_EQ(a.state().estimates, b.state().estimates);
+  return {a.state(), b.state()};
+}
+
 TEST(Train, EarlyRejectionChangesNothingButTheStepsRun) {
   const Task on = pendulum_task();
   const Task off = pendulum_task({"search.early_rejection=false"});
   ASSERT_TRUE(on.search.rejects_early());
   ASSERT_FALSE(off.search.rejects_early());
   for (const int agent : {0, 1}) {
-    RandomSearchAgent a(on, load_circuit("tw"), {}, 3, agent);
-    RandomSearchAgent b(off, load_circuit("tw"), {}, 3, agent);
-    for (int i = 0; i < 60; ++i) {
-      a.iterate();
-      b.iterate();
-      ASSERT_EQ(a.state().theta, b.state().theta) << "agent " << agent << " iteration " << i;
-      ASSERT_EQ(a.state().objective, b.state().objective) << i;
-      ASSERT_EQ(a.state().counts, b.state().counts) << i;
-    }
-    ASSERT_EQ(a.state().curve.size(), b.state().curve.size());
-    for (std::size_t i = 0; i < a.state().curve.size(); ++i)
-      EXPECT_EQ(a.state().curve[i].evaluation, b.state().curve[i].evaluation) << i;
-    EXPECT_EQ(a.state().restarts, b.state().restarts);
-    EXPECT_EQ(a.state().estimates, b.state().estimates);
-    EXPECT_GT(a.state().rejected_early, 0u) << "agent " << agent;
-    EXPECT_EQ(b.state().rejected_early, 0u);
-    EXPECT_LT(a.state().environment_steps, b.state().environment_steps);
+    const auto [a, b] = search_side_by_side(on, off, agent);
+    EXPECT_GT(a.rejected_early, 0u) << "agent " << agent;
+    EXPECT_EQ(b.rejected_early, 0u);
+    EXPECT_LT(a.environment_steps, b.environment_steps);
   }
 }
 
@@ -233,19 +244,11 @@ TEST(Train, ABoundedReturnChangesNothingButTheStepsRun) {
   const Task off = pendulum_task({"horizon=50"});
   std::uint64_t steps_on = 0, steps_off = 0;
   for (const int agent : {0, 1}) {
-    RandomSearchAgent a(on, load_circuit("tw"), {}, 3, agent);
-    RandomSearchAgent b(off, load_circuit("tw"), {}, 3, agent);
-    for (int i = 0; i < 60; ++i) {
-      a.iterate();
-      b.iterate();
-      ASSERT_EQ(a.state().theta, b.state().theta) << "agent " << agent << " iteration " << i;
-      ASSERT_EQ(a.state().objective, b.state().objective) << i;
-    }
-    EXPECT_EQ(a.state().restarts, b.state().restarts);
-    EXPECT_GE(a.state().rejected_early, b.state().rejected_early);
-    EXPECT_LE(a.state().environment_steps, b.state().environment_steps) << "agent " << agent;
-    steps_on += a.state().environment_steps;
-    steps_off += b.state().environment_steps;
+    const auto [a, b] = search_side_by_side(on, off, agent);
+    EXPECT_GE(a.rejected_early, b.rejected_early);
+    EXPECT_LE(a.environment_steps, b.environment_steps) << "agent " << agent;
+    steps_on += a.environment_steps;
+    steps_off += b.environment_steps;
   }
   EXPECT_LT(steps_on, steps_off);
 }
