@@ -180,18 +180,16 @@ double mean_of_worst(std::span<const double> values, int k) {
 
 namespace {
 
-bool proves_rejection(std::span<const double> known, const RejectionBound& bound) {
+// `known`: the upper bounds of the final returns known so far. Every other episode of the
+// estimate counts as max_return (infinite where the task declares none, so that then `filter`
+// known ones are needed): a mean of the worst k summed in order cannot fall when a value rises
+// (rounding is monotone), so the estimate is at most the mean of these bounds.
+bool proves_rejection(std::vector<double> known, const RejectionBound& bound) {
   if (!bound.active()) return false;
-  const auto filter = static_cast<std::size_t>(bound.filter);
-  const auto episodes = static_cast<std::size_t>(std::max(bound.episodes, 0));
-  if (known.size() >= filter || !std::isfinite(bound.max_return) || episodes < filter)
-    return known.size() >= filter && mean_of_worst(known, bound.filter) < bound.below;
-  // Every episode's return is at most its known bound or max_return, and a mean of the worst k
-  // summed in order cannot fall when a value rises (rounding is monotone), so the estimate is
-  // at most this one.
-  std::vector<double> bounds(known.begin(), known.end());
-  bounds.resize(std::max(episodes, known.size()), bound.max_return);
-  return mean_of_worst(bounds, bound.filter) < bound.below;
+  known.resize(std::max(static_cast<std::size_t>(std::max(bound.episodes, 0)), known.size()),
+               bound.max_return);
+  return known.size() >= static_cast<std::size_t>(bound.filter) &&
+         mean_of_worst(known, bound.filter) < bound.below;
 }
 
 // Keeps the step at which a running return first fell below the bound (it can only fall).

@@ -257,14 +257,13 @@ void read_objective(TableReader& o, Task& task) {
               fmt::format("objective.filter (k = {}) cannot exceed objective.rollouts (N = {})",
                           task.objective.filter, task.objective.rollouts));
   task.objective.nonpositive_rewards = o.get_or<bool>("nonpositive_rewards", false);
+  if (!o.has("max_return")) return;
   // "none" (no bound) is how a run recorded without one is resumed with --set.
-  if (o.has("max_return") && o.node_or_table("max_return").is_string()) {
-    if (const auto word = o.get<std::string>("max_return"); word != "none")
-      o.fail_on(
-          {"max_return"},
-          fmt::format("'objective.max_return' must be a number or \"none\", got \"{}\"", word));
-  } else if (o.has("max_return")) {
+  if (!o.node_or_table("max_return").is_string()) {
     task.objective.max_return = o.get_number("max_return", std::nullopt, -kMaxReturn, kMaxReturn);
+  } else if (const auto word = o.get<std::string>("max_return"); word != "none") {
+    o.fail_on({"max_return"},
+              fmt::format("'objective.max_return' must be a number or \"none\", got \"{}\"", word));
   }
 }
 
