@@ -244,7 +244,8 @@ class RandomSearchAgent {
   void after_acceptance();
   void after_stall();  // Algorithm 1's re-estimate and raised counts
   void after_evaluation(double evaluation, double evaluation_std);
-  // Whether a check of the elite is far enough above the threshold to stop on (stop_when_solved).
+  // Whether a check of the elite, and a re-check of it on other episodes, are far enough above
+  // the threshold to stop on (stop_when_solved).
   bool shows_margin(double score, double spread, int episodes);
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;

@@ -16,12 +16,12 @@ constexpr std::uint64_t kEstimateStream = 0x6f626a65ULL;    // "obje"
 constexpr std::uint64_t kEvaluationStream = 0x6576616cULL;  // "eval"
 constexpr std::uint64_t kCommonSeedStream = 0x636f6d6dULL;  // "comm"
 // Salts of evaluate(): 0 the periodic evaluations, 1 the final one (train.cpp), 2 the checks of
-// evaluations that reached the threshold, 3 the longer checks of a stop without a margin, so
-// that a check never sees the final episodes.
+// evaluations that reached the threshold, 3 the re-checks before a stop, so that a check never
+// sees the final episodes.
 constexpr std::uint64_t kPeriodicSalt = 0;
 constexpr std::uint64_t kConfirmationSalt = 2;
-constexpr std::uint64_t kLongCheckSalt = 3;
-// A stop on a check at the threshold without spread needs this many times its episodes.
+constexpr std::uint64_t kRecheckSalt = 3;
+// A stop on a check at the threshold without spread re-checks on this many times its episodes.
 constexpr int kLongCheckFactor = 9;
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
@@ -328,21 +328,25 @@ void RandomSearchAgent::after_stall() {
   }
 }
 
-// Stop on the elite only (the result), and only two standard errors above the threshold:
-// cart-pole's returns spread by about 1,500, so a check just above 3,500 was followed by a
-// final evaluation below it for 3 of 12 agents. A check exactly at the threshold without spread
-// shows no margin at all (the threshold is the largest return, as the roboschool pendulum's
-// 1000: three of its agents that stopped on 1000 +- 0 ended at 996-999.8), so it must hold on
-// kLongCheckFactor times as many other episodes too.
+// Stop on the elite only (the result), two standard errors above the threshold, and only if a
+// re-check on other episodes is too: cart-pole's returns spread by about 1,500, so a check just
+// above 3,500 was followed by a final evaluation below it for 3 of 12 agents, and the best of an
+// agent's many checks is biased upwards (one stopped on its 29th check, 2 SE above 3,500, and
+// scored 3,179 in its final evaluation). A check exactly at the threshold without spread shows no
+// margin at all (the threshold is the largest return, as the roboschool pendulum's 1000: three of
+// its agents that stopped on 1000 +- 0 ended at 996-999.8), so its re-check has kLongCheckFactor
+// times as many episodes.
 bool RandomSearchAgent::shows_margin(double score, double spread, int episodes) {
   const double threshold = task_.success.threshold;
-  if (score - 2 * spread / std::sqrt(static_cast<double>(episodes)) < threshold) return false;
-  if (spread > 0 || score > threshold) return true;
-  const int more = kLongCheckFactor * episodes;
-  double long_spread = 0;
-  const double long_score = evaluate(more, kLongCheckSalt, &long_spread);
+  const auto above = [&](double mean, double std, int n) {
+    return mean - 2 * std / std::sqrt(static_cast<double>(n)) >= threshold;
+  };
+  if (!above(score, spread, episodes)) return false;
+  const int recheck = spread > 0 || score > threshold ? episodes : kLongCheckFactor * episodes;
+  double recheck_spread = 0;
+  const double recheck_score = evaluate(recheck, kRecheckSalt, &recheck_spread);
   ++state_.confirmations;
-  return long_score - 2 * long_spread / std::sqrt(static_cast<double>(more)) >= threshold;
+  return above(recheck_score, recheck_spread, recheck);
 }
 
 void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_std) {

@@ -399,14 +399,18 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
 
 // The stopping rule itself, followed evaluation by evaluation until the agent stops: it stops at
 // the first evaluation at the threshold whose check (6 episodes, salt 2) is the best so far and
-// two standard errors above the threshold, a check exactly at the threshold without spread only
-// if a check of 54 episodes (salt 3) holds at the threshold too. Counts the checks at the
-// threshold that did not stop it, and those of them the longer check refused.
+// two standard errors above the threshold, and whose re-check (salt 3; 54 episodes where the
+// check sits exactly at the threshold without spread) is too. Counts the checks at the threshold
+// that did not stop it, and those of them the re-check refused (of as many episodes as the check,
+// or of 54).
 struct StopsRefused {
-  int checks = 0, by_longer_check = 0;
+  int checks = 0, by_recheck = 0, by_long_recheck = 0;
 };
 StopsRefused follow_the_stopping_rule(const Task& task) {
   const double threshold = task.success.threshold;
+  const auto above = [&](double mean, double spread, int n) {
+    return mean - 2 * spread / std::sqrt(static_cast<double>(n)) >= threshold;
+  };
   RandomSearchAgent agent(task, load_circuit("tw"), {}, 5, 0);
   double best = agent.state().elite_evaluation;  // iteration 0's
   StopsRefused refused;
@@ -418,11 +422,13 @@ StopsRefused follow_the_stopping_rule(const Task& task) {
     if (evaluation >= threshold) {
       double spread = 0;
       const double score = agent.evaluate(6, 2, &spread);
-      stop = score >= best && score - 2 * spread / std::sqrt(6.0) >= threshold;
-      if (stop && spread == 0 && score == threshold) {
-        double long_spread = 0;
-        stop = agent.evaluate(54, 3, &long_spread) - 2 * long_spread / std::sqrt(54.0) >= threshold;
-        refused.by_longer_check += !stop;
+      stop = score >= best && above(score, spread, 6);
+      if (stop) {
+        const int recheck = spread == 0 && score == threshold ? 54 : 6;
+        double recheck_spread = 0;
+        const double recheck_score = agent.evaluate(recheck, 3, &recheck_spread);
+        stop = above(recheck_score, recheck_spread, recheck);
+        (recheck == 6 ? refused.by_recheck : refused.by_long_recheck) += !stop;
       }
       best = std::max(best, score);
       refused.checks += !stop;
@@ -443,14 +449,24 @@ TEST(Train, AnAgentStopsOnlyOnAnEliteCheckTwoStandardErrorsAboveTheThreshold) {
   EXPECT_GT(refused.checks, 0);  // the margin mattered here
 }
 
+// The best of an agent's many checks is biased upwards: here a check of 70.5 +- 26.3 on 6
+// episodes (49.1 two standard errors below) was the best so far, and its re-check on 6 others
+// gave 33.5.
+TEST(Train, AnAgentStopsOnlyIfAReCheckOnOtherEpisodesShowsTheMarginToo) {
+  const auto refused = follow_the_stopping_rule(
+      pendulum_task({"success.threshold=45", "search.restart_patience=1000",
+                     "search.confirm_episodes=6", "search.stop_when_solved=true"}));
+  EXPECT_GT(refused.by_recheck, 0);
+}
+
 // Where the threshold is the largest return (horizon 50, the environment's return 1 per step
-// held), a check of 50 +- 0 shows no margin. Here the first such check was not borne out by the
-// longer one, the second was.
+// held), a check of 50 +- 0 shows no margin, so its re-check has 9 times as many episodes. Here
+// the first such check was not borne out by the longer one, the second was.
 TEST(Train, ACheckWithoutAMarginStopsOnlyOnALongerOneAtTheThresholdToo) {
   const auto refused = follow_the_stopping_rule(
       pendulum_task({"horizon=50", "success.threshold=50", "search.confirm_episodes=6",
                      "search.restart_patience=1000", "search.stop_when_solved=true"}));
-  EXPECT_GT(refused.by_longer_check, 0);
+  EXPECT_GT(refused.by_long_recheck, 0);
 }
 
 // search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
