@@ -102,6 +102,7 @@ struct AgentState {
   std::array<int, kScheduledKinds> counts{};  // n_kind (a circuit's)
   double noise = 0;                           // a network's perturbation std (0 for a circuit)
   int stall = 0;
+  double step_scale = 1;        // search.step_success_rate: the success rule's factor on every std
   std::uint64_t estimates = 0;  // objective estimates made (names their episode seeds)
   // Estimates of candidates stopped early by search.early_rejection: their values are not
   // known, so the running means below are over the other estimates.
@@ -242,7 +243,8 @@ class RandomSearchAgent {
   // The candidate of this iteration: the circuit schedule's perturbation, or a network's noise.
   std::vector<double> candidate();
   void after_acceptance();
-  void after_stall();  // Algorithm 1's re-estimate and raised counts
+  void after_stall();                    // Algorithm 1's re-estimate and raised counts
+  void adapt_step_scale(bool accepted);  // search.step_success_rate
   void after_evaluation(double evaluation, double evaluation_std);
   // Whether a check of the elite, and a re-check of it on other episodes, are far enough above
   // the threshold to stop on (stop_when_solved).

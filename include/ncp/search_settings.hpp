@@ -61,6 +61,15 @@ struct SearchSettings {
   double refine_objective = std::numeric_limits<double>::infinity();
   double refine_std_scale = 1;
   bool refines() const { return method == SearchMethod::restarts && refine_std_scale != 1; }
+  // restarts, circuits: a success rule (Rechenberg's, in the form of Kern et al. 2004) scales
+  // every kind's perturbation std: by exp((1 - p) / (1 - p) / 4) after an accepted candidate and
+  // by exp(-p / (1 - p) / 4) after a rejected one, p = step_success_rate, within
+  // [step_scale_min, step_scale_max], from 1 at the start of every run; so steps grow while more
+  // than a fraction p of the candidates are accepted and shrink while fewer are. 0: off.
+  double step_success_rate = 0;
+  double step_scale_min = 0.25;
+  double step_scale_max = 4;
+  bool adapts_steps() const { return method == SearchMethod::restarts && step_success_rate > 0; }
   // restarts: an agent stops as soon as an evaluation reaches the success threshold and its
   // check on confirm_episodes more episodes is two standard errors above it, with that theta
   // the elite (the result), its budget unspent; off: every agent runs its whole budget, as the

@@ -23,6 +23,9 @@ constexpr std::uint64_t kConfirmationSalt = 2;
 constexpr std::uint64_t kRecheckSalt = 3;
 // A stop on a check at the threshold without spread re-checks on this many times its episodes.
 constexpr int kLongCheckFactor = 9;
+// search.step_success_rate's damping (Kern et al. 2004: about sqrt(n + 1) for a full-dimensional
+// step; 4 for Algorithm 1's few parameters per step, the only value measured).
+constexpr double kStepDamping = 4;
 
 std::uint64_t agent_seed(std::uint64_t seed, int agent) {
   return derive_seed(seed, {0x6167656eULL, static_cast<std::uint64_t>(agent)});
@@ -131,6 +134,7 @@ void RandomSearchAgent::start_run() {
     clip(state_.theta);
   }
   state_.stall = 0;
+  state_.step_scale = 1;
   if (task_.search.uses_common_seeds()) new_seed_set();
   state_.objective = estimate(state_.theta);
   state_.run_best_evaluation = -std::numeric_limits<double>::infinity();
@@ -260,8 +264,9 @@ std::vector<double> RandomSearchAgent::candidate() {
     return candidate;
   }
   const auto& search = task_.search;
-  const double scale =
+  const double refined =
       search.refines() && state_.objective >= search.refine_objective ? search.refine_std_scale : 1;
+  const double scale = refined * state_.step_scale;
   for (int k = 0; k < kScheduledKinds; ++k) {
     const auto& schedule = search.schedule[k];
     const int count =
@@ -271,6 +276,16 @@ std::vector<double> RandomSearchAgent::candidate() {
   }
   perturb_projection(candidate, task_.search.projection_std);
   return candidate;
+}
+
+void RandomSearchAgent::adapt_step_scale(bool accepted) {
+  const auto& search = task_.search;
+  if (!search.adapts_steps() || base_.is_network()) return;
+  const double p = search.step_success_rate;
+  const double success = accepted ? 1 : 0;
+  state_.step_scale =
+      std::clamp(state_.step_scale * std::exp((success - p) / (1 - p) / kStepDamping),
+                 search.step_scale_min, search.step_scale_max);
 }
 
 // An accepted step narrows the next ones: fewer perturbed circuit parameters, or less noise.
@@ -289,6 +304,7 @@ void RandomSearchAgent::perturbation_step() {
   const auto& search = task_.search;
   std::vector<double> candidate = this->candidate();
   const double f = estimate(candidate, state_.objective);
+  adapt_step_scale(f > state_.objective);
   if (f > state_.objective) {
     state_.theta = std::move(candidate);
     state_.objective = f;

@@ -56,10 +56,12 @@ json to_json(const AgentState& s) {
       {"curve", curve}};
 }
 
-// A network's noise, only in a network run's checkpoints (those of circuits stay as they were).
-json to_json_with_noise(const AgentState& s) {
+// A network's noise and the success rule's step scale, only where they are used (the other
+// checkpoints stay as they were).
+json to_json_with_step_sizes(const AgentState& s) {
   json j = to_json(s);
   if (s.noise > 0) j["noise"] = s.noise;
+  if (s.step_scale != 1) j["step_scale"] = s.step_scale;
   return j;
 }
 
@@ -172,6 +174,16 @@ AgentState agent_from_json(const json& j, const Task& task, const Trainable& ini
       throw Error(fmt::format("noise = {} is outside [{}, {}]", s.noise,
                               task.search.network_noise_floor, task.search.network_noise_cap));
   }
+  if (j.contains("step_scale")) {
+    s.step_scale = real_field(j, "step_scale");
+    const auto& search = task.search;
+    if (!search.adapts_steps())
+      throw Error(fmt::format("step_scale = {} but the task's search.step_success_rate is off",
+                              s.step_scale));
+    if (!(s.step_scale >= search.step_scale_min && s.step_scale <= search.step_scale_max))
+      throw Error(fmt::format("step_scale = {} is outside [{}, {}]", s.step_scale,
+                              search.step_scale_min, search.step_scale_max));
+  }
   s.objective = real_field(j, "objective");
   const auto& counts = array(field(j, "counts"), "counts");
   if (counts.size() != s.counts.size())
@@ -248,7 +260,7 @@ AgentState agent_from_json(const json& j, const Task& task, const Trainable& ini
 }  // namespace
 
 std::string format_checkpoint(const AgentState& state) {
-  json checkpoint = to_json_with_noise(state);
+  json checkpoint = to_json_with_step_sizes(state);
   checkpoint["checksum"] = content_checksum(checkpoint);
   return checkpoint.dump() + "\n";
 }

@@ -25,6 +25,11 @@ void add_search(json& j, const SearchSettings& s) {
     j["search.refine_objective"] = s.refine_objective;
     j["search.refine_std_scale"] = s.refine_std_scale;
   }
+  if (s.adapts_steps()) {
+    j["search.step_success_rate"] = s.step_success_rate;
+    j["search.step_scale_min"] = s.step_scale_min;
+    j["search.step_scale_max"] = s.step_scale_max;
+  }
   j["search.early_rejection"] = s.rejects_early();
   j["search.common_seeds"] = s.uses_common_seeds();
   j["search.perturb_clamped_neurons"] = s.perturb_clamped_neurons;

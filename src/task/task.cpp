@@ -48,6 +48,13 @@ void read_refinement(TableReader& r, SearchSettings& s) {
                           r.path("refine_std_scale"), r.path("refine_objective")));
 }
 
+// search.step_success_rate in [0, 0.5] (0: off) and the scale's range around 1.
+void read_step_adaptation(TableReader& r, SearchSettings& s) {
+  s.step_success_rate = r.get_number("step_success_rate", s.step_success_rate, 0, 0.5);
+  s.step_scale_min = r.get_number("step_scale_min", s.step_scale_min, 0, 1, true);
+  s.step_scale_max = r.get_number("step_scale_max", s.step_scale_max, 1, kMaxStepScale);
+}
+
 void read_model(TableReader& r, Task& task) {
   task.solver.dt = r.get_number("dt", task.solver.dt, 0, kMaxDt, true);
   task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1, kMaxUnfolds);
@@ -114,6 +121,7 @@ void read_search(TableReader& r, Task& task) {
   s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
   s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
   read_refinement(r, s);
+  read_step_adaptation(r, s);
   s.stop_when_solved = r.get_or("stop_when_solved", s.stop_when_solved);
   if (s.stop_when_solved && s.method != SearchMethod::restarts)
     r.fail_on({"stop_when_solved", "method"},

@@ -86,6 +86,85 @@ TEST(Train, RefinementScalesEveryStepOnceTheObjectiveReachesItsLevel) {
       first_step(small_task()).second);
 }
 
+// search.step_success_rate (parking's task file: 0.05 within [0.25, 4]): the success rule's
+// factor grows after every accepted candidate and shrinks after every rejected one.
+TEST(Train, TheSuccessRuleScalesTheStepsUpAfterAnAcceptanceAndDownAfterARejection) {
+  const Task task = load_task("parking");
+  const auto& search = task.search;
+  ASSERT_TRUE(search.adapts_steps());
+  ASSERT_EQ(search.step_success_rate, 0.05);
+  RandomSearchAgent agent(task, load_task_circuit(task), {}, 3, 0);
+  int accepted = 0, rejected = 0;
+  double lowest = 1, highest = 1;
+  for (int i = 0; i < 300; ++i) {
+    const double objective = agent.state().objective, scale = agent.state().step_scale;
+    agent.iterate();  // parking re-estimates nothing and restarts after 1,500 iterations only
+    const bool accepting = agent.state().objective > objective;
+    (accepting ? accepted : rejected) += 1;
+    const double expected =
+        std::clamp(scale * std::exp(((accepting ? 1.0 : 0.0) - 0.05) / 0.95 / 4),
+                   search.step_scale_min, search.step_scale_max);
+    ASSERT_EQ(agent.state().step_scale, expected) << "iteration " << i;
+    lowest = std::min(lowest, expected);
+    highest = std::max(highest, expected);
+  }
+  EXPECT_GT(accepted, 0);
+  EXPECT_GT(rejected, 0);
+  EXPECT_LT(lowest, 1);
+  EXPECT_GT(highest, 1);
+  // Off (0) and under method "paper" it stays 1.
+  for (const auto& set : {"search.step_success_rate=0", "search.method=paper"}) {
+    const Task other = load_task("parking", std::vector<std::string>{set});
+    RandomSearchAgent plain(other, load_task_circuit(other), {}, 3, 0);
+    for (int i = 0; i < 50; ++i) plain.iterate();
+    EXPECT_EQ(plain.state().step_scale, 1) << set;
+  }
+}
+
+// The candidates of a run with the success rule are those of the run without it, every
+// perturbation's length times the rule's factor, as long as both runs accepted the same ones.
+TEST(Train, TheSuccessRuleScalesEveryPerturbationOfTheSameDraws) {
+  struct Run {
+    std::vector<std::vector<double>> thetas, candidates, scales;
+  };
+  const auto follow = [](const Task& task) {
+    Run run;
+    std::vector<double> estimated;
+    const RolloutRunner record = [&](const Evaluator& evaluator, std::span<const std::uint64_t> s,
+                                     int, const RejectionBound&) {
+      if (s.size() == 1 && estimated.empty()) estimated = evaluator.circuit().parameters();
+      return evaluator.episodes(s);
+    };
+    RandomSearchAgent agent(task, load_task_circuit(task), {}, 3, 0, record);
+    for (int i = 0; i < 40; ++i) {
+      run.thetas.push_back(agent.state().theta);
+      run.scales.push_back({agent.state().step_scale});
+      estimated.clear();
+      agent.iterate();
+      run.candidates.push_back(estimated);
+    }
+    return run;
+  };
+  const Run adapted = follow(load_task("parking"));
+  const Run plain =
+      follow(load_task("parking", std::vector<std::string>{"search.step_success_rate=0"}));
+  const auto bounds = Trainable(load_task_circuit(load_task("parking"))).parameter_bounds();
+  int compared = 0;
+  for (std::size_t i = 0; i < adapted.thetas.size() && adapted.thetas[i] == plain.thetas[i]; ++i) {
+    const double scale = adapted.scales[i][0];
+    const auto &theta = plain.thetas[i], &mine = adapted.candidates[i],
+               &theirs = plain.candidates[i];
+    for (std::size_t j = 0; j < theta.size(); ++j) {
+      const bool clipped = theirs[j] == bounds[j].lower || theirs[j] == bounds[j].upper ||
+                           mine[j] == bounds[j].lower || mine[j] == bounds[j].upper;
+      if (clipped || theirs[j] == theta[j]) continue;
+      EXPECT_NEAR(mine[j] - theta[j], scale * (theirs[j] - theta[j]), 1e-12) << i << " " << j;
+      compared += scale != 1;
+    }
+  }
+  EXPECT_GT(compared, 0);
+}
+
 // Table 2's "average return over training" is, in the original, the running mean over every
 // objective estimate of the plain mean of its N returns (search.md), not of the worst-k mean.
 TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {

@@ -65,7 +65,9 @@ int total_restarts(const TrainResult& r) {
 class TrainMethod : public testing::TestWithParam<SearchMethod> {
  protected:
   static Task task() {
-    return GetParam() == SearchMethod::paper ? small_task() : restarting_task();
+    // restarts with the step sizes' success rule too, so that its scale is checkpointed
+    return GetParam() == SearchMethod::paper ? small_task()
+                                             : restarting_task({"search.step_success_rate=0.2"});
   }
 };
 INSTANTIATE_TEST_SUITE_P(Each, TrainMethod,
@@ -109,6 +111,11 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
     if (p.iteration >= 12) later.flag = true;
   });
   EXPECT_TRUE(middle.interrupted);
+  if (GetParam() == SearchMethod::restarts) {  // the rule's scale is in the checkpoint
+    const auto checkpoint =
+        nlohmann::json::parse(std::ifstream(dir / "agent-00" / "checkpoint.json"));
+    EXPECT_TRUE(checkpoint.contains("step_scale"));
+  }
   const auto finished = run(task, 1, dir.path(), true);
   EXPECT_FALSE(finished.interrupted);
   expect_same(reference, finished);
@@ -194,6 +201,8 @@ TEST(Train, ABadCheckpointIsOneClearErrorNamingTheFile) {
   expect_refused(forged([](auto& j) { j["random"]["words"] = {0, 0, 0, 0}; }), "all zero");
   expect_refused(forged([](auto& j) { j["elite_theta"] = {1.0}; }), "elite_theta has 1 parameters");
   expect_refused(forged([](auto& j) { j["version"] = 1; }), "checkpoint version 1 was written");
+  expect_refused(forged([](auto& j) { j["step_scale"] = 2.0; }),
+                 "step_scale = 2 but the task's search.step_success_rate is off");
   expect_refused(forged([](auto& j) { j["stopped_solved"] = true; }),
                  "stopped_solved is set, but the run does not stop when solved");
   // Values of the wrong JSON type: a double 1e300 read as an int was undefined behaviour, a

@@ -178,6 +178,8 @@ TEST(Task, ParkingWithFourMotorNeuronsIsParkingWithItsOwnCircuitAndMotors) {
   EXPECT_TRUE(four.search.reevaluate);  // as every recorded parking-4dof run
   EXPECT_EQ(four.search.refine_std_scale, 0.25);
   EXPECT_EQ(parking.search.refine_std_scale, 1.0);
+  EXPECT_EQ(four.search.step_success_rate, parking.search.step_success_rate);  // inherited
+  EXPECT_TRUE(parking.search.adapts_steps());
   EXPECT_EQ(four.success.threshold, parking.success.threshold);
 }
 
@@ -277,6 +279,9 @@ TEST(Task, EveryNumberHasAFiniteRange) {
       {"search.w.symmetry_std=-1", "'search.w.symmetry_std' must be between 0 and 1000"},
       {"search.w.cap=2000000000", "'search.w.cap' must be at most 100000"},
       {"search.agents=1000000", "'search.agents' must be at most 10000"},
+      {"search.step_success_rate=0.6", "'search.step_success_rate' must be between 0 and 0.5"},
+      {"search.step_scale_min=0", "'search.step_scale_min' must be above 0, got 0"},
+      {"search.step_scale_max=0.5", "'search.step_scale_max' must be between 1 and 1000"},
       {"horizon=2000000000", "'horizon' must be at most 10000000"},
       {"objective.rollouts=100000000", "'objective.rollouts' must be at most 1000000"},
       {"success.episodes=2000000000", "'success.episodes' must be at most 1000000"},
