@@ -189,20 +189,25 @@ TEST(RecordedRun, RestoresARunThatRecordedOnlyItsSettings) {
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 3, dir.path(), true)));
 }
 
-// A setting an identity names only when it is on (parking-4dof's finer steps, since
-// 2026-12-23): a run recorded without it resumes with it off.
+// Settings an identity names only when they are on (parking-4dof's finer steps, since
+// 2026-12-23, and the step sizes' success rule, since 2026-12-24): a run recorded without them
+// resumes with them off.
 TEST(RecordedRun, ASettingTheRunDidNotNameIsOff) {
-  const std::vector<std::string> set{"search.refine_std_scale=1", "horizon=20"};
+  const std::vector<std::string> set{"search.refine_std_scale=1", "search.step_success_rate=0",
+                                     "horizon=20"};
   const Task task = load_task("parking-4dof", set);
   test::TempDir dir;
   train(task, load_task_circuit(task), options(1, 2, dir.path()));
   auto run = read_json(dir / "run.json");
   ASSERT_FALSE(run["settings"].contains("search.refine_std_scale"));
+  ASSERT_FALSE(run["settings"].contains("search.step_success_rate"));
   run.erase("overrides");  // as a run from before the overrides were recorded
   std::ofstream(dir / "run.json") << run.dump(2);
   const RecordedRun r = read_recorded_run(dir.path());
   EXPECT_FALSE(r.task.search.refines());
+  EXPECT_FALSE(r.task.search.adapts_steps());
   EXPECT_TRUE(load_task("parking-4dof").search.refines());
+  EXPECT_TRUE(load_task("parking-4dof").search.adapts_steps());
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
 }
 
