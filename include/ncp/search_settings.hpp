@@ -62,8 +62,8 @@ struct SearchSettings {
   double refine_std_scale = 1;
   bool refines() const { return method == SearchMethod::restarts && refine_std_scale != 1; }
   // restarts, circuits: a success rule (Rechenberg's, in the form of Kern et al. 2004) scales
-  // every kind's perturbation std: by exp((1 - p) / (1 - p) / 4) after an accepted candidate and
-  // by exp(-p / (1 - p) / 4) after a rejected one, p = step_success_rate, within
+  // every kind's perturbation std: by exp(1/4) after an accepted candidate and by
+  // exp(-p / (1 - p) / 4) after a rejected one, p = step_success_rate, within
   // [step_scale_min, step_scale_max], from 1 at the start of every run; so steps grow while more
   // than a fraction p of the candidates are accepted and shrink while fewer are. 0: off.
   double step_success_rate = 0;

@@ -125,7 +125,8 @@ TEST(Train, TheSuccessRuleScalesTheStepsUpAfterAnAcceptanceAndDownAfterARejectio
 // perturbation's length times the rule's factor, as long as both runs accepted the same ones.
 TEST(Train, TheSuccessRuleScalesEveryPerturbationOfTheSameDraws) {
   struct Run {
-    std::vector<std::vector<double>> thetas, candidates, scales;
+    std::vector<std::vector<double>> thetas, candidates;
+    std::vector<double> scales;
   };
   const auto follow = [](const Task& task) {
     Run run;
@@ -138,7 +139,7 @@ TEST(Train, TheSuccessRuleScalesEveryPerturbationOfTheSameDraws) {
     RandomSearchAgent agent(task, load_task_circuit(task), {}, 3, 0, record);
     for (int i = 0; i < 40; ++i) {
       run.thetas.push_back(agent.state().theta);
-      run.scales.push_back({agent.state().step_scale});
+      run.scales.push_back(agent.state().step_scale);
       estimated.clear();
       agent.iterate();
       run.candidates.push_back(estimated);
@@ -151,7 +152,7 @@ TEST(Train, TheSuccessRuleScalesEveryPerturbationOfTheSameDraws) {
   const auto bounds = Trainable(load_task_circuit(load_task("parking"))).parameter_bounds();
   int compared = 0;
   for (std::size_t i = 0; i < adapted.thetas.size() && adapted.thetas[i] == plain.thetas[i]; ++i) {
-    const double scale = adapted.scales[i][0];
+    const double scale = adapted.scales[i];
     const auto &theta = plain.thetas[i], &mine = adapted.candidates[i],
                &theirs = plain.candidates[i];
     for (std::size_t j = 0; j < theta.size(); ++j) {
