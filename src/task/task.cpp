@@ -5,7 +5,10 @@
 
 #include <toml++/toml.h>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <limits>
+#include <locale>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -430,6 +433,60 @@ TaskSource find_task(std::string_view path_or_name) {
                           fmt::join(builtin_task_names(), ", ")));
 }
 
+void collect_floats(const toml::node& node, std::set<double>& floats) {
+  if (const auto* value = node.as_floating_point()) {
+    floats.insert(value->get());
+  } else if (const auto* table = node.as_table()) {
+    for (const auto& [key, child] : *table) collect_floats(child, floats);
+  } else if (const auto* array = node.as_array()) {
+    for (const auto& child : *array) collect_floats(child, floats);
+  }
+}
+
+// As toml++ prints a finite float (Debian's build: 17 significant digits, ".0" added to an
+// integral one), and the fewest digits that read back as the same double.
+std::string float_as_printed(double x) {
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out.precision(std::numeric_limits<double>::max_digits10);
+  out << x;
+  return out.str();
+}
+std::string with_decimal_point(std::string text) {
+  if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+  return text;
+}
+
+// Every float of `root` in `text` with the fewest digits that read back as it (0.3, not toml++'s
+// 0.29999999999999999), so that a resolved task reads as a template. Whole number tokens only;
+// a string holding the very same 17-digit token would be shortened too.
+std::string with_shortest_floats(std::string text, const toml::table& root) {
+  std::set<double> floats;
+  collect_floats(root, floats);
+  const auto is_number_char = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' ||
+           c == '-' || c == '+';
+  };
+  for (const double x : floats) {
+    if (!std::isfinite(x)) continue;
+    const auto printed = with_decimal_point(float_as_printed(x));
+    const auto shortest = with_decimal_point(fmt::format("{}", x));
+    if (printed == shortest) continue;
+    for (auto at = text.find(printed); at != std::string::npos; at = text.find(printed, at)) {
+      const auto end = at + printed.size();
+      const bool whole = (at == 0 || !is_number_char(text[at - 1])) &&
+                         (end == text.size() || !is_number_char(text[end]));
+      if (!whole) {
+        at = end;
+        continue;
+      }
+      text.replace(at, printed.size(), shortest);
+      at += shortest.size();
+    }
+  }
+  return text;
+}
+
 }  // namespace
 
 Task parse_task(std::string_view text, std::string_view source,
@@ -456,7 +513,7 @@ std::string resolved_task_text(std::string_view path_or_name) {
   text << "# " << path_or_name
        << " with its base tasks merged in (ncp tasks --show ... --resolved; comments dropped)\n"
        << root << "\n";
-  return text.str();
+  return with_shortest_floats(text.str(), root);
 }
 
 std::vector<std::string> builtin_task_names() {

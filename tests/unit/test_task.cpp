@@ -14,6 +14,7 @@
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace ncp {
 namespace {
@@ -225,6 +226,11 @@ TEST(Task, AResolvedTaskReadsBackAsTheSameTask) {
             detail::resolved_task(load_task(child)));
   EXPECT_THAT(error_of([] { resolved_task_text("nope"); }),
               HasSubstr("nope: no such task file or built-in task"));
+  // Floats with the fewest digits that read back as them, not toml++'s 17.
+  const auto mountain_car = resolved_task_text("mountaincar-gym");
+  EXPECT_THAT(mountain_car, HasSubstr("std_high = 0.3\n"));
+  EXPECT_THAT(mountain_car, Not(HasSubstr("0.29999999999999999")));
+  EXPECT_THAT(resolved_task_text("parking"), HasSubstr("step_success_rate = 0.05\n"));
 }
 
 TEST(Task, ABadBaseIsOneErrorNamingTheFileAndLine) {
