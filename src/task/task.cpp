@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <locale>
+#include <map>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -458,33 +459,31 @@ std::string with_decimal_point(std::string text) {
 }
 
 // Every float of `root` in `text` with the fewest digits that read back as it (0.3, not toml++'s
-// 0.29999999999999999), so that a resolved task reads as a template. Whole number tokens only;
-// a string holding the very same 17-digit token would be shortened too.
-std::string with_shortest_floats(std::string text, const toml::table& root) {
+// 0.29999999999999999), so that a resolved task reads as a template: each whole number token
+// that is toml++'s text of one of them is replaced (a string holding the very same 17-digit
+// token would be too).
+std::string with_shortest_floats(const std::string& text, const toml::table& root) {
   std::set<double> floats;
   collect_floats(root, floats);
-  const auto is_number_char = [](char c) {
+  std::map<std::string, std::string> shortest;  // toml++'s text -> the shortest
+  for (const double x : floats)
+    if (std::isfinite(x))
+      shortest.emplace(with_decimal_point(float_as_printed(x)),
+                       with_decimal_point(fmt::format("{}", x)));
+  const auto in_number = [](char c) {
     return std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == 'e' || c == 'E' ||
            c == '-' || c == '+';
   };
-  for (const double x : floats) {
-    if (!std::isfinite(x)) continue;
-    const auto printed = with_decimal_point(float_as_printed(x));
-    const auto shortest = with_decimal_point(fmt::format("{}", x));
-    if (printed == shortest) continue;
-    for (auto at = text.find(printed); at != std::string::npos; at = text.find(printed, at)) {
-      const auto end = at + printed.size();
-      const bool whole = (at == 0 || !is_number_char(text[at - 1])) &&
-                         (end == text.size() || !is_number_char(text[end]));
-      if (!whole) {
-        at = end;
-        continue;
-      }
-      text.replace(at, printed.size(), shortest);
-      at += shortest.size();
-    }
+  std::string out;
+  for (std::size_t i = 0, end = 0; i < text.size(); i = end) {
+    end = i + 1;
+    if (in_number(text[i]))
+      while (end < text.size() && in_number(text[end])) ++end;
+    const auto token = text.substr(i, end - i);
+    const auto found = shortest.find(token);
+    out += found == shortest.end() ? token : found->second;
   }
-  return text;
+  return out;
 }
 
 }  // namespace
