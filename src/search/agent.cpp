@@ -399,7 +399,7 @@ void RandomSearchAgent::after_evaluation(double evaluation, double evaluation_st
     state_.window_evaluation = state_.run_best_evaluation;
     return;
   }
-  if (state_.iteration - state_.window_iteration < search.restart_patience) return;
+  if (state_.iteration - state_.window_iteration < search.patience_after(state_.restarts)) return;
   // A run started now could not show progress before the budget ends: keep crawling instead.
   const bool time_for_a_run = search.iterations - state_.iteration >= search.restart_patience;
   const double gain = state_.run_best_evaluation - state_.window_evaluation;

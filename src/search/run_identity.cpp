@@ -21,6 +21,8 @@ void add_search(json& j, const SearchSettings& s) {
   // they were.
   if (s.restart_from_elite) j["search.restart_from_elite"] = true;
   if (s.stop_when_solved) j["search.stop_when_solved"] = true;
+  if (s.restart_patience_growth != 1)
+    j["search.restart_patience_growth"] = s.restart_patience_growth;
   if (s.refines()) {
     j["search.refine_objective"] = s.refine_objective;
     j["search.refine_std_scale"] = s.refine_std_scale;

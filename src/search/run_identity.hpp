@@ -20,6 +20,7 @@ nlohmann::json resolved_task(const Task& task);
 inline constexpr std::pair<const char*, const char*> kNamedOnlyWhenOn[] = {
     {"search.restart_from_elite", "search.restart_from_elite=false"},
     {"search.refine_std_scale", "search.refine_std_scale=1"},
+    {"search.restart_patience_growth", "search.restart_patience_growth=1"},
     {"search.step_success_rate", "search.step_success_rate=0"},
     {"search.stop_when_solved", "search.stop_when_solved=false"},
     {"objective.max_return", "objective.max_return=none"}};

@@ -36,6 +36,7 @@ constexpr double kMaxShapingScale = 1e6;       // |shaping.scale|
 constexpr double kMaxReturn = 1e12;            // |success.threshold|, trap mean and tolerance
 constexpr double kMaxSearchStd = 1e3;          // perturbation and symmetry-breaking stds
 constexpr double kMaxStepScale = 1e3;          // search.step_scale_max
+constexpr double kMaxPatienceGrowth = 1e3;     // search.restart_patience_growth
 constexpr int kMaxHorizon = 10'000'000;        // environment steps per episode
 constexpr int kMaxIndex = 1'000'000;           // observation and action indices
 constexpr int kMaxEpisodes = 1'000'000;        // rollouts, eval_episodes, success.episodes

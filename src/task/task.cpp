@@ -123,6 +123,8 @@ void read_search(TableReader& r, Task& task) {
     s.confirm_episodes = r.get_at_least("confirm_episodes", std::nullopt, 0, kMaxEpisodes);
   s.restart_patience = r.get_at_least("restart_patience", s.restart_patience, 1);
   s.restart_min_gain = r.get_number("restart_min_gain", s.restart_min_gain, 0, 1);
+  s.restart_patience_growth =
+      r.get_number("restart_patience_growth", s.restart_patience_growth, 1, kMaxPatienceGrowth);
   s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
   read_refinement(r, s);
   read_step_adaptation(r, s);
@@ -576,6 +578,11 @@ std::string_view to_string(SearchMethod method) {
       return "restarts";
   }
   return "?";
+}
+
+int SearchSettings::patience_after(int restarts) const {
+  const double window = restart_patience * std::pow(restart_patience_growth, restarts);
+  return static_cast<int>(std::lround(std::min(window, 1e9)));
 }
 
 std::optional<SearchMethod> search_method_from_string(std::string_view name) {

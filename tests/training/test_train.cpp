@@ -443,6 +443,21 @@ TEST(Train, EvaluationsAtTheThresholdAreCheckedAndTheBestCheckIsTheResult) {
   EXPECT_EQ(agent.state().elite_theta, expected);
 }
 
+// The iterations at which agent 0 of a run in `dir` restarted (curve.csv).
+std::vector<int> restart_iterations(const std::filesystem::path& dir) {
+  std::ifstream curve(dir / "agent-00" / "curve.csv");
+  std::string line;
+  std::getline(curve, line);
+  std::vector<int> restarted_at;
+  int previous = 0;
+  while (std::getline(curve, line)) {
+    const int count = std::stoi(line.substr(line.rfind(',') + 1));
+    if (count > previous) restarted_at.push_back(std::stoi(line.substr(0, line.find(','))));
+    previous = count;
+  }
+  return restarted_at;
+}
+
 // A restart with less than restart_patience iterations of the budget left could not show
 // progress before the end; the run keeps crawling instead (the last evaluations of parking
 // used to restart runs whose result was then never looked at again).
@@ -454,17 +469,19 @@ TEST(Train, NoRestartWithoutTimeForANewRunToShowProgress) {
   test::TempDir dir;
   const auto result = train(task, load_circuit("tw"), one_agent(kIterations, dir.path()));
   EXPECT_EQ(result.agents[0].restarts, 4);
-  std::ifstream curve(dir / "agent-00" / "curve.csv");
-  std::string line;
-  std::getline(curve, line);
-  std::vector<int> restarted_at;
-  int previous = 0;
-  while (std::getline(curve, line)) {
-    const int count = std::stoi(line.substr(line.rfind(',') + 1));
-    if (count > previous) restarted_at.push_back(std::stoi(line.substr(0, line.find(','))));
-    previous = count;
-  }
-  EXPECT_EQ(restarted_at, (std::vector<int>{10, 25, 40, 55}));
+  EXPECT_EQ(restart_iterations(dir.path()), (std::vector<int>{10, 25, 40, 55}));
+}
+
+// With a growth of 2 the windows are 10, 20, 40 and 80 iterations; each opens at the new run's
+// first evaluation, 5 iterations after its restart.
+TEST(Train, EachRestartLengthensTheNextWindowByTheGrowth) {
+  const Task task =
+      restarting_task({"search.restart_patience=10", "search.restart_patience_growth=2"});
+  test::TempDir dir;
+  const auto result = train(task, load_circuit("tw"), one_agent(120, dir.path()));
+  EXPECT_EQ(result.agents[0].restarts, 3);
+  EXPECT_EQ(restart_iterations(dir.path()), (std::vector<int>{10, 35, 80}));
+  EXPECT_EQ(task.search.patience_after(3), 80);
 }
 
 TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {

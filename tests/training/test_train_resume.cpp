@@ -65,9 +65,12 @@ int total_restarts(const TrainResult& r) {
 class TrainMethod : public testing::TestWithParam<SearchMethod> {
  protected:
   static Task task() {
-    // restarts with the step sizes' success rule too, so that its scale is checkpointed
-    return GetParam() == SearchMethod::paper ? small_task()
-                                             : restarting_task({"search.step_success_rate=0.2"});
+    // restarts with the step sizes' success rule too, so that its scale is checkpointed, and
+    // growing windows (derived from the restarts counted)
+    return GetParam() == SearchMethod::paper
+               ? small_task()
+               : restarting_task(
+                     {"search.step_success_rate=0.2", "search.restart_patience_growth=1.5"});
   }
 };
 INSTANTIATE_TEST_SUITE_P(Each, TrainMethod,

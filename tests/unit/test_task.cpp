@@ -288,6 +288,8 @@ TEST(Task, EveryNumberHasAFiniteRange) {
       {"search.step_success_rate=0.6", "'search.step_success_rate' must be between 0 and 0.5"},
       {"search.step_scale_min=0", "'search.step_scale_min' must be above 0, got 0"},
       {"search.step_scale_max=0.5", "'search.step_scale_max' must be between 1 and 1000"},
+      {"search.restart_patience_growth=0.5",
+       "'search.restart_patience_growth' must be between 1 and 1000"},
       {"horizon=2000000000", "'horizon' must be at most 10000000"},
       {"objective.rollouts=100000000", "'objective.rollouts' must be at most 1000000"},
       {"success.episodes=2000000000", "'success.episodes' must be at most 1000000"},
