@@ -75,6 +75,12 @@ struct SearchSettings {
   double step_scale_min = 0.25;
   double step_scale_max = 4;
   bool adapts_steps() const { return method == SearchMethod::restarts && step_success_rate > 0; }
+  // restarts: N and k of the search's objective estimates instead of the task's
+  // objective.rollouts and filter, which `paper` and every evaluation keep (Task::
+  // search_objective). 0 and 0: the objective's.
+  int estimate_rollouts = 0;
+  int estimate_filter = 0;
+  bool sizes_estimates() const { return method == SearchMethod::restarts && estimate_rollouts > 0; }
   // restarts: an agent stops as soon as an evaluation reaches the success threshold and its
   // check on confirm_episodes more episodes is two standard errors above it, with that theta
   // the elite (the result), its budget unspent; off: every agent runs its whole budget, as the

@@ -102,6 +102,10 @@ struct Task {
   SuccessSpec success;
   std::string source;                  // where it was read from, for messages
   std::vector<std::string> overrides;  // the "key=value" assignments applied to it, in order
+
+  // What the search estimates: the objective, with N and k of search.estimate_rollouts and
+  // estimate_filter where the method uses them.
+  ObjectiveSpec search_objective() const;
 };
 
 // A task file path or a built-in task name. `overrides` are "dotted.key=value" strings

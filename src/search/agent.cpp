@@ -180,7 +180,7 @@ double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<
   const auto seeds = estimate_seeds();
   // Under a tie-accepting method a candidate equal to the incumbent is taken, so only a
   // bound strictly below the incumbent rejects.
-  const ObjectiveSpec& o = task_.objective;
+  const ObjectiveSpec o = task_.search_objective();
   const RejectionBound bound =
       incumbent && task_.search.rejects_early()
           ? RejectionBound{o.filter, *incumbent, o.nonpositive_rewards, o.max_return, o.rollouts}
@@ -193,7 +193,7 @@ double RandomSearchAgent::estimate(std::span<const double> theta, std::optional<
     return -std::numeric_limits<double>::infinity();
   }
   const auto returns = training_returns(results);
-  const double f = mean_of_worst(returns, task_.objective.filter);
+  const double f = mean_of_worst(returns, o.filter);
   state_.estimate_sum += f;
   state_.return_sum += summarize(returns).mean;
   return f;
@@ -204,7 +204,7 @@ std::vector<std::uint64_t> RandomSearchAgent::estimate_seeds() {
   const auto seed = task_.search.uses_common_seeds()
                         ? derive_seed(seed_, {kCommonSeedStream, state_.seed_set})
                         : derive_seed(seed_, {kEstimateStream, estimate});
-  return episode_seeds(seed, task_.objective.rollouts);
+  return episode_seeds(seed, task_.search_objective().rollouts);
 }
 
 void RandomSearchAgent::new_seed_set() {

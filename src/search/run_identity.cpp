@@ -21,6 +21,10 @@ void add_search(json& j, const SearchSettings& s) {
   // they were.
   if (s.restart_from_elite) j["search.restart_from_elite"] = true;
   if (s.stop_when_solved) j["search.stop_when_solved"] = true;
+  if (s.sizes_estimates()) {
+    j["search.estimate_rollouts"] = s.estimate_rollouts;
+    j["search.estimate_filter"] = s.estimate_filter;
+  }
   if (s.restart_patience_growth != 1)
     j["search.restart_patience_growth"] = s.restart_patience_growth;
   if (s.refines()) {

@@ -24,7 +24,7 @@ bool shares_batches(const Task& task, const Trainable& initial, const TrainOptio
       // Measured (docs/performance.md): parking (one rollout per estimate) 1.5x faster on 2
       // threads; with 20 rollouts, which fill 62 % of their blocks already, 1.2x on the Gym
       // mountain car (which says so) and 0.86-0.99x where MuJoCo or Box2D dominates.
-      return possible && task.search.lane_sharing.value_or(2 * task.objective.rollouts <=
+      return possible && task.search.lane_sharing.value_or(2 * task.search_objective().rollouts <=
                                                            block_lanes(isa, Precision::float32));
   }
   return false;

@@ -379,7 +379,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   if (const int threads = available_threads();
       detail::shares_batches(task, initial, o, agents, threads, best_isa()))
     shared = std::make_unique<detail::SharedBatches>(agents, threads, best_isa(),
-                                                     task.objective.rollouts);
+                                                     task.search_objective().rollouts);
   // Agents whose lanes share batches share their environments too: a lane then keeps its
   // environment from one agent's episode to another's.
   const auto environments = shared ? std::make_shared<EnvironmentPool>(env) : nullptr;

@@ -59,6 +59,20 @@ void read_step_adaptation(TableReader& r, SearchSettings& s) {
   s.step_scale_max = r.get_number("step_scale_max", s.step_scale_max, 1, kMaxStepScale);
 }
 
+// search.estimate_rollouts and estimate_filter: both or neither, k at most N.
+void read_estimate_sizes(TableReader& r, SearchSettings& s) {
+  s.estimate_rollouts = r.get_at_least("estimate_rollouts", s.estimate_rollouts, 0, kMaxEpisodes);
+  s.estimate_filter = r.get_at_least("estimate_filter", s.estimate_filter, 0, kMaxEpisodes);
+  if ((s.estimate_rollouts > 0) != (s.estimate_filter > 0))
+    r.fail_on({"estimate_rollouts", "estimate_filter"},
+              fmt::format("'{}' and '{}' go together (0 and 0: the objective's N and k)",
+                          r.path("estimate_rollouts"), r.path("estimate_filter")));
+  if (s.estimate_filter > s.estimate_rollouts)
+    r.fail_on({"estimate_filter", "estimate_rollouts"},
+              fmt::format("'{}' (k = {}) cannot exceed '{}' (N = {})", r.path("estimate_filter"),
+                          s.estimate_filter, r.path("estimate_rollouts"), s.estimate_rollouts));
+}
+
 void read_model(TableReader& r, Task& task) {
   task.solver.dt = r.get_number("dt", task.solver.dt, 0, kMaxDt, true);
   task.solver.unfolds = r.get_at_least("unfolds", task.solver.unfolds, 1, kMaxUnfolds);
@@ -128,6 +142,7 @@ void read_search(TableReader& r, Task& task) {
   s.restart_from_elite = r.get_or("restart_from_elite", s.restart_from_elite);
   read_refinement(r, s);
   read_step_adaptation(r, s);
+  read_estimate_sizes(r, s);
   s.stop_when_solved = r.get_or("stop_when_solved", s.stop_when_solved);
   if (s.stop_when_solved && s.method != SearchMethod::restarts)
     r.fail_on({"stop_when_solved", "method"},
@@ -578,6 +593,15 @@ std::string_view to_string(SearchMethod method) {
       return "restarts";
   }
   return "?";
+}
+
+ObjectiveSpec Task::search_objective() const {
+  ObjectiveSpec o = objective;
+  if (search.sizes_estimates()) {
+    o.rollouts = search.estimate_rollouts;
+    o.filter = search.estimate_filter;
+  }
+  return o;
 }
 
 int SearchSettings::patience_after(int restarts) const {

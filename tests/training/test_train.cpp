@@ -202,6 +202,39 @@ TEST(Train, TheTable2AverageIsTheRunningMeanOfThePlainMeans) {
             result.agents[0].average_over_training);
 }
 
+// search.estimate_rollouts and estimate_filter size the estimates of "restarts" (N = 3, the
+// worst k = 1), while evaluations and method "paper" keep the objective's (N = 6, k = 3).
+TEST(Train, TheRestartsMethodSizesItsEstimatesAsTheTaskSays) {
+  for (const auto method : {SearchMethod::restarts, SearchMethod::paper}) {
+    const Task task =
+        small_task({"search.early_rejection=false", "search.estimate_rollouts=3",
+                    "search.estimate_filter=1", "search.method=" + std::string(to_string(method))});
+    const bool sized = method == SearchMethod::restarts;
+    EXPECT_EQ(task.search_objective().rollouts, sized ? 3 : 6);
+    std::vector<std::size_t> sizes;
+    double worst = 0;
+    TrainOptions o = one_agent(12, {}, 3);
+    o.runner = [&](const Evaluator& evaluator, std::span<const std::uint64_t> seeds, int,
+                   const RejectionBound&) {
+      auto results = evaluator.episodes(seeds);
+      sizes.push_back(seeds.size());
+      if (seeds.size() == (sized ? 3u : 6u)) {
+        auto returns = training_returns(results);
+        std::sort(returns.begin(), returns.end());
+        worst += sized ? returns[0] : (returns[0] + returns[1] + returns[2]) / 3;
+      }
+      return results;
+    };
+    const auto result = train(task, load_circuit("tw"), o);
+    const auto count = [&](std::size_t n) { return std::count(sizes.begin(), sizes.end(), n); };
+    EXPECT_GE(count(sized ? 3 : 6), 13) << to_string(method);  // the start and every iteration
+    EXPECT_EQ(count(sized ? 6 : 3), 0) << to_string(method);
+    EXPECT_GE(count(4), 2) << to_string(method);  // the evaluations: search.eval_episodes
+    EXPECT_NEAR(result.agents[0].average_objective_over_training,
+                worst / static_cast<double>(count(sized ? 3 : 6)), 1e-12);
+  }
+}
+
 TEST(Train, RestartsHappenAndAreLoggedInTheCurve) {
   const Task task = restarting_task();
   test::TempDir dir;

@@ -290,6 +290,9 @@ TEST(Task, EveryNumberHasAFiniteRange) {
       {"search.step_scale_max=0.5", "'search.step_scale_max' must be between 1 and 1000"},
       {"search.restart_patience_growth=0.5",
        "'search.restart_patience_growth' must be between 1 and 1000"},
+      {"search.estimate_rollouts=4",
+       "'search.estimate_rollouts' and 'search.estimate_filter' go together"},
+      {"search.estimate_filter=2000000", "'search.estimate_filter' must be at most 1000000"},
       {"horizon=2000000000", "'horizon' must be at most 10000000"},
       {"objective.rollouts=100000000", "'objective.rollouts' must be at most 1000000"},
       {"success.episodes=2000000000", "'success.episodes' must be at most 1000000"},
@@ -300,6 +303,13 @@ TEST(Task, EveryNumberHasAFiniteRange) {
     const auto message = error_of([&] { load_task("invpend-roboschool", set); });
     EXPECT_THAT(message, HasSubstr(c.expected)) << c.set << ": " << message;
   }
+}
+
+TEST(Task, TheSearchsEstimatesHaveAtMostAsManyWorstEpisodesAsEpisodes) {
+  const std::vector<std::string> set{"search.estimate_rollouts=2", "search.estimate_filter=3"};
+  EXPECT_THAT(error_of([&] { load_task("invpend-roboschool", set); }),
+              HasSubstr("'search.estimate_filter' (k = 3) cannot exceed "
+                        "'search.estimate_rollouts' (N = 2)"));
 }
 
 // An error in a value given with --set names the option: the task file does not hold it (it
