@@ -227,6 +227,25 @@ TEST(RecordedRun, ARunWithoutABoundedReturnResumesWithout) {
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
 }
 
+// And for the search's own estimate sizes (invpend-v5's, since the twenty-fourth session): a
+// run recorded without them resumes on the objective's N and k.
+TEST(RecordedRun, ARunWithoutEstimateSizesResumesOnTheObjectives) {
+  const std::vector<std::string> set{"search.estimate_rollouts=0", "search.estimate_filter=0",
+                                     "horizon=20"};
+  const Task task = load_task("invpend-v5", set);
+  test::TempDir dir;
+  train(task, load_task_circuit(task), options(1, 2, dir.path()));
+  auto run = read_json(dir / "run.json");
+  ASSERT_FALSE(run["settings"].contains("search.estimate_rollouts"));
+  run.erase("overrides");
+  std::ofstream(dir / "run.json") << run.dump(2);
+  const RecordedRun r = read_recorded_run(dir.path());
+  EXPECT_EQ(r.task.search_objective().rollouts, 20);
+  EXPECT_EQ(load_task("invpend-v5").search_objective().rollouts, 10);
+  EXPECT_EQ(load_task("invpend-v5").objective.rollouts, 20);
+  EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
+}
+
 TEST(RecordedRun, NamesTheFileWhenTheRunCannotBeRead) {
   test::TempDir dir;
   EXPECT_THAT(test::error_of([&] { read_recorded_run(dir.path()); }),
