@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -189,21 +190,27 @@ TEST(RecordedRun, RestoresARunThatRecordedOnlyItsSettings) {
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 3, dir.path(), true)));
 }
 
+// A run of `task_name` with `set`, whose identity does not name `keys`, read back as a run from
+// before the overrides were recorded; `dir` keeps it for a resume.
+RecordedRun recorded_without(const char* task_name, const std::vector<std::string>& set,
+                             std::initializer_list<const char*> keys, const fs::path& dir) {
+  const Task task = load_task(task_name, set);
+  train(task, load_task_circuit(task), options(1, 2, dir));
+  auto run = read_json(dir / "run.json");
+  for (const char* key : keys) EXPECT_FALSE(run["settings"].contains(key)) << key;
+  run.erase("overrides");
+  std::ofstream(dir / "run.json") << run.dump(2);
+  return read_recorded_run(dir);
+}
+
 // Settings an identity names only when they are on (parking-4dof's finer steps, since
 // 2026-12-23, and the step sizes' success rule, since 2026-12-24): a run recorded without them
 // resumes with them off.
 TEST(RecordedRun, ASettingTheRunDidNotNameIsOff) {
-  const std::vector<std::string> set{"search.refine_std_scale=1", "search.step_success_rate=0",
-                                     "horizon=20"};
-  const Task task = load_task("parking-4dof", set);
   test::TempDir dir;
-  train(task, load_task_circuit(task), options(1, 2, dir.path()));
-  auto run = read_json(dir / "run.json");
-  ASSERT_FALSE(run["settings"].contains("search.refine_std_scale"));
-  ASSERT_FALSE(run["settings"].contains("search.step_success_rate"));
-  run.erase("overrides");  // as a run from before the overrides were recorded
-  std::ofstream(dir / "run.json") << run.dump(2);
-  const RecordedRun r = read_recorded_run(dir.path());
+  const RecordedRun r = recorded_without(
+      "parking-4dof", {"search.refine_std_scale=1", "search.step_success_rate=0", "horizon=20"},
+      {"search.refine_std_scale", "search.step_success_rate"}, dir.path());
   EXPECT_FALSE(r.task.search.refines());
   EXPECT_FALSE(r.task.search.adapts_steps());
   EXPECT_TRUE(load_task("parking-4dof").search.refines());
@@ -213,15 +220,9 @@ TEST(RecordedRun, ASettingTheRunDidNotNameIsOff) {
 
 // The same for a bounded return (invpend-v5's, since 2026-12-24).
 TEST(RecordedRun, ARunWithoutABoundedReturnResumesWithout) {
-  const Task task =
-      load_task("invpend-v5", std::vector<std::string>{"objective.max_return=none", "horizon=20"});
   test::TempDir dir;
-  train(task, load_task_circuit(task), options(1, 2, dir.path()));
-  auto run = read_json(dir / "run.json");
-  ASSERT_FALSE(run["settings"].contains("objective.max_return"));
-  run.erase("overrides");
-  std::ofstream(dir / "run.json") << run.dump(2);
-  const RecordedRun r = read_recorded_run(dir.path());
+  const RecordedRun r = recorded_without("invpend-v5", {"objective.max_return=none", "horizon=20"},
+                                         {"objective.max_return"}, dir.path());
   EXPECT_FALSE(std::isfinite(r.task.objective.max_return));
   EXPECT_EQ(load_task("invpend-v5").objective.max_return, 1000);
   EXPECT_NO_THROW(train(r.task, r.initial, options(1, 2, dir.path(), true)));
@@ -230,16 +231,10 @@ TEST(RecordedRun, ARunWithoutABoundedReturnResumesWithout) {
 // And for the search's own estimate sizes (invpend-v5's, since the twenty-fourth session): a
 // run recorded without them resumes on the objective's N and k.
 TEST(RecordedRun, ARunWithoutEstimateSizesResumesOnTheObjectives) {
-  const std::vector<std::string> set{"search.estimate_rollouts=0", "search.estimate_filter=0",
-                                     "horizon=20"};
-  const Task task = load_task("invpend-v5", set);
   test::TempDir dir;
-  train(task, load_task_circuit(task), options(1, 2, dir.path()));
-  auto run = read_json(dir / "run.json");
-  ASSERT_FALSE(run["settings"].contains("search.estimate_rollouts"));
-  run.erase("overrides");
-  std::ofstream(dir / "run.json") << run.dump(2);
-  const RecordedRun r = read_recorded_run(dir.path());
+  const RecordedRun r = recorded_without(
+      "invpend-v5", {"search.estimate_rollouts=0", "search.estimate_filter=0", "horizon=20"},
+      {"search.estimate_rollouts", "search.estimate_filter"}, dir.path());
   EXPECT_EQ(r.task.search_objective().rollouts, 20);
   EXPECT_EQ(load_task("invpend-v5").search_objective().rollouts, 10);
   EXPECT_EQ(load_task("invpend-v5").objective.rollouts, 20);
