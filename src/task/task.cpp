@@ -494,8 +494,11 @@ std::string with_shortest_floats(const std::string& text, const toml::table& roo
   std::string out;
   for (std::size_t i = 0, end = 0; i < text.size(); i = end) {
     end = i + 1;
-    if (in_number(text[i]))
-      while (end < text.size() && in_number(text[end])) ++end;
+    if (!in_number(text[i])) {
+      out += text[i];
+      continue;
+    }
+    while (end < text.size() && in_number(text[end])) ++end;
     const auto token = text.substr(i, end - i);
     const auto found = shortest.find(token);
     out += found == shortest.end() ? token : found->second;
