@@ -52,8 +52,9 @@ struct SearchSettings {
   int restart_patience = 2500;
   double restart_min_gain = 0.1;
   // restarts: each restart of an agent makes the next run's window this many times as long
-  // (restart_patience x growth^restarts iterations, Luby-style: a run that needs long to climb
-  // gets the time once the short runs have failed). 1: every window is restart_patience.
+  // (restart_patience x growth^restarts iterations, a geometric schedule as IPOP's: a run that
+  // needs long to climb gets the time once the short runs have failed). 1: every window is
+  // restart_patience.
   double restart_patience_growth = 1;
   int patience_after(int restarts) const;
   // restarts: a new run starts from the agent's best evaluated parameters so far (its result
