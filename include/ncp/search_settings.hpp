@@ -56,6 +56,9 @@ struct SearchSettings {
   // needs long to climb gets the time once the short runs have failed). 1: every window is
   // restart_patience.
   double restart_patience_growth = 1;
+  bool grows_patience() const {
+    return method == SearchMethod::restarts && restart_patience_growth != 1;
+  }
   int patience_after(int restarts) const;
   // restarts: a new run starts from the agent's best evaluated parameters so far (its result
   // until then) with the symmetry breaking added on top as a kick, instead of from the task's

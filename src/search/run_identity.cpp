@@ -25,8 +25,7 @@ void add_search(json& j, const SearchSettings& s) {
     j["search.estimate_rollouts"] = s.estimate_rollouts;
     j["search.estimate_filter"] = s.estimate_filter;
   }
-  if (s.restart_patience_growth != 1)
-    j["search.restart_patience_growth"] = s.restart_patience_growth;
+  if (s.grows_patience()) j["search.restart_patience_growth"] = s.restart_patience_growth;
   if (s.refines()) {
     j["search.refine_objective"] = s.refine_objective;
     j["search.refine_std_scale"] = s.refine_std_scale;
