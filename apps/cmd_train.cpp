@@ -373,8 +373,8 @@ void add_train_command(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"restarts", "paper"}));
   command->add_flag("--stop-when-solved", options->stop_when_solved,
                     "Stop each agent as soon as it is solved (an evaluation at the success "
-                    "threshold, confirmed on more episodes) instead of running its whole budget "
-                    "(search.stop_when_solved; method restarts)");
+                    "threshold, confirmed on more episodes and by its final evaluation) instead of "
+                    "running its whole budget (search.stop_when_solved; method restarts)");
   command->add_option("--policy", options->policy,
                       "What to train: circuit (the default: the task's circuit, or --circuit's), "
                       "or a baseline network: mlp:H[,H...] (tanh hidden layers, linear output), "

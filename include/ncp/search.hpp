@@ -226,6 +226,9 @@ class RandomSearchAgent {
   // The mean return of the current theta (result(): of the agent's answer) over `episodes`.
   double evaluate(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
   double evaluate_result(int episodes, std::uint64_t salt, double* std_out = nullptr) const;
+  // The salt of the final evaluation: the success criterion's episodes of the agent's answer
+  // after its last iteration (train()'s summary; a stop must pass it too).
+  static constexpr std::uint64_t kFinalSalt = 1;
   // The seed whose episode_seeds() evaluate(.., salt) uses now: `ncp run --seed` with it
   // repeats that evaluation exactly.
   std::uint64_t evaluation_seed(std::uint64_t salt) const;
@@ -249,6 +252,8 @@ class RandomSearchAgent {
   // Whether a check of the elite, and a re-check of it on other episodes, are far enough above
   // the threshold to stop on (stop_when_solved).
   bool shows_margin(double score, double spread, int episodes);
+  // Whether the final evaluation a stop now would get meets the success criterion.
+  bool final_evaluation_passes();
   std::vector<EpisodeResult> run(const Evaluator& evaluator, std::span<const std::uint64_t> seeds,
                                  const RejectionBound& bound = {}) const;
   void perturb(std::vector<double>& theta, int kind, int count, double std);

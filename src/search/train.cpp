@@ -329,8 +329,9 @@ void record_training(const RandomSearchAgent& agent, int iterations, AgentResult
 
 // The success criterion's fresh episodes of a finished agent, and the trap it fell in.
 void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentResult& r) {
-  r.final_mean = agent.evaluate_result(task.success.episodes, 1, &r.final_std);
-  r.final_seed = agent.evaluation_seed(1);
+  r.final_mean =
+      agent.evaluate_result(task.success.episodes, RandomSearchAgent::kFinalSalt, &r.final_std);
+  r.final_seed = agent.evaluation_seed(RandomSearchAgent::kFinalSalt);
   r.success = r.final_mean >= task.success.threshold;
   if (const auto* trap = r.success ? nullptr : find_trap(task.success, r.final_mean))
     r.trap = trap->meaning;

@@ -529,12 +529,13 @@ TEST(Train, ARunThatReachedTheThresholdIsNotRestarted) {
 
 // The stopping rule itself, followed evaluation by evaluation until the agent stops: it stops at
 // the first evaluation at the threshold whose check (6 episodes, salt 2) is the best so far and
-// two standard errors above the threshold, and whose re-check (salt 3; 54 episodes where the
-// check sits exactly at the threshold without spread) is too. Counts the checks at the threshold
-// that did not stop it, and those of them the re-check refused (of as many episodes as the check,
-// or of 54).
+// two standard errors above the threshold, whose re-check (salt 3; 54 episodes where the check
+// sits exactly at the threshold without spread) is too, and whose final evaluation (the task's
+// success episodes, salt 1) meets the threshold. Counts the checks at the threshold that did not
+// stop it, those of them the re-check refused (of as many episodes as the check, or of 54), and
+// those the final evaluation refused.
 struct StopsRefused {
-  int checks = 0, by_recheck = 0, by_long_recheck = 0;
+  int checks = 0, by_recheck = 0, by_long_recheck = 0, by_final = 0;
 };
 StopsRefused follow_the_stopping_rule(const Task& task) {
   const double threshold = task.success.threshold;
@@ -559,6 +560,10 @@ StopsRefused follow_the_stopping_rule(const Task& task) {
         const double recheck_score = agent.evaluate(recheck, 3, &recheck_spread);
         stop = above(recheck_score, recheck_spread, recheck);
         (recheck == 6 ? refused.by_recheck : refused.by_long_recheck) += !stop;
+      }
+      if (stop) {
+        stop = agent.evaluate(task.success.episodes, 1) >= threshold;
+        refused.by_final += !stop;
       }
       best = std::max(best, score);
       refused.checks += !stop;
@@ -599,6 +604,16 @@ TEST(Train, ACheckWithoutAMarginStopsOnlyOnALongerOneAtTheThresholdToo) {
   EXPECT_GT(refused.by_long_recheck, 0);
 }
 
+// Checks two standard errors above the threshold can still be followed by a final evaluation
+// below it (the task's success episodes, 4 here): here one check and its re-check passed and the
+// final evaluation did not, so the agent searched on; a stopped agent is a solved one.
+TEST(Train, AnAgentStopsOnlyIfItsFinalEvaluationMeetsTheThresholdToo) {
+  const auto refused = follow_the_stopping_rule(
+      pendulum_task({"success.threshold=80", "search.restart_patience=1000",
+                     "search.confirm_episodes=6", "search.stop_when_solved=true"}));
+  EXPECT_GT(refused.by_final, 0);
+}
+
 // search.stop_when_solved: the agent stops at the first evaluation at the threshold whose check
 // passes too, with the result a run of exactly that many iterations has; a resumed or extended
 // run keeps it stopped; method "paper" refuses it.
@@ -613,6 +628,7 @@ TEST(Train, AnAgentStopsWhenSolvedWithTheResultOfARunThatLong) {
   const auto stopped = train(task, load_circuit("tw"), one_agent(kBudget, dir / "run", 5));
   const auto& a = stopped.agents[0];
   ASSERT_TRUE(a.stopped_solved);
+  EXPECT_TRUE(a.success);
   ASSERT_LT(a.iterations, kBudget);
   EXPECT_EQ(a.iterations % task.search.eval_interval, 0);
   // Here the evaluation at iteration 30 reached the threshold, its check on 6 more episodes did
