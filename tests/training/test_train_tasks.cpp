@@ -90,6 +90,7 @@ INSTANTIATE_TEST_SUITE_P(
                       ShortRun{"invpend-roboschool", with({"horizon=200"}), 60},
                       ShortRun{"invpend-v5", with({"horizon=200"}), 60},
                       ShortRun{"mountaincar-rllab", with({"horizon=200"}), 100},
+                      ShortRun{"mountaincar-rllab-goal", with({"horizon=200"}), 30},
                       ShortRun{"cartpole-rllab", with({"horizon=200"}), 60},
                       ShortRun{"parking", with({}), 30}, ShortRun{"parking-4dof", with({}), 30},
                       ShortRun{"halfcheetah", with({"horizon=100"}), 30}),

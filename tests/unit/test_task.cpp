@@ -138,6 +138,28 @@ TEST(Task, TheRllabMountainCarsPumpingStageIsTheTaskWithAWorkBonus) {
   EXPECT_TRUE(pump.success.traps.empty());  // `trap = []`: the base's traps are not the pump's
 }
 
+// Its second stage: the task itself from the first stage's trained circuit, without the noise
+// that would undo its pump, and with the motor range up to 0 mV; the criterion and traps are the
+// task's.
+TEST(Task, TheRllabMountainCarsGoalStageStartsFromThePumpWithAWiderMotorRange) {
+  const Task goal = load_task("mountaincar-rllab-goal");
+  const Task task = load_task("mountaincar-rllab");
+  expect_same_environment_and_sensory_mapping(goal, task);
+  EXPECT_EQ(goal.circuit, "trained-mountaincar-rllab-pump");
+  EXPECT_EQ(task.mapping.motor_v_hi, -20.0);
+  EXPECT_EQ(goal.mapping.motor_v_hi, 0.0);
+  EXPECT_EQ(goal.mapping.motor_v_lo, task.mapping.motor_v_lo);
+  for (int k = 0; k < kScheduledKinds; ++k) {
+    EXPECT_EQ(goal.search.symmetry_breaking[k].count, 0) << k;
+    EXPECT_GT(task.search.symmetry_breaking[k].count, 0) << k;
+  }
+  EXPECT_EQ(goal.search.iterations, 1000);
+  EXPECT_EQ(goal.shaping.kind, ShapingSpec::Kind::none);
+  EXPECT_EQ(goal.success.on_environment_return, task.success.on_environment_return);
+  EXPECT_EQ(goal.success.threshold, task.success.threshold);
+  EXPECT_NE(find_trap(goal.success, -175.4), nullptr);  // the one-sided pump
+}
+
 // A task file's `base`: tables merge key by key, values and arrays ([[sensory]]) replace the
 // base's, `--set` reaches inherited keys, and a chain of bases resolves in order.
 TEST(Task, ABaseTaskIsMergedTableByTableWithArraysReplaced) {
