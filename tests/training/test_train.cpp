@@ -562,7 +562,7 @@ StopsRefused follow_the_stopping_rule(const Task& task) {
         (recheck == 6 ? refused.by_recheck : refused.by_long_recheck) += !stop;
       }
       if (stop) {
-        stop = agent.evaluate(task.success.episodes, 1) >= threshold;
+        stop = agent.evaluate(task.success.episodes, RandomSearchAgent::kFinalSalt) >= threshold;
         refused.by_final += !stop;
       }
       best = std::max(best, score);
