@@ -17,17 +17,20 @@ import sys
 
 
 def load_runs(dirs, threshold):
+    """Per agent: (first iteration at the threshold or None, best evaluation so far by
+    iteration, environment steps by iteration)."""
     runs = []
     for d in dirs:
         for path in sorted(glob.glob(f"{d}/agent-*/curve.csv")):
             rows = list(csv.DictReader(open(path)))
             first = next((int(r["iteration"]) for r in rows
                           if float(r["evaluation"]) >= threshold), None)
-            best, so_far = {}, float("-inf")
+            best, steps, so_far = {}, {}, float("-inf")
             for r in rows:
                 so_far = max(so_far, float(r["evaluation"]))
                 best[int(r["iteration"])] = so_far
-            runs.append((first, best))
+                steps[int(r["iteration"])] = int(r["environment_steps"])
+            runs.append((first, best, steps))
     return runs
 
 
@@ -36,10 +39,10 @@ def solved_share(runs, k, t, budget, trials=20000):
     solved = 0
     for _ in range(trials):
         portfolio = rng.sample(runs, k)
-        if any(first is not None and first <= t for first, _ in portfolio):
+        if any(first is not None and first <= t for first, _, _ in portfolio):
             solved += 1
             continue
-        first, _ = max(portfolio, key=lambda run: run[1].get(t, float("-inf")))
+        first = max(portfolio, key=lambda run: run[1].get(t, float("-inf")))[0]
         solved += first is not None and first <= t + (budget - k * t)
     return solved / trials
 
@@ -51,7 +54,7 @@ def main():
     runs = load_runs(sys.argv[3:], threshold)
     if len(runs) < 8:
         sys.exit(f"need at least 8 agents' curves, found {len(runs)}")
-    print(f"{len(runs)} runs, {sum(f is not None for f, _ in runs)} solved alone")
+    print(f"{len(runs)} runs, {sum(f is not None for f, _, _ in runs)} solved alone")
     for k in (2, 3, 4, 6, 8):
         for t in (500, 1000, 1500, 2000, 2500):
             if k * t < budget:
