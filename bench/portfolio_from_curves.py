@@ -23,6 +23,9 @@ def load_runs(dirs, threshold):
     for d in dirs:
         for path in sorted(glob.glob(f"{d}/agent-*/curve.csv")):
             rows = list(csv.DictReader(open(path)))
+            if any(int(r["restarts"]) > 0 for r in rows):
+                sys.exit(f"{path}: the agent restarted; train with "
+                         "--set search.restart_patience=30000 (no restarts)")
             first = next((int(r["iteration"]) for r in rows
                           if float(r["evaluation"]) >= threshold), None)
             best, steps, so_far = {}, {}, float("-inf")
@@ -47,14 +50,20 @@ def solved_share(runs, k, t, budget, trials=20000):
     return solved / trials
 
 
-def main():
+def runs_from_arguments(usage):
+    """THRESHOLD BUDGET RUN_DIR... from the command line: (threshold, budget, runs)."""
     if len(sys.argv) < 4:
-        sys.exit(__doc__)
+        sys.exit(usage)
     threshold, budget = float(sys.argv[1]), int(sys.argv[2])
     runs = load_runs(sys.argv[3:], threshold)
     if len(runs) < 8:
         sys.exit(f"need at least 8 agents' curves, found {len(runs)}")
     print(f"{len(runs)} runs, {sum(f is not None for f, _, _ in runs)} solved alone")
+    return threshold, budget, runs
+
+
+def main():
+    threshold, budget, runs = runs_from_arguments(__doc__)
     for k in (2, 3, 4, 6, 8):
         for t in (500, 1000, 1500, 2000, 2500):
             if k * t < budget:

@@ -18,7 +18,7 @@ import math
 import random
 import sys
 
-from portfolio_from_curves import load_runs
+from portfolio_from_curves import runs_from_arguments
 
 
 def agent(runs, rng, threshold, budget, patience, min_gain):
@@ -55,15 +55,9 @@ def simulate(runs, threshold, budget, patience, min_gain, trials=6000):
 
 
 def main():
-    if len(sys.argv) < 4:
-        sys.exit(__doc__)
-    threshold, budget = float(sys.argv[1]), int(sys.argv[2])
-    runs = load_runs(sys.argv[3:], threshold)
-    if len(runs) < 8:
-        sys.exit(f"need at least 8 agents' curves, found {len(runs)}")
+    threshold, budget, runs = runs_from_arguments(__doc__)
     if any(len(best) < 2 for _, best, _ in runs):
         sys.exit("every curve needs at least two evaluations")
-    print(f"{len(runs)} runs, {sum(f is not None for f, _, _ in runs)} solved alone")
     for patience in (500, 750, 1000, 1500, 2500):
         for min_gain in (0.05, 0.1, 0.2, 0.3):
             solved, median = simulate(runs, threshold, budget, patience, min_gain)
