@@ -27,7 +27,7 @@ def agent(runs, rng, threshold, budget, patience, min_gain):
     while True:
         _, best, steps = rng.choice(runs)
         iterations = sorted(best)
-        window = iterations[1] if len(iterations) > 1 else iterations[0]
+        window = iterations[1]  # main() refuses curves of fewer than two evaluations
         restart_at = None
         for i in iterations:
             if i > left:
