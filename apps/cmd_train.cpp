@@ -114,6 +114,7 @@ class ProgressDisplay {
     row.objective = p.objective;
     row.evaluation = p.last_evaluation;
     row.stopped = p.stopped_solved;
+    row.queued = p.queued;
   }
 
   void finish(bool draw_last = true) {
@@ -131,6 +132,7 @@ class ProgressDisplay {
   struct Row {
     std::atomic<int> first{-1}, iteration{0}, iterations{0};
     std::atomic<bool> stopped{false};  // solved before its budget (search.stop_when_solved)
+    std::atomic<bool> queued{false};   // resumed, its thread not there yet
     std::atomic<double> objective{std::nan("")}, evaluation{std::nan("")};
   };
 
@@ -167,14 +169,17 @@ class ProgressDisplay {
       for (std::size_t a = 0; a < rows_.size(); ++a) {
         const auto& r = rows_[a];
         if (r.first < 0) {
-          text += fmt::format("{}  agent {:>2}  waiting for a free thread\n",
+          text += fmt::format("{}  agent {:>2}  queued: starts when a thread is free\n",
                               terminal_ ? "\x1b[2K" : "", a);
           continue;
         }
         text += fmt::format(
             "{}  agent {:>2}  iteration {:>7}/{:<7}  objective {:>10.3f}  last eval {:>10.3f}{}\n",
             terminal_ ? "\x1b[2K" : "", a, r.iteration.load(), r.iterations.load(),
-            r.objective.load(), r.evaluation.load(), r.stopped ? "  solved, stopped" : "");
+            r.objective.load(), r.evaluation.load(),
+            r.stopped                                ? "  solved, stopped"
+            : r.queued && r.iteration < r.iterations ? "  queued"
+                                                     : "");
       }
     }
     drawn_lines_ = 1 + static_cast<int>(rows_.size());

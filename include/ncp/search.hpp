@@ -191,6 +191,8 @@ struct Progress {
   double last_evaluation;  // NaN before the first
   int restarts = 0;
   bool stopped_solved = false;  // search.stop_when_solved: done before `iterations`
+  // A resumed agent's state from its checkpoint, reported before a thread reaches it.
+  bool queued = false;
 };
 using ProgressCallback = std::function<void(const Progress&)>;
 

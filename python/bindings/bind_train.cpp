@@ -113,6 +113,8 @@ void bind_results(py::module_& m) {
       .def_readonly("restarts", &Progress::restarts, "Restarts of the search so far")
       .def_readonly("stopped_solved", &Progress::stopped_solved,
                     "Stopped before its budget, solved (stop_when_solved)")
+      .def_readonly("queued", &Progress::queued,
+                    "A resumed agent's state from its checkpoint, before a thread reaches it")
       .def("__repr__", [](const Progress& p) {
         return "Progress(agent=" + std::to_string(p.agent) +
                ", iteration=" + std::to_string(p.iteration) + "/" + std::to_string(p.iterations) +

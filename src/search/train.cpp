@@ -337,6 +337,24 @@ void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentRe
     r.trap = trap->meaning;
 }
 
+// A resumed run's agents wait for a thread in turn: show where each stands (finished, stopped
+// solved, or halfway) from the start, not only once a thread reaches it.
+void report_resumed_agents(const Task& task, const Trainable& initial, const TrainOptions& o,
+                           const EnvironmentFactory& env, int agents, int iterations,
+                           const ProgressCallback& progress) {
+  if (!progress || !o.resume || o.checkpoint_source) return;
+  const Trainable structure = searched_structure(task, initial, env);
+  for (int a = 0; a < agents; ++a) {
+    const auto file = agent_dir(o.out_dir, a) / "checkpoint.json";
+    const auto checkpoint = read_checkpoint(o, a, file);
+    if (!checkpoint) continue;
+    const AgentState s =
+        detail::parse_checkpoint(*checkpoint, file.string(), task, structure, a, iterations);
+    progress({a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts,
+              s.stopped_solved, true});
+  }
+}
+
 }  // namespace
 
 double TrainResult::complete_estimates() const {
@@ -387,6 +405,7 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   const RolloutRunner runner = o.runner ? o.runner
                                : shared ? shared->runner()
                                         : default_runner(agents);
+  report_resumed_agents(budgeted, initial, o, env, agents, iterations, progress);
   const AgentScheduler schedule =
       o.schedule_agents ? o.schedule_agents
       : shared          ? shared->scheduler()

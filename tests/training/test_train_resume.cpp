@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -127,6 +128,38 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
   EXPECT_EQ(summary["per_agent"].size(), 3u);
   const Circuit saved = load_circuit((dir / "agent-01" / "circuit.ncp").string());
   EXPECT_EQ(saved.parameters(), finished.agents[1].policy.circuit().parameters());
+}
+
+// A resumed run reports every checkpointed agent's state before any agent runs, marked queued
+// (the progress display shows it instead of a bare "queued"), then each agent's own reports.
+TEST(Train, AResumedRunReportsEveryCheckpointedAgentBeforeItRuns) {
+  const Task task = small_task();
+  test::TempDir dir;
+  const auto done = run(task, 1, dir.path());
+  std::vector<Progress> reports;
+  TrainOptions o;
+  o.agents = 3;
+  o.iterations = 25;
+  o.seed = 11;
+  o.out_dir = dir.path();
+  o.resume = true;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+  const auto again =
+      train(task, load_circuit("tw"), o, [&](const Progress& p) { reports.push_back(p); });
+  expect_same(done, again);
+  ASSERT_GT(reports.size(), 3u);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(reports[a].agent, a);
+    EXPECT_TRUE(reports[a].queued) << a;
+    EXPECT_EQ(reports[a].iteration, 25) << a;
+    // the same state as the agent reports once its thread loads it
+    const auto own = std::find_if(reports.begin() + 3, reports.end(),
+                                  [a](const Progress& p) { return p.agent == a; });
+    ASSERT_NE(own, reports.end()) << a;
+    EXPECT_EQ(own->iteration, reports[a].iteration) << a;
+    EXPECT_EQ(own->objective, reports[a].objective) << a;
+  }
+  for (std::size_t i = 3; i < reports.size(); ++i) EXPECT_FALSE(reports[i].queued) << i;
 }
 
 // The default method with both early rejection and common seeds at work.
