@@ -31,15 +31,21 @@ using test::pendulum_task;
 using test::restarting_task;
 using test::small_task;
 
-TrainResult run(const Task& task, int threads, const std::filesystem::path& out = {},
-                bool resume = false, const std::atomic<bool>* stop = nullptr) {
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+// The runs of these tests: 3 agents, 25 iterations, seed 11.
+TrainOptions run_options(const std::filesystem::path& out = {}, bool resume = false) {
   TrainOptions o;
   o.agents = 3;
   o.iterations = 25;
   o.seed = 11;
   o.out_dir = out;
   o.resume = resume;
+  return o;
+}
+
+TrainResult run(const Task& task, int threads, const std::filesystem::path& out = {},
+                bool resume = false, const std::atomic<bool>* stop = nullptr) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  TrainOptions o = run_options(out, resume);
   o.stop = stop;
   return train(task, load_circuit("tw"), o);
 }
@@ -104,12 +110,7 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
   struct Stopper {
     std::atomic<bool> flag{false};
   } later;
-  TrainOptions o;
-  o.agents = 3;
-  o.iterations = 25;
-  o.seed = 11;
-  o.out_dir = dir.path();
-  o.resume = true;
+  TrainOptions o = run_options(dir.path(), true);
   o.stop = &later.flag;
   const auto middle = train(task, load_circuit("tw"), o, [&](const Progress& p) {
     if (p.iteration >= 12) later.flag = true;
@@ -131,18 +132,13 @@ TEST_P(TrainMethod, ResumeAfterAnInterruptionEqualsAnUninterruptedRun) {
 }
 
 // A resumed run reports every checkpointed agent's state before any agent runs, marked queued
-// (the progress display shows it instead of a bare "queued"), then each agent's own reports.
+// (the progress display shows that state, marked "queued"), then each agent's own reports.
 TEST(Train, AResumedRunReportsEveryCheckpointedAgentBeforeItRuns) {
   const Task task = small_task();
   test::TempDir dir;
   const auto done = run(task, 1, dir.path());
   std::vector<Progress> reports;
-  TrainOptions o;
-  o.agents = 3;
-  o.iterations = 25;
-  o.seed = 11;
-  o.out_dir = dir.path();
-  o.resume = true;
+  const TrainOptions o = run_options(dir.path(), true);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
   const auto again =
       train(task, load_circuit("tw"), o, [&](const Progress& p) { reports.push_back(p); });
@@ -173,11 +169,7 @@ TEST(Train, EarlyRejectionAndCommonSeedsKeepThreadInvarianceAndResume) {
   EXPECT_GT(rejected, 0u);
   test::TempDir dir;
   std::atomic<bool> stop{false};
-  TrainOptions o;
-  o.agents = 3;
-  o.iterations = 25;
-  o.seed = 11;
-  o.out_dir = dir.path();
+  TrainOptions o = run_options(dir.path());
   o.stop = &stop;
   const auto first = train(task, load_circuit("tw"), o, [&](const Progress& p) {
     if (p.iteration >= 12) stop = true;
