@@ -169,6 +169,10 @@ void validate(const Task& task, int agents, int iterations) {
                             task.objective.filter, task.objective.rollouts));
 }
 
+fs::path checkpoint_file(const TrainOptions& o, int agent) {
+  return agent_dir(o.out_dir, agent) / "checkpoint.json";
+}
+
 std::optional<std::string> read_checkpoint(const TrainOptions& o, int agent, const fs::path& file) {
   if (o.checkpoint_source) return o.checkpoint_source(agent, file);
   std::error_code ec;
@@ -197,7 +201,7 @@ AgentState load_or_start(const Task& task, const Trainable& initial, const Train
                          const EnvironmentFactory& env, const RolloutRunner& runner,
                          const std::shared_ptr<EnvironmentPool>& environments, int agent,
                          int iterations, std::unique_ptr<RandomSearchAgent>& out) {
-  const auto file = agent_dir(o.out_dir, agent) / "checkpoint.json";
+  const auto file = checkpoint_file(o, agent);
   const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
   if (checkpoint) {
     const AgentState state =
@@ -345,7 +349,7 @@ void report_resumed_agents(const Task& task, const Trainable& initial, const Tra
   if (!progress || !o.resume || o.checkpoint_source) return;
   const Trainable structure = searched_structure(task, initial, env);
   for (int a = 0; a < agents; ++a) {
-    const auto file = agent_dir(o.out_dir, a) / "checkpoint.json";
+    const auto file = checkpoint_file(o, a);
     const auto checkpoint = read_checkpoint(o, a, file);
     if (!checkpoint) continue;
     const AgentState s =
@@ -412,11 +416,17 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
                : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
   schedule(agents, [&](int a) {
     result.agents[a].agent = a;
+    std::unique_ptr<RandomSearchAgent> agent;
     if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
       interrupted = true;
+      // A resumed agent's result still says where it stands (a stop can come from the reports
+      // of the agents' checkpoints, before any agent ran).
+      if (o.resume && read_checkpoint(o, a, checkpoint_file(o, a))) {
+        load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
+        record_training(*agent, iterations, result.agents[a]);
+      }
       return;
     }
-    std::unique_ptr<RandomSearchAgent> agent;
     load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
     if (shared) agent->use_clock([&shared, a] { return shared->seconds(a); });
     const auto report = [&] {

@@ -156,6 +156,20 @@ TEST(Train, AResumedRunReportsEveryCheckpointedAgentBeforeItRuns) {
     EXPECT_EQ(own->objective, reports[a].objective) << a;
   }
   for (std::size_t i = 3; i < reports.size(); ++i) EXPECT_FALSE(reports[i].queued) << i;
+  // A stop on the first of those reports, before any agent ran: every agent's result is still
+  // its checkpoint's.
+  std::atomic<bool> stop{false};
+  TrainOptions stopping = o;
+  stopping.stop = &stop;
+  const auto stopped =
+      train(task, load_circuit("tw"), stopping, [&](const Progress&) { stop = true; });
+  EXPECT_TRUE(stopped.interrupted);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_EQ(stopped.agents[a].iterations, 25) << a;
+    EXPECT_EQ(stopped.agents[a].policy.circuit().parameters(),
+              done.agents[a].policy.circuit().parameters())
+        << a;
+  }
 }
 
 // The default method with both early rejection and common seeds at work.
