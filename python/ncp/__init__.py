@@ -149,8 +149,9 @@ def train(task=None, circuit=None, *, agents=0, iterations=-1, threads=0, seed=N
     result is in ``agents[i].policy``, the best in ``best_policy``.
 
     ``progress(p)`` is called with a :class:`Progress` after every iteration of every agent,
-    from the trainer's threads (one at a time). Returning False stops the run soon, as does
-    Ctrl-C or an exception in it (raised once the checkpoints are written). Returns a
+    from the trainer's threads (one at a time); on ``resume`` first once per checkpointed agent
+    with ``p.queued`` True (its state before a thread takes it). Returning False stops the run
+    soon, as does Ctrl-C or an exception in it (raised once the checkpoints are written). Returns a
     :class:`TrainResult`; ``interrupted`` is True when stopped early.
     """
     if task is None:
