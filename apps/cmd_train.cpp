@@ -61,10 +61,11 @@ struct TrainingJob {
   Trainable policy;
   std::uint64_t seed = 1;
   int agents = 0, iterations = 0;
+  std::string announcement;  // what a resume without TASK continues, for the leader to print
 };
 
 TrainingJob job_from_command(const TrainCliOptions& o) {
-  TrainingJob job{o.task.load_task(), {}, o.seed, o.agents, o.iterations};
+  TrainingJob job{o.task.load_task(), {}, o.seed, o.agents, o.iterations, {}};
   job.policy = initial_policy(o, job.task);
   if (job.agents <= 0) job.agents = job.task.search.agents;
   if (job.iterations < 0) job.iterations = job.task.search.iterations;
@@ -80,14 +81,18 @@ TrainingJob job_from_record(const TrainCliOptions& o) {
   auto recorded = read_recorded_run(o.out);
   auto overrides = recorded.overrides;
   overrides.insert(overrides.end(), o.task.overrides.begin(), o.task.overrides.end());
-  TrainingJob job{load_task(recorded.task_source, overrides), recorded.initial,
-                  o.seed_given ? o.seed : recorded.seed, o.agents > 0 ? o.agents : recorded.agents,
-                  o.iterations >= 0 ? o.iterations : recorded.iterations};
+  TrainingJob job{load_task(recorded.task_source, overrides),
+                  recorded.initial,
+                  o.seed_given ? o.seed : recorded.seed,
+                  o.agents > 0 ? o.agents : recorded.agents,
+                  o.iterations >= 0 ? o.iterations : recorded.iterations,
+                  {}};
   std::string settings;
   for (const auto& s : recorded.overrides) settings += " --set " + s;
-  fmt::print("resuming {}: task {} with the run's {}, seed {}, {} agents, {} iterations{}{}\n",
-             o.out, recorded.task_source, recorded.initial.is_network() ? "network" : "circuit",
-             job.seed, job.agents, job.iterations, settings.empty() ? "" : ", settings", settings);
+  job.announcement = fmt::format(
+      "resuming {}: task {} with the run's {}, seed {}, {} agents, {} iterations{}{}\n", o.out,
+      recorded.task_source, recorded.initial.is_network() ? "network" : "circuit", job.seed,
+      job.agents, job.iterations, settings.empty() ? "" : ", settings", settings);
   return job;
 }
 
@@ -299,6 +304,7 @@ int train_command(TrainCliOptions& o, const Session* session) {
     options.stop = stop_on_signals();
   }
   const bool leader = !session || session->rank() == 0;  // the one process that reports
+  if (leader) fmt::print("{}", job.announcement);
   std::optional<ProgressDisplay> display;
   if (leader)
     display.emplace(agents, job.iterations, ::isatty(STDOUT_FILENO) != 0,

@@ -197,27 +197,41 @@ Trainable searched_structure(const Task& task, const Trainable& initial,
   return with_task_projection(task, initial.circuit(), env()->sizes());
 }
 
-AgentState load_or_start(const Task& task, const Trainable& initial, const TrainOptions& o,
-                         const EnvironmentFactory& env, const RolloutRunner& runner,
-                         const std::shared_ptr<EnvironmentPool>& environments, int agent,
-                         int iterations, std::unique_ptr<RandomSearchAgent>& out) {
-  const auto file = checkpoint_file(o, agent);
-  const auto checkpoint = o.resume ? read_checkpoint(o, agent, file) : std::nullopt;
-  if (checkpoint) {
-    const AgentState state =
-        detail::parse_checkpoint(*checkpoint, file.string(), task,
-                                 searched_structure(task, initial, env), agent, iterations);
-    try {
-      out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, state, runner,
-                                                environments);
-    } catch (const Error& e) {
-      throw Error(fmt::format("{}: corrupt checkpoint: {}", file.string(), e.what()));
-    }
-  } else {
-    out = std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, runner,
-                                              environments);
+// A resumed run's checkpoints, read and parsed once before any agent runs (so a corrupt one
+// stops the run before any work, and the progress display can show every agent from the
+// start); an agent without a checkpoint starts afresh.
+std::vector<std::optional<AgentState>> read_resumed_states(const Task& task,
+                                                           const Trainable& initial,
+                                                           const TrainOptions& o,
+                                                           const EnvironmentFactory& env,
+                                                           int agents, int iterations) {
+  std::vector<std::optional<AgentState>> states(static_cast<std::size_t>(agents));
+  if (!o.resume) return states;
+  const Trainable structure = searched_structure(task, initial, env);
+  for (int a = 0; a < agents; ++a) {
+    const auto file = checkpoint_file(o, a);
+    if (const auto checkpoint = read_checkpoint(o, a, file))
+      states[a] =
+          detail::parse_checkpoint(*checkpoint, file.string(), task, structure, a, iterations);
   }
-  return out->state();
+  return states;
+}
+
+std::unique_ptr<RandomSearchAgent> load_or_start(
+    const Task& task, const Trainable& initial, const TrainOptions& o,
+    const EnvironmentFactory& env, const RolloutRunner& runner,
+    const std::shared_ptr<EnvironmentPool>& environments, int agent,
+    const std::optional<AgentState>& resumed) {
+  if (!resumed)
+    return std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, agent, runner,
+                                               environments);
+  try {
+    return std::make_unique<RandomSearchAgent>(task, initial, env, o.seed, *resumed, runner,
+                                               environments);
+  } catch (const Error& e) {
+    throw Error(
+        fmt::format("{}: corrupt checkpoint: {}", checkpoint_file(o, agent).string(), e.what()));
+  }
 }
 
 std::optional<MeanStd> mean_std_or_none(const std::vector<double>& v) {
@@ -343,20 +357,13 @@ void record_final_evaluation(const Task& task, RandomSearchAgent& agent, AgentRe
 
 // A resumed run's agents wait for a thread in turn: show where each stands (finished, stopped
 // solved, or halfway) from the start, not only once a thread reaches it.
-void report_resumed_agents(const Task& task, const Trainable& initial, const TrainOptions& o,
-                           const EnvironmentFactory& env, int agents, int iterations,
+void report_resumed_agents(const std::vector<std::optional<AgentState>>& resumed, int iterations,
                            const ProgressCallback& progress) {
-  if (!progress || !o.resume || o.checkpoint_source) return;
-  const Trainable structure = searched_structure(task, initial, env);
-  for (int a = 0; a < agents; ++a) {
-    const auto file = checkpoint_file(o, a);
-    const auto checkpoint = read_checkpoint(o, a, file);
-    if (!checkpoint) continue;
-    const AgentState s =
-        detail::parse_checkpoint(*checkpoint, file.string(), task, structure, a, iterations);
-    progress({a, s.iteration, iterations, s.objective, last_evaluation(s), s.restarts,
-              s.stopped_solved, true});
-  }
+  if (!progress) return;
+  for (const auto& s : resumed)
+    if (s)
+      progress({s->agent, s->iteration, iterations, s->objective, last_evaluation(*s), s->restarts,
+                s->stopped_solved, true});
 }
 
 }  // namespace
@@ -409,25 +416,28 @@ TrainResult train(const Task& task, const Trainable& initial, const TrainOptions
   const RolloutRunner runner = o.runner ? o.runner
                                : shared ? shared->runner()
                                         : default_runner(agents);
-  report_resumed_agents(budgeted, initial, o, env, agents, iterations, progress);
+  std::vector<std::optional<AgentState>> resumed =
+      read_resumed_states(budgeted, initial, o, env, agents, iterations);
+  report_resumed_agents(resumed, iterations, progress);
   const AgentScheduler schedule =
       o.schedule_agents ? o.schedule_agents
       : shared          ? shared->scheduler()
                : [](int n, const std::function<void(int)>& body) { tbb::parallel_for(0, n, body); };
   schedule(agents, [&](int a) {
     result.agents[a].agent = a;
-    std::unique_ptr<RandomSearchAgent> agent;
     if (o.stop && o.stop->load()) {  // not started yet: leave it to --resume, no wasted work
       interrupted = true;
       // A resumed agent's result still says where it stands (a stop can come from the reports
       // of the agents' checkpoints, before any agent ran).
-      if (o.resume && read_checkpoint(o, a, checkpoint_file(o, a))) {
-        load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
-        record_training(*agent, iterations, result.agents[a]);
-      }
+      if (resumed[a])
+        record_training(
+            *load_or_start(budgeted, initial, o, env, runner, environments, a, resumed[a]),
+            iterations, result.agents[a]);
       return;
     }
-    load_or_start(budgeted, initial, o, env, runner, environments, a, iterations, agent);
+    const auto agent =
+        load_or_start(budgeted, initial, o, env, runner, environments, a, resumed[a]);
+    resumed[a].reset();  // the agent holds its own copy now
     if (shared) agent->use_clock([&shared, a] { return shared->seconds(a); });
     const auto report = [&] {
       if (!progress) return;

@@ -212,11 +212,15 @@ TEST_F(Distributed, AKilledProcessEndsTheJobAndTheCheckpointResumes) {
   EXPECT_GE(state.at("iteration").get<int>(), 5);
   EXPECT_NO_THROW(load_circuit((run / "agent-00" / "circuit.ncp").string()));
 
-  // Resumed on three processes, the run ends exactly as the uninterrupted single-process one.
+  // Resumed on three processes from the run's own record (no TASK), the run ends exactly as
+  // the uninterrupted single-process one, and only rank 0 says what it resumes.
   const auto resumed =
-      run_shell(mpirun(3, dir) + NCP_CLI + " " + kRun + "--out " + run.string() + " --resume", dir);
+      run_shell(mpirun(3, dir) + NCP_CLI + " train --out " + run.string() + " --resume", dir);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   expect_same_results(reference(), run);
+  const auto first = resumed.out.find("resuming ");
+  ASSERT_NE(first, std::string::npos) << resumed.out;
+  EXPECT_EQ(resumed.out.find("resuming ", first + 1), std::string::npos) << resumed.out;
 }
 
 TEST_F(Distributed, AFailingProcessEndsTheJobWithItsMessage) {

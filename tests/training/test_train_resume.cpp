@@ -12,6 +12,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -169,6 +170,32 @@ TEST(Train, AResumedRunReportsEveryCheckpointedAgentBeforeItRuns) {
     EXPECT_EQ(stopped.agents[a].policy.circuit().parameters(),
               done.agents[a].policy.circuit().parameters())
         << a;
+  }
+}
+
+// Checkpoints from a source of the caller's (MPI's rank 0 sends them): each is asked for once,
+// and the agents are reported queued from the start as with files.
+TEST(Train, ACheckpointSourceIsReadOncePerAgentAndItsAgentsReportedQueued) {
+  const Task task = small_task();
+  test::TempDir dir;
+  const auto done = run(task, 1, dir.path());
+  std::vector<int> asked;
+  TrainOptions o = run_options(dir.path(), true);
+  o.checkpoint_source = [&](int agent,
+                            const std::filesystem::path& file) -> std::optional<std::string> {
+    asked.push_back(agent);
+    return read_text_file(file);
+  };
+  std::vector<Progress> reports;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+  const auto again =
+      train(task, load_circuit("tw"), o, [&](const Progress& p) { reports.push_back(p); });
+  expect_same(done, again);
+  EXPECT_EQ(asked, (std::vector<int>{0, 1, 2}));
+  ASSERT_GT(reports.size(), 3u);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_TRUE(reports[a].queued) << a;
+    EXPECT_EQ(reports[a].iteration, 25) << a;
   }
 }
 
