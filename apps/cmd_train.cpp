@@ -306,9 +306,10 @@ int train_command(TrainCliOptions& o, const Session* session) {
   const bool leader = !session || session->rank() == 0;  // the one process that reports
   if (leader) fmt::print("{}", job.announcement);
   std::optional<ProgressDisplay> display;
-  if (leader)
-    display.emplace(agents, job.iterations, ::isatty(STDOUT_FILENO) != 0,
-                    task.search.stop_when_solved);
+  // Open MPI hands its processes a pseudo-terminal for their output even when mpirun's own
+  // output goes to a file, so under mpirun the plain periodic lines, never the live table.
+  const bool terminal = !session && ::isatty(STDOUT_FILENO) != 0;
+  if (leader) display.emplace(agents, job.iterations, terminal, task.search.stop_when_solved);
   const auto result = train(task, job.policy, options, [&display](const Progress& p) {
     if (display) display->update(p);
   });

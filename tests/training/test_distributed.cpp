@@ -121,6 +121,9 @@ TEST_F(Distributed, TwoProcessesGiveTheSingleProcessResultBitForBit) {
   const auto r = run_shell(mpirun(2, dir) + NCP_CLI + " " + kRun + "--out " + run.string(), dir);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_THAT(r.out, HasSubstr("distributed over 2 processes"));
+  // mpirun's processes write to a pseudo-terminal even here, where the output is captured:
+  // the plain progress lines, not the live table's escape codes
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
   expect_same_results(reference(), run);
   int restarts = 0;
   const auto summary = nlohmann::json::parse(slurp(run / "summary.json"));
