@@ -153,7 +153,7 @@ TEST(Task, TheRllabMountainCarsGoalStageStartsFromThePumpWithAWiderMotorRange) {
     EXPECT_EQ(goal.search.symmetry_breaking[k].count, 0) << k;
     EXPECT_GT(task.search.symmetry_breaking[k].count, 0) << k;
   }
-  EXPECT_EQ(goal.search.iterations, 6000);
+  EXPECT_EQ(goal.search.iterations, 12000);
   EXPECT_EQ(goal.shaping.kind, ShapingSpec::Kind::none);
   EXPECT_EQ(goal.success.on_environment_return, task.success.on_environment_return);
   EXPECT_EQ(goal.success.threshold, task.success.threshold);
