@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -145,7 +146,7 @@ TEST(Task, TheRllabMountainCarsGoalStageStartsFromThePumpWithAWiderMotorRange) {
   const Task goal = load_task("mountaincar-rllab-goal");
   const Task task = load_task("mountaincar-rllab");
   expect_same_environment_and_sensory_mapping(goal, task);
-  EXPECT_EQ(goal.circuit, "trained-mountaincar-rllab-pump");
+  EXPECT_EQ(goal.circuit, "mountaincar-rllab-two-sided-pump");
   EXPECT_EQ(task.mapping.motor_v_hi, -20.0);
   EXPECT_EQ(goal.mapping.motor_v_hi, 0.0);
   EXPECT_EQ(goal.mapping.motor_v_lo, task.mapping.motor_v_lo);
@@ -158,6 +159,27 @@ TEST(Task, TheRllabMountainCarsGoalStageStartsFromThePumpWithAWiderMotorRange) {
   EXPECT_EQ(goal.success.on_environment_return, task.success.on_environment_return);
   EXPECT_EQ(goal.success.threshold, task.success.threshold);
   EXPECT_NE(find_trap(goal.success, -175.4), nullptr);  // the one-sided pump
+}
+
+// The goal stage starts from a pump that pushes both ways under its motor range (from one-sided
+// pumps its last agents took 4 to 20 times as many iterations: docs/results.md, "A two-sided pump"),
+// and pumps: the cart, started at the valley's bottom (x = 0), swings up both slopes.
+TEST(Task, TheRllabMountainCarsGoalStageStartsFromATwoSidedPump) {
+  const Task goal = load_task("mountaincar-rllab-goal");
+  const Evaluator evaluator(goal, load_task_circuit(goal));
+  int forward = 0, backward = 0, steps = 0;
+  double lowest = 0, highest = 0;
+  evaluator.episode(1, [&](const StepRecord& r) {
+    ++steps;
+    forward += r.action[0] > 0.01;
+    backward += r.action[0] < -0.01;
+    lowest = std::min(lowest, r.observation[0]);
+    highest = std::max(highest, r.observation[0]);
+  });
+  EXPECT_GT(forward, steps / 5);
+  EXPECT_GT(backward, steps / 5);
+  EXPECT_LT(lowest, -0.3);
+  EXPECT_GT(highest, 0.3);
 }
 
 // A task file's `base`: tables merge key by key, values and arrays ([[sensory]]) replace the
