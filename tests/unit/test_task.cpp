@@ -162,8 +162,8 @@ TEST(Task, TheRllabMountainCarsGoalStageStartsFromThePumpWithAWiderMotorRange) {
 }
 
 // The goal stage starts from a pump that pushes both ways under its motor range (from one-sided
-// pumps its last agents took 4 to 20 times as many iterations: docs/results.md, "A two-sided pump"),
-// and pumps: the cart, started at the valley's bottom (x = 0), swings up both slopes.
+// pumps its last agents took 4 to 20 times as many iterations: docs/results.md, "A two-sided
+// pump"), and pumps: the cart, started at the valley's bottom (x = 0), swings up both slopes.
 TEST(Task, TheRllabMountainCarsGoalStageStartsFromATwoSidedPump) {
   const Task goal = load_task("mountaincar-rllab-goal");
   const Evaluator evaluator(goal, load_task_circuit(goal));
