@@ -1,6 +1,9 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
+#include <span>
 
 #include "commands.hpp"
 #include "csv.hpp"
@@ -50,6 +53,41 @@ int simulate(const SimulateOptions& o) {
   return 0;
 }
 
+// How an episode used each action: the share of steps pushing each way and the range, which
+// tells, e.g., a mountain-car pump that pushes both ways from one that pushes one way only.
+class ActionUse {
+ public:
+  explicit ActionUse(std::size_t actions) : actions_(actions) {}
+  void add(std::span<const double> action) {
+    ++steps_;
+    for (std::size_t i = 0; i < actions_.size(); ++i) {
+      auto& a = actions_[i];
+      a.positive += action[i] > 0;
+      a.negative += action[i] < 0;
+      a.lowest = std::min(a.lowest, action[i]);
+      a.highest = std::max(a.highest, action[i]);
+    }
+  }
+  void print() const {
+    if (steps_ == 0) return;
+    for (std::size_t i = 0; i < actions_.size(); ++i) {
+      const auto& a = actions_[i];
+      fmt::print(
+          "  action{}: > 0 on {:.1f} % of the steps, < 0 on {:.1f} %, from {:.4g} to {:.4g}\n", i,
+          100.0 * a.positive / steps_, 100.0 * a.negative / steps_, a.lowest, a.highest);
+    }
+  }
+
+ private:
+  struct Use {
+    int positive = 0, negative = 0;
+    double lowest = std::numeric_limits<double>::infinity();
+    double highest = -std::numeric_limits<double>::infinity();
+  };
+  std::vector<Use> actions_;
+  int steps_ = 0;
+};
+
 struct TraceOptions {
   TaskOptions task;
   std::uint64_t seed = 1;
@@ -68,7 +106,9 @@ int trace(const TraceOptions& o) {
   append(header, policy.activity_names());
   out.header(header);
   std::vector<double> values;
+  ActionUse use(evaluator.sizes().action);
   const auto result = evaluator.episode(o.seed, [&](const StepRecord& r) {
+    use.add(r.action);
     values.assign(1, r.step);
     values.insert(values.end(), r.observation.begin(), r.observation.end());
     values.insert(values.end(), r.action.begin(), r.action.end());
@@ -78,10 +118,12 @@ int trace(const TraceOptions& o) {
     out.row(values);
   });
   out.close();
-  if (o.out != "-")
+  if (o.out != "-") {
     fmt::print("{}: {} steps, return {:.4f} (environment {:.4f}){}, written to {}\n", task.name,
                result.steps, result.training_return, result.environment_return,
                result.terminated ? ", terminated" : "", o.out);
+    use.print();
+  }
   return 0;
 }
 

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 
 #include "test_support.hpp"
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace ncp {
 namespace {
@@ -68,6 +70,38 @@ TEST(EnvInvpendRoboschool, CliRunReportsBothReturns) {
   EXPECT_GE(j["mean"].get<double>(), 1180.0);
   EXPECT_EQ(j["environment_return"]["mean"].get<double>(), 1000.0);
   EXPECT_TRUE(j["success"].get<bool>());
+}
+
+// `ncp trace --out FILE` says how the episode used each action, the check docs/training.md
+// gives for a first-stage pump: the built-in two-sided pump pushes both ways, the one-sided
+// trained pump one way only.
+TEST(CliTrace, SaysWhichWayEachActionPushed) {
+  const test::TempDir dir;
+  const auto csv = (dir / "trace.csv").string();
+  auto r = test::run_cli("trace mountaincar-rllab-goal --seed 1 --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  const std::regex line(
+      R"(action0: > 0 on ([0-9.]+) % of the steps, < 0 on ([0-9.]+) %, from (\S+) to (\S+)\n)");
+  ASSERT_TRUE(std::regex_search(r.out, m, line)) << r.out;
+  EXPECT_GT(std::stod(m[1]), 20.0);
+  EXPECT_GT(std::stod(m[2]), 20.0);
+  EXPECT_LT(std::stod(m[3]), 0.0);
+  EXPECT_GT(std::stod(m[4]), 0.0);
+  r = test::run_cli("trace mountaincar-rllab-goal --circuit trained-mountaincar-rllab-pump --out " +
+                    csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(std::regex_search(r.out, m, line)) << r.out;
+  EXPECT_EQ(std::stod(m[1]), 0.0);
+  EXPECT_EQ(std::stod(m[2]), 100.0);
+  // Two actions, a line each; none when the CSV itself goes to standard output.
+  r = test::run_cli("trace parking --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\n  action0: > 0 on 100.0 % of the steps"));
+  EXPECT_THAT(r.out, HasSubstr("\n  action1: "));
+  r = test::run_cli("trace parking");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, Not(HasSubstr("of the steps")));
 }
 
 }  // namespace
