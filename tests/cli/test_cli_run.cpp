@@ -1,5 +1,6 @@
 // `ncp run` through the real binary: the reference circuits' returns as JSON on mountain car,
-// parking and the Roboschool pendulum, and bad input refused with one line.
+// parking and the Roboschool pendulum, and bad input refused with one line; `ncp trace`'s
+// account of the actions.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
