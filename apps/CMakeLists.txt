@@ -21,6 +21,9 @@ add_executable(ncp_cli ${ncp_cli_sources})
 set_target_properties(ncp_cli PROPERTIES OUTPUT_NAME ncp RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(ncp_cli PRIVATE ncp ncp_warnings CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(ncp_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# CLI11 and the other headers every command includes, parsed once instead of once per file.
+target_precompile_headers(ncp_cli PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp>
+                          <tbb/global_control.h> <algorithm> <memory> <string> <vector>)
 if(TARGET ncp_distributed)
   target_link_libraries(ncp_cli PRIVATE ncp_distributed)  # mpirun -n R ncp train ...
 endif()

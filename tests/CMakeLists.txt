@@ -90,6 +90,11 @@ foreach(kind IN ITEMS unit cli training)
   add_executable(ncp_${kind}_tests ${ncp_${kind}_test_sources})
   target_link_libraries(ncp_${kind}_tests PRIVATE ncp_test_support ncp ncp_warnings GTest::gmock
                                                   GTest::gtest_main nlohmann_json::nlohmann_json)
+  # The headers nearly every test includes, parsed once per binary instead of once per file
+  # (most of the test binaries' build time, above all under the sanitizers).
+  target_precompile_headers(ncp_${kind}_tests PRIVATE <gmock/gmock.h> <gtest/gtest.h>
+                            <nlohmann/json.hpp> <fmt/format.h> <algorithm> <cmath> <filesystem>
+                            <fstream> <string> <vector>)
   gtest_discover_tests(ncp_${kind}_tests DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 600 LABELS ${kind})
 endforeach()
