@@ -4,6 +4,9 @@
 #include <limits>
 #include <memory>
 #include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "csv.hpp"
@@ -88,6 +91,57 @@ class ActionUse {
   int steps_ = 0;
 };
 
+// Where each motor neuron's potential spent the episode against the motor mapping's range:
+// outside it the mapping is flat, so there the neuron does not move its action (the idle
+// neuron of a one-sided mountain-car pump sits below the range).
+class MotorNeuronUse {
+ public:
+  MotorNeuronUse(const Task& task, const Trainable& policy)
+      : low_(task.mapping.motor_v_lo), high_(task.mapping.motor_v_hi) {
+    if (policy.is_network()) return;
+    const auto names = policy.activity_names();
+    for (const auto& m : task.motor)
+      for (const auto& [name, sign] : {std::pair{m.positive, '+'}, std::pair{m.negative, '-'}}) {
+        const auto it = std::find(names.begin(), names.end(), name);
+        if (name.empty() || it == names.end()) continue;
+        neurons_.push_back(
+            {name, fmt::format("{}{} {}", m.projected ? "output " : "action", m.action, sign),
+             static_cast<std::size_t>(it - names.begin())});
+      }
+  }
+  void add(std::span<const double> potentials) {
+    ++steps_;
+    for (auto& n : neurons_) {
+      const double v = potentials[n.index];
+      n.below += v < low_;
+      n.above += v > high_;
+      n.lowest = std::min(n.lowest, v);
+      n.highest = std::max(n.highest, v);
+    }
+  }
+  void print() const {
+    if (steps_ == 0) return;
+    for (const auto& n : neurons_)
+      fmt::print(
+          "  {} ({}): {:.2f} to {:.2f} mV; below the motor range [{:g}, {:g}] mV on {:.1f} % of "
+          "the steps, above it on {:.1f} %\n",
+          n.name, n.drives, n.lowest, n.highest, low_, high_, 100.0 * n.below / steps_,
+          100.0 * n.above / steps_);
+  }
+
+ private:
+  struct Neuron {
+    std::string name, drives;
+    std::size_t index = 0;
+    int below = 0, above = 0;
+    double lowest = std::numeric_limits<double>::infinity();
+    double highest = -std::numeric_limits<double>::infinity();
+  };
+  double low_, high_;
+  std::vector<Neuron> neurons_;
+  int steps_ = 0;
+};
+
 struct TraceOptions {
   TaskOptions task;
   std::uint64_t seed = 1;
@@ -107,8 +161,10 @@ int trace(const TraceOptions& o) {
   out.header(header);
   std::vector<double> values;
   ActionUse use(evaluator.sizes().action);
+  MotorNeuronUse motors(task, policy);
   const auto result = evaluator.episode(o.seed, [&](const StepRecord& r) {
     use.add(r.action);
+    motors.add(r.potentials);
     values.assign(1, r.step);
     values.insert(values.end(), r.observation.begin(), r.observation.end());
     values.insert(values.end(), r.action.begin(), r.action.end());
@@ -123,6 +179,7 @@ int trace(const TraceOptions& o) {
                result.steps, result.training_return, result.environment_return,
                result.terminated ? ", terminated" : "", o.out);
     use.print();
+    motors.print();
   }
   return 0;
 }

@@ -73,9 +73,9 @@ TEST(EnvInvpendRoboschool, CliRunReportsBothReturns) {
   EXPECT_TRUE(j["success"].get<bool>());
 }
 
-// `ncp trace --out FILE` says how the episode used each action, the check docs/training.md
-// gives for a first-stage pump: the built-in two-sided pump pushes both ways, the one-sided
-// trained pump one way only.
+// `ncp trace --out FILE` says how the episode used each action and where each motor neuron
+// was against the motor range, the check docs/training.md gives for a first-stage pump: the
+// built-in two-sided pump pushes both ways, the one-sided trained pump one way only.
 TEST(CliTrace, SaysWhichWayEachActionPushed) {
   const test::TempDir dir;
   const auto csv = (dir / "trace.csv").string();
@@ -89,6 +89,14 @@ TEST(CliTrace, SaysWhichWayEachActionPushed) {
   EXPECT_GT(std::stod(m[2]), 20.0);
   EXPECT_LT(std::stod(m[3]), 0.0);
   EXPECT_GT(std::stod(m[4]), 0.0);
+  // Each motor neuron against the motor range, outside which the mapping is flat: the
+  // two-sided pump's FWD never leaves it.
+  const std::regex fwd(
+      R"(\n  FWD \(action0 \+\): (\S+) to (\S+) mV; below the motor range \[-60, 0\] mV on ([0-9.]+) % of the steps, above it on ([0-9.]+) %\n)");
+  ASSERT_TRUE(std::regex_search(r.out, m, fwd)) << r.out;
+  EXPECT_LT(std::stod(m[1]), std::stod(m[2]));
+  EXPECT_EQ(std::stod(m[3]), 0.0);
+  EXPECT_THAT(r.out, HasSubstr("\n  REV (action0 -): "));
   r = test::run_cli("trace mountaincar-rllab-goal --circuit trained-mountaincar-rllab-pump --out " +
                     csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -100,6 +108,12 @@ TEST(CliTrace, SaysWhichWayEachActionPushed) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("\n  action0: > 0 on 100.0 % of the steps"));
   EXPECT_THAT(r.out, HasSubstr("\n  action1: "));
+  r = test::run_cli("trace parking-4dof --out " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* neuron :
+       {"FWD (action0 +)", "REV (action0 -)", "LFT (action1 +)", "RGT (action1 -)"})
+    EXPECT_THAT(r.out, HasSubstr(std::string("\n  ") + neuron + ": ")) << neuron;
+  EXPECT_THAT(r.out, HasSubstr("mV; below the motor range [-60, -20] mV on "));
   r = test::run_cli("trace parking");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, Not(HasSubstr("of the steps")));
