@@ -56,6 +56,16 @@ int simulate(const SimulateOptions& o) {
   return 0;
 }
 
+// The lowest and highest of a series of values.
+struct Extremes {
+  double lowest = std::numeric_limits<double>::infinity();
+  double highest = -std::numeric_limits<double>::infinity();
+  void add(double v) {
+    lowest = std::min(lowest, v);
+    highest = std::max(highest, v);
+  }
+};
+
 // How an episode used each action: the share of steps pushing each way and the range, which
 // tells, e.g., a mountain-car pump that pushes both ways from one that pushes one way only.
 class ActionUse {
@@ -67,8 +77,7 @@ class ActionUse {
       auto& a = actions_[i];
       a.positive += action[i] > 0;
       a.negative += action[i] < 0;
-      a.lowest = std::min(a.lowest, action[i]);
-      a.highest = std::max(a.highest, action[i]);
+      a.range.add(action[i]);
     }
   }
   void print() const {
@@ -77,15 +86,15 @@ class ActionUse {
       const auto& a = actions_[i];
       fmt::print(
           "  action{}: > 0 on {:.1f} % of the steps, < 0 on {:.1f} %, from {:.4g} to {:.4g}\n", i,
-          100.0 * a.positive / steps_, 100.0 * a.negative / steps_, a.lowest, a.highest);
+          100.0 * a.positive / steps_, 100.0 * a.negative / steps_, a.range.lowest,
+          a.range.highest);
     }
   }
 
  private:
   struct Use {
     int positive = 0, negative = 0;
-    double lowest = std::numeric_limits<double>::infinity();
-    double highest = -std::numeric_limits<double>::infinity();
+    Extremes range;
   };
   std::vector<Use> actions_;
   int steps_ = 0;
@@ -105,8 +114,12 @@ class MotorNeuronUse {
         const auto it = std::find(names.begin(), names.end(), name);
         if (name.empty() || it == names.end()) continue;
         neurons_.push_back(
-            {name, fmt::format("{}{} {}", m.projected ? "output " : "action", m.action, sign),
-             static_cast<std::size_t>(it - names.begin())});
+            {name,
+             fmt::format("{}{} {}", m.projected ? "output " : "action", m.action, sign),
+             static_cast<std::size_t>(it - names.begin()),
+             0,
+             0,
+             {}});
       }
   }
   void add(std::span<const double> potentials) {
@@ -115,8 +128,7 @@ class MotorNeuronUse {
       const double v = potentials[n.index];
       n.below += v < low_;
       n.above += v > high_;
-      n.lowest = std::min(n.lowest, v);
-      n.highest = std::max(n.highest, v);
+      n.range.add(v);
     }
   }
   void print() const {
@@ -125,7 +137,7 @@ class MotorNeuronUse {
       fmt::print(
           "  {} ({}): {:.2f} to {:.2f} mV; below the motor range [{:g}, {:g}] mV on {:.1f} % of "
           "the steps, above it on {:.1f} %\n",
-          n.name, n.drives, n.lowest, n.highest, low_, high_, 100.0 * n.below / steps_,
+          n.name, n.drives, n.range.lowest, n.range.highest, low_, high_, 100.0 * n.below / steps_,
           100.0 * n.above / steps_);
   }
 
@@ -134,8 +146,7 @@ class MotorNeuronUse {
     std::string name, drives;
     std::size_t index = 0;
     int below = 0, above = 0;
-    double lowest = std::numeric_limits<double>::infinity();
-    double highest = -std::numeric_limits<double>::infinity();
+    Extremes range;
   };
   double low_, high_;
   std::vector<Neuron> neurons_;
